@@ -1,0 +1,36 @@
+# Native build of the Pendula core: the library, its GoogleTest suite and the benchmark.
+# The WASM build is build-wasm.sh (emscripten); both use the same sources and float semantics.
+cmake_minimum_required(VERSION 3.16)
+project(pendula CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Same float semantics as the WASM build: no contraction into FMA, no fast-math, IEEE SSE2.
+set(PENDULA_FLAGS -ffp-contract=off -fno-fast-math -fno-math-errno -fno-exceptions -fno-rtti
+    -Wall -Wextra -Wpedantic)
+
+set(PENDULA_SOURCES src/support.cc src/spring.cc src/tree.cc src/step.cc src/c_api.cc)
+add_library(pendula STATIC ${PENDULA_SOURCES})
+target_include_directories(pendula PUBLIC include PRIVATE src)
+target_compile_options(pendula PRIVATE ${PENDULA_FLAGS})
+
+option(PENDULA_TESTS "Build the GoogleTest suite" ON)
+if(PENDULA_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB PENDULA_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
+  add_executable(pendula_tests ${PENDULA_TEST_SOURCES})
+  target_include_directories(pendula_tests PRIVATE src)
+  # Tests use exceptions-free gtest assertions only; they keep the core's float semantics.
+  target_compile_options(pendula_tests PRIVATE -ffp-contract=off -fno-fast-math)
+  target_compile_definitions(pendula_tests PRIVATE
+    PENDULA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../tests/golden")
+  target_link_libraries(pendula_tests PRIVATE pendula GTest::gtest GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(pendula_tests)
+endif()

@@ -1,0 +1,185 @@
+/*
+ * pendula.h: the C ABI of the Pendula core, the whole boundary exported to WebAssembly.
+ *
+ * Only ids, scalars and pointers into the module's memory cross it: no exceptions, no C++ types.
+ * Every entry point that can fail returns a pdl_Status (or a null id) and leaves the world as it
+ * was; pdl_LastError() then says which field, joint and value were at fault. Bulk data moves
+ * through flat float arrays owned by a tree (pdl_Tree_GetView), which JavaScript views as
+ * Float32Array: one call per frame, never one per joint.
+ *
+ * Conventions: metres, seconds, radians; quaternions are (x, y, z, w), Hamilton, unit length;
+ * positions are world space. Ids are 32-bit: low 16 bits index + 1, high 16 bits generation;
+ * 0 is the null id.
+ */
+#ifndef PENDULA_PENDULA_H
+#define PENDULA_PENDULA_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
+ * loader refuses a module whose version it does not know. */
+#define PDL_ABI_VERSION 1
+
+typedef uint32_t pdl_WorldId;
+typedef uint32_t pdl_TreeId;
+
+typedef enum pdl_Status {
+  PDL_OK = 0,
+  PDL_ERR_INVALID_ARGUMENT = 1, /* not a number, wrong enum value, null pointer */
+  PDL_ERR_OUT_OF_RANGE = 2,     /* a finite value outside its documented range */
+  PDL_ERR_INVALID_STRUCTURE = 3,/* a tree whose parents are not given first, a cycle, no joints */
+  PDL_ERR_INVALID_HANDLE = 4,   /* a null, disposed or stale world or tree id */
+  PDL_ERR_OUT_OF_MEMORY = 5,    /* the allocator refused; nothing was changed */
+  PDL_ERR_UNKNOWN_JOINT = 6     /* a joint index outside [0, jointCount) */
+} pdl_Status;
+
+/* Which input a failure is about (pdl_ErrorInfo.field). The TypeScript layer names them. */
+typedef enum pdl_Field {
+  PDL_FIELD_NONE = 0,
+  PDL_FIELD_WORLD = 1,
+  PDL_FIELD_TREE = 2,
+  PDL_FIELD_JOINT = 3,
+  PDL_FIELD_JOINTS = 4,          /* the joint array as a whole (count) */
+  PDL_FIELD_PARENT = 5,
+  PDL_FIELD_OFFSET = 6,
+  PDL_FIELD_TAIL = 7,
+  PDL_FIELD_SETTLING_TIME = 8,
+  PDL_FIELD_DAMPING_RATIO = 9,
+  PDL_FIELD_INERTIA = 10,
+  PDL_FIELD_MASS = 11,
+  PDL_FIELD_WEIGHT = 12,
+  PDL_FIELD_MAX_ANGLE = 13,
+  PDL_FIELD_TARGET_SPACE = 14,
+  PDL_FIELD_KINEMATIC = 15,
+  PDL_FIELD_INTEGRATOR = 16,
+  PDL_FIELD_SETTLING = 17,
+  PDL_FIELD_TOLERANCE = 18,
+  PDL_FIELD_MAX_STEP = 19,
+  PDL_FIELD_DT = 20,
+  PDL_FIELD_DISPLACEMENT = 21,
+  PDL_FIELD_ROOT_POSITION = 22,
+  PDL_FIELD_ROOT_ROTATION = 23,
+  PDL_FIELD_VIEW = 24,
+  PDL_FIELD_COUNT_
+} pdl_Field;
+
+/* The last failure of any entry point (the module is single-threaded). 40 bytes. */
+typedef struct pdl_ErrorInfo {
+  int32_t status;  /* pdl_Status */
+  int32_t field;   /* pdl_Field */
+  int32_t joint;   /* the joint at fault, -1 if none */
+  int32_t component; /* the vector component at fault (0..3), -1 if none */
+  double value;    /* the offending value (NaN when it was not a number) */
+  double min;      /* the valid range, when the failure is a range: [min, max] */
+  double max;
+} pdl_ErrorInfo;
+
+typedef enum pdl_Integrator {
+  PDL_INTEGRATOR_EXACT = 0,  /* closed-form transition of the damped oscillator: exact at any h */
+  PDL_INTEGRATOR_VERLET = 1  /* the paper's Verlet scheme, substepped so that w0 * h <= 0.5 */
+} pdl_Integrator;
+
+typedef enum pdl_Settling {
+  PDL_SETTLING_EXACT = 0, /* w0 = T1(zeta) / Ts: the response really settles at Ts */
+  PDL_SETTLING_PAPER = 1  /* the paper's eq. (1): zeta * w0 = -ln(tolerance) / Ts */
+} pdl_Settling;
+
+typedef enum pdl_TargetSpace {
+  PDL_SPACE_WORLD = 0,  /* the target is the animated world direction (the paper) */
+  PDL_SPACE_PARENT = 1  /* the animated local rotation rides on the parent's deviated frame */
+} pdl_TargetSpace;
+
+/* World settings. Fill with pdl_DefaultWorldDef() and change what you need. */
+typedef struct pdl_WorldDef {
+  double tolerance;   /* settling band as a fraction of the peak error, in [1e-4, 0.5]. Default 0.05. */
+  double max_step;    /* s, in [1e-4, 1]: dt is split into equal substeps of at most this. Default 1/30. */
+  int32_t integrator; /* pdl_Integrator. Default PDL_INTEGRATOR_EXACT. */
+  int32_t settling;   /* pdl_Settling. Default PDL_SETTLING_EXACT. */
+} pdl_WorldDef;
+
+/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). */
+typedef struct pdl_JointParams {
+  double settling_time; /* Ts, s, in [1e-3, 1e3]. Default 0.5. */
+  double damping_ratio; /* zeta, in [1e-3, 1e3]; < 1 underdamped, 1 critical. Default 0.5. */
+  double inertia;       /* lambda in [0, 1]; 0 = the paper's superimposed layer. Default 0. */
+  double mass;          /* kg, in [1e-6, 1e6]. Default 1. */
+  double weight;        /* branch importance for the 'weight' aggregate, in [0, 1e6]. Default 1. */
+  double max_angle;     /* rad, in [0, pi - 0.01]: the swing error is clamped to it. Default pi - 0.01. */
+  int32_t target_space; /* pdl_TargetSpace. Default PDL_SPACE_WORLD. */
+  int32_t kinematic;    /* 0 or 1: pinned to the animation. Default 0. */
+} pdl_JointParams;
+
+/* One joint of a new tree. Fill with pdl_DefaultJointDef(). */
+typedef struct pdl_JointDef {
+  double offset[3];     /* m, position in the parent's frame (a root: in the root transform's frame) */
+  double tail[3];       /* m, the pendulum bar in the joint's own frame; length >= 1e-6 */
+  pdl_JointParams params;
+  int32_t parent;       /* index of the parent joint, < this joint's index; -1 for a root */
+  int32_t reserved_;    /* keeps the struct 8-byte aligned; set by pdl_DefaultJointDef */
+} pdl_JointDef;
+
+/* Version of this ABI (PDL_ABI_VERSION) and sizes of the def structs, checked by the loader. */
+int32_t pdl_AbiVersion(void);
+int32_t pdl_SizeOf(int32_t which); /* 0 WorldDef, 1 JointParams, 2 JointDef, 3 ErrorInfo */
+
+/* The last failure; its status is PDL_OK after a successful call that clears it. */
+const pdl_ErrorInfo* pdl_LastError(void);
+
+/* Scratch memory for staging defs and vectors from JavaScript. */
+void* pdl_Alloc(int32_t bytes);
+void pdl_Free(void* ptr);
+/* Bytes in use by the allocator (for leak checks). */
+int32_t pdl_HeapInUse(void);
+
+void pdl_DefaultWorldDef(pdl_WorldDef* def);
+void pdl_DefaultJointParams(pdl_JointParams* params);
+void pdl_DefaultJointDef(pdl_JointDef* def);
+
+/* Spring gains per unit mass for settling time ts and damping ratio zeta: out[0] = w0 (rad/s),
+ * out[1] = k = w0^2, out[2] = c = 2 zeta w0, out[3] = T1(zeta) (the unit-frequency settling time;
+ * -ln(tolerance)/zeta in paper mode). settling is a pdl_Settling. */
+pdl_Status pdl_Gains(double ts, double zeta, int32_t settling, double tolerance, double* out);
+
+pdl_WorldId pdl_World_Create(const pdl_WorldDef* def);
+pdl_Status pdl_World_Destroy(pdl_WorldId world); /* also destroys its trees */
+pdl_Status pdl_World_Step(pdl_WorldId world, double dt); /* dt in (0, 1] s */
+pdl_Status pdl_World_GetDef(pdl_WorldId world, pdl_WorldDef* out);
+int32_t pdl_World_TreeCount(pdl_WorldId world); /* -1 for an invalid id */
+
+/* A tree of count joints, parents first. root_position (3) and root_rotation (4) may be null
+ * (origin, identity). Returns 0 on failure. */
+pdl_TreeId pdl_World_AddTree(pdl_WorldId world, const pdl_JointDef* joints, int32_t count,
+                             const double* root_position, const double* root_rotation);
+pdl_Status pdl_Tree_Destroy(pdl_TreeId tree);
+int32_t pdl_Tree_JointCount(pdl_TreeId tree); /* -1 for an invalid id */
+
+/* The root transform of this frame: position (3, m) and rotation (4, unit quaternion). */
+pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId tree, const double* position, const double* rotation);
+/* Displaces the mass point of joint by displacement (3, m, world space) at the next step. */
+pdl_Status pdl_Tree_Perturb(pdl_TreeId tree, int32_t joint, const double* displacement);
+pdl_Status pdl_Tree_GetJointParams(pdl_TreeId tree, int32_t joint, pdl_JointParams* out);
+/* Takes effect at the next step; the error and its rate are kept. */
+pdl_Status pdl_Tree_SetJointParams(pdl_TreeId tree, int32_t joint, const pdl_JointParams* params);
+
+/* Flat per-tree arrays, valid until the tree is destroyed (their address never changes; only the
+ * JavaScript views over them need re-creating after memory growth). */
+typedef enum pdl_View {
+  PDL_VIEW_LOCAL_ROTATIONS = 0,  /* in,  4 per joint: the animated local rotation (x, y, z, w) */
+  PDL_VIEW_OUTPUT_ROTATIONS = 1, /* out, 4 per joint: the deviated local rotation */
+  PDL_VIEW_TAIL_POSITIONS = 2,   /* out, 3 per joint: world position of the mass point, m */
+  PDL_VIEW_JOINT_POSITIONS = 3,  /* out, 3 per joint: world position of the joint (the anchor), m */
+  PDL_VIEW_ERRORS = 4,           /* out, 2 per joint: swing error (a, b) in the target frame, rad */
+  PDL_VIEW_RATES = 5,            /* out, 2 per joint: its rate, rad/s */
+  PDL_VIEW_COUNT_
+} pdl_View;
+float* pdl_Tree_GetView(pdl_TreeId tree, int32_t view); /* null for an invalid id or view */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PENDULA_PENDULA_H */

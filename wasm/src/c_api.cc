@@ -1,0 +1,337 @@
+// c_api.cc: the whole WebAssembly boundary (pendula.h). Ids map to objects through generation-
+// checked slot tables; every entry point validates all of its input before it changes anything.
+#include "core.h"
+
+#if defined(__EMSCRIPTEN__)
+#define PDL_EXPORT(name) __attribute__((export_name(#name)))
+#else
+#define PDL_EXPORT(name)
+#endif
+
+namespace pdl {
+namespace {
+
+// Ids: low 16 bits index + 1, high 16 bits generation, bumped on release so stale ids miss.
+struct Slot { void* ptr; uint16_t generation; int32_t next_free; };  // 16 bytes
+
+struct SlotTable {
+  Slot* slots = nullptr;
+  int32_t count = 0, capacity = 0, free_head = -1;
+
+  uint32_t insert(void* ptr) {
+    int32_t index = free_head;
+    if (index >= 0) {
+      free_head = slots[index].next_free;
+    } else {
+      if (count == capacity) {
+        const int32_t cap = capacity ? capacity * 2 : 16;
+        if (cap > 0xffff) return 0;
+        Slot* grown = static_cast<Slot*>(mem_alloc(sizeof(Slot) * size_t(cap)));
+        if (!grown) return 0;
+        if (slots) memcpy(grown, slots, sizeof(Slot) * size_t(count));
+        mem_free(slots);
+        slots = grown;
+        capacity = cap;
+      }
+      index = count++;
+      slots[index].generation = 1;
+    }
+    slots[index].ptr = ptr;
+    slots[index].next_free = -1;
+    return (uint32_t(slots[index].generation) << 16) | uint32_t(index + 1);
+  }
+
+  void* find(uint32_t id) const {
+    const int32_t index = int32_t(id & 0xffff) - 1;
+    if (index < 0 || index >= count) return nullptr;
+    const Slot& s = slots[index];
+    if (!s.ptr || s.generation != uint16_t(id >> 16)) return nullptr;
+    return s.ptr;
+  }
+
+  void release(uint32_t id) {
+    const int32_t index = int32_t(id & 0xffff) - 1;
+    Slot& s = slots[index];
+    s.ptr = nullptr;
+    s.generation = uint16_t(s.generation + 1);
+    if (s.generation == 0) s.generation = 1;  // keep ids of reused slots distinct from 0
+    s.next_free = free_head;
+    free_head = index;
+  }
+};
+
+SlotTable g_worlds, g_trees;
+
+void world_remove_tree(World* w, uint32_t tree_id) {
+  for (int32_t k = 0; k < w->tree_count; ++k) {
+    if (w->trees[k] != tree_id) continue;
+    memmove(w->trees + k, w->trees + k + 1, sizeof(uint32_t) * size_t(w->tree_count - k - 1));
+    --w->tree_count;
+    return;
+  }
+}
+
+// Equal substeps of at most max_step (a tiny slack so that dt == max_step is one substep).
+int32_t substep_count(double dt, double max_step) {
+  const double r = dt / max_step * (1.0 - 1e-9);
+  const double c = floor_d(r);
+  return int32_t(c < r ? c + 1.0 : (c < 1.0 ? 1.0 : c));
+}
+
+}  // namespace
+
+World* get_world(pdl_WorldId id) {
+  World* w = static_cast<World*>(g_worlds.find(id));
+  if (!w) fail(PDL_ERR_INVALID_HANDLE, PDL_FIELD_WORLD, -1, -1, double(id));
+  return w;
+}
+
+Tree* get_tree(pdl_TreeId id) {
+  Tree* t = static_cast<Tree*>(g_trees.find(id));
+  if (!t) fail(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, -1, -1, double(id));
+  return t;
+}
+
+}  // namespace pdl
+
+using namespace pdl;
+
+extern "C" {
+
+PDL_EXPORT(pdl_AbiVersion) int32_t pdl_AbiVersion(void) { return PDL_ABI_VERSION; }
+
+PDL_EXPORT(pdl_SizeOf) int32_t pdl_SizeOf(int32_t which) {
+  switch (which) {
+    case 0: return int32_t(sizeof(pdl_WorldDef));
+    case 1: return int32_t(sizeof(pdl_JointParams));
+    case 2: return int32_t(sizeof(pdl_JointDef));
+    case 3: return int32_t(sizeof(pdl_ErrorInfo));
+    default: return -1;
+  }
+}
+
+PDL_EXPORT(pdl_LastError) const pdl_ErrorInfo* pdl_LastError(void) { return last_error(); }
+
+PDL_EXPORT(pdl_Alloc) void* pdl_Alloc(int32_t bytes) {
+  return bytes > 0 ? mem_alloc(size_t(bytes)) : nullptr;
+}
+PDL_EXPORT(pdl_Free) void pdl_Free(void* ptr) { mem_free(ptr); }
+PDL_EXPORT(pdl_HeapInUse) int32_t pdl_HeapInUse(void) { return int32_t(mem_in_use()); }
+
+PDL_EXPORT(pdl_DefaultWorldDef) void pdl_DefaultWorldDef(pdl_WorldDef* d) {
+  if (!d) return;
+  d->tolerance = 0.05;
+  d->max_step = 1.0 / 30.0;
+  d->integrator = PDL_INTEGRATOR_EXACT;
+  d->settling = PDL_SETTLING_EXACT;
+}
+
+PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* p) {
+  if (!p) return;
+  p->settling_time = 0.5;
+  p->damping_ratio = 0.5;
+  p->inertia = 0.0;
+  p->mass = 1.0;
+  p->weight = 1.0;
+  p->max_angle = kPi - 0.01;
+  p->target_space = PDL_SPACE_WORLD;
+  p->kinematic = 0;
+}
+
+PDL_EXPORT(pdl_DefaultJointDef) void pdl_DefaultJointDef(pdl_JointDef* d) {
+  if (!d) return;
+  for (int c = 0; c < 3; ++c) d->offset[c] = d->tail[c] = 0.0;
+  d->tail[1] = -1.0;  // hanging down, 1 m
+  pdl_DefaultJointParams(&d->params);
+  d->parent = -1;
+  d->reserved_ = 0;
+}
+
+PDL_EXPORT(pdl_Gains)
+pdl_Status pdl_Gains(double ts, double zeta, int32_t settling, double tolerance, double* out) {
+  pdl_JointParams p;
+  pdl_DefaultJointParams(&p);
+  p.settling_time = ts;
+  p.damping_ratio = zeta;
+  pdl_Status s;
+  if ((s = check_joint_params(p, -1))) return s;
+  pdl_WorldDef wd;
+  pdl_DefaultWorldDef(&wd);
+  wd.settling = settling;
+  wd.tolerance = tolerance;
+  if ((s = check_world_def(wd))) return s;
+  if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_NONE);
+  const bool paper = settling == PDL_SETTLING_PAPER;
+  const double w0 = natural_frequency(ts, zeta, paper, tolerance);
+  out[0] = w0;
+  out[1] = w0 * w0;
+  out[2] = 2.0 * zeta * w0;
+  out[3] = paper ? -log_d(tolerance) / zeta : unit_settling_time(zeta, tolerance);
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_Create) pdl_WorldId pdl_World_Create(const pdl_WorldDef* def) {
+  pdl_WorldDef d;
+  pdl_DefaultWorldDef(&d);
+  if (def) d = *def;
+  if (check_world_def(d)) return 0;
+  World* w = static_cast<World*>(mem_alloc(sizeof(World)));
+  if (!w) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_WORLD); return 0; }
+  w->def = d;
+  const uint32_t id = g_worlds.insert(w);
+  if (!id) { mem_free(w); fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_WORLD); return 0; }
+  ok();
+  return id;
+}
+
+PDL_EXPORT(pdl_World_Destroy) pdl_Status pdl_World_Destroy(pdl_WorldId id) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  for (int32_t k = 0; k < w->tree_count; ++k) {
+    tree_destroy(static_cast<Tree*>(g_trees.find(w->trees[k])));
+    g_trees.release(w->trees[k]);
+  }
+  mem_free(w->trees);
+  mem_free(w);
+  g_worlds.release(id);
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_GetDef) pdl_Status pdl_World_GetDef(pdl_WorldId id, pdl_WorldDef* out) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_NONE);
+  *out = w->def;
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_TreeCount) int32_t pdl_World_TreeCount(pdl_WorldId id) {
+  World* w = get_world(id);
+  return w ? w->tree_count : -1;
+}
+
+PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (!is_finite(dt)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_DT, -1, -1, dt, 0.0, 1.0);
+  if (!(dt > 0.0) || dt > 1.0) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DT, -1, -1, dt, 0.0, 1.0);
+  const int32_t n = substep_count(dt, w->def.max_step);
+  const float h = float(dt / double(n));
+  for (int32_t k = 0; k < w->tree_count; ++k)
+    tree_step(static_cast<Tree*>(g_trees.find(w->trees[k])), w->def, h, n);
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_AddTree)
+pdl_TreeId pdl_World_AddTree(pdl_WorldId id, const pdl_JointDef* joints, int32_t count,
+                             const double* root_position, const double* root_rotation) {
+  World* w = get_world(id);
+  if (!w) return 0;
+  if (tree_validate(joints, count)) return 0;
+  if (root_position && check_vector(root_position, 3, PDL_FIELD_ROOT_POSITION, -1, 1e6)) return 0;
+  if (root_rotation && check_rotation(root_rotation, PDL_FIELD_ROOT_ROTATION, -1)) return 0;
+  // Grow the world's list first: if a later allocation fails, a larger list changes nothing.
+  if (w->tree_count == w->tree_capacity) {
+    const int32_t cap = w->tree_capacity ? w->tree_capacity * 2 : 8;
+    uint32_t* grown = static_cast<uint32_t*>(mem_alloc(sizeof(uint32_t) * size_t(cap)));
+    if (!grown) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_TREE); return 0; }
+    if (w->trees) memcpy(grown, w->trees, sizeof(uint32_t) * size_t(w->tree_count));
+    mem_free(w->trees);
+    w->trees = grown;
+    w->tree_capacity = cap;
+  }
+  Tree* t = tree_create(w->def, joints, count);
+  if (!t) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_TREE); return 0; }
+  const uint32_t tid = g_trees.insert(t);
+  if (!tid) { tree_destroy(t); fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_TREE); return 0; }
+  t->world = id;
+  if (root_position) for (int c = 0; c < 3; ++c) t->root_position[c] = root_position[c];
+  if (root_rotation)
+    t->root_rotation = qnormalize(Q4{float(root_rotation[0]), float(root_rotation[1]),
+                                     float(root_rotation[2]), float(root_rotation[3])});
+  tree_step(t, w->def, 0.f, 0);  // outputs of the initial pose
+  w->trees[w->tree_count++] = tid;
+  ok();
+  return tid;
+}
+
+PDL_EXPORT(pdl_Tree_Destroy) pdl_Status pdl_Tree_Destroy(pdl_TreeId id) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  World* w = static_cast<World*>(g_worlds.find(t->world));
+  if (w) world_remove_tree(w, id);
+  tree_destroy(t);
+  g_trees.release(id);
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_JointCount) int32_t pdl_Tree_JointCount(pdl_TreeId id) {
+  Tree* t = get_tree(id);
+  return t ? t->count : -1;
+}
+
+PDL_EXPORT(pdl_Tree_SetRootTransform)
+pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId id, const double* position, const double* rotation) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  pdl_Status s;
+  if ((s = check_vector(position, 3, PDL_FIELD_ROOT_POSITION, -1, 1e6))) return s;
+  if ((s = check_rotation(rotation, PDL_FIELD_ROOT_ROTATION, -1))) return s;
+  for (int c = 0; c < 3; ++c) t->root_position[c] = position[c];
+  t->root_rotation = qnormalize(Q4{float(rotation[0]), float(rotation[1]), float(rotation[2]),
+                                   float(rotation[3])});
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_Perturb)
+pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displacement) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  if (joint < 0 || joint >= t->count)
+    return fail(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, joint, -1, joint, 0, t->count - 1);
+  pdl_Status s;
+  if ((s = check_vector(displacement, 3, PDL_FIELD_DISPLACEMENT, joint, 1e6))) return s;
+  // Pushes given before one step add up; the sum is bounded like a single one.
+  float* pend = t->pending + 3 * joint;
+  double sum[3];
+  for (int c = 0; c < 3; ++c) sum[c] = double(pend[c]) + displacement[c];
+  if ((s = check_vector(sum, 3, PDL_FIELD_DISPLACEMENT, joint, 1e6))) return s;
+  for (int c = 0; c < 3; ++c) pend[c] = float(sum[c]);
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_GetJointParams)
+pdl_Status pdl_Tree_GetJointParams(pdl_TreeId id, int32_t joint, pdl_JointParams* out) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  if (joint < 0 || joint >= t->count)
+    return fail(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, joint, -1, joint, 0, t->count - 1);
+  if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_NONE);
+  *out = t->params[joint];
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_SetJointParams)
+pdl_Status pdl_Tree_SetJointParams(pdl_TreeId id, int32_t joint, const pdl_JointParams* params) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  if (joint < 0 || joint >= t->count)
+    return fail(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, joint, -1, joint, 0, t->count - 1);
+  if (!params) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_NONE);
+  pdl_Status s;
+  if ((s = check_joint_params(*params, joint))) return s;
+  World* w = static_cast<World*>(g_worlds.find(t->world));
+  tree_set_params(t, w->def, joint, *params);
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_GetView) float* pdl_Tree_GetView(pdl_TreeId id, int32_t view) {
+  Tree* t = get_tree(id);
+  if (!t) return nullptr;
+  float* v = tree_view(t, view);
+  if (!v) fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_VIEW, -1, -1, view, 0, PDL_VIEW_COUNT_ - 1);
+  else ok();
+  return v;
+}
+
+}  // extern "C"

@@ -1,0 +1,96 @@
+// core.h: the world's storage and the internal entry points behind the C ABI.
+#ifndef PENDULA_CORE_H
+#define PENDULA_CORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pendula/pendula.h"
+#include "pmath.h"
+#include "spring.h"
+
+namespace pdl {
+
+// ---- memory: every allocation of the core goes through here, so the heap in use is known ----
+void* mem_alloc(size_t bytes);  // zeroed, 16-byte aligned; null when the allocator refuses
+void mem_free(void* p);
+size_t mem_in_use();
+
+// ---- errors: the last failure, for pdl_LastError ----
+pdl_Status fail(pdl_Status status, pdl_Field field, int32_t joint = -1, int32_t component = -1,
+                double value = __builtin_nan(""), double min = __builtin_nan(""),
+                double max = __builtin_nan(""));
+pdl_Status ok();
+const pdl_ErrorInfo* last_error();
+
+// ---- validation of defs, shared by creation and run-time changes ----
+pdl_Status check_world_def(const pdl_WorldDef& def);
+pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
+pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit);
+pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint);
+
+// One tree: a block of structure-of-arrays storage, one entry per joint, parents first.
+// Everything lives in a single allocation made at creation: stepping never allocates, and the
+// arrays JavaScript views never move.
+struct Tree {
+  int32_t count;
+  uint32_t world;           // the owning world's id
+  double root_position[3];  // m, world space; the tree computes relative to it (precision)
+  Q4 root_rotation;
+
+  // structure (fixed at creation)
+  int32_t* parent;          // n, -1 for a root
+  float* offset;            // 3n, m, in the parent's frame
+  float* tail;              // 3n, m, in the joint's frame
+  float* tail_length;       // n, m
+  float* rest;              // 4n, the rotation taking +Y onto the tail direction
+
+  // parameters (as given, for round trips) and what the step derives from them
+  pdl_JointParams* params;  // n
+  double* w0;               // n, rad/s
+  Transition* phi;          // n, exact transition cached for phi_h
+  float* phi_h;             // n, the h phi was made for; 0 = stale
+  int32_t* verlet_n;        // n, Verlet substeps for verlet_h
+  float* verlet_h;          // n
+
+  // state
+  float* err;               // 2n, swing error (a, b) in the target frame, rad
+  float* rate;              // 2n, rad/s
+  float* pending;           // 3n, displacement of the mass point waiting for the next step, m
+
+  // per-frame input and output (the views)
+  float* local_in;          // 4n, animated local rotations
+  float* local_out;         // 4n, deviated local rotations
+  float* tail_pos;          // 3n, m, world
+  float* joint_pos;         // 3n, m, world
+
+  // scratch of the step, relative to root_position
+  float* anim_rot;          // 4n, animated world rotation W_i
+  float* dev_rot;           // 4n, deviated world rotation D_i
+  float* dev_pos;           // 3n, deviated joint position
+  uint8_t* deviated;        // n, D_i differs from W_i (some error on the way from the root)
+};
+
+struct World {
+  pdl_WorldDef def;
+  uint32_t* trees;          // ids of the trees, in creation order
+  int32_t tree_count;
+  int32_t tree_capacity;
+};
+
+// Look-ups: null for a null, stale or destroyed id (and the last error says so).
+World* get_world(pdl_WorldId id);
+Tree* get_tree(pdl_TreeId id);
+
+// Builds the tree's storage from validated defs (null when out of memory).
+Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count);
+void tree_destroy(Tree* tree);
+pdl_Status tree_validate(const pdl_JointDef* joints, int32_t count);
+void tree_set_params(Tree* tree, const pdl_WorldDef& world_def, int32_t joint,
+                     const pdl_JointParams& params);
+void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps);
+float* tree_view(Tree* tree, int32_t view);
+
+}  // namespace pdl
+
+#endif  // PENDULA_CORE_H

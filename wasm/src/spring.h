@@ -1,0 +1,32 @@
+// spring.h: settling time -> spring gains, and the two integrators of a damped oscillator.
+//
+// Every swing component obeys x'' + 2 zeta w0 x' + w0^2 x = 0 (x the error, per unit mass: the
+// mass cancels out of the motion, k = m w0^2 and c = 2 zeta m w0 only scale forces).
+#ifndef PENDULA_SPRING_H
+#define PENDULA_SPRING_H
+
+#include <stdint.h>
+
+namespace pdl {
+
+// T1(zeta, tol): the last time the unit-frequency step response (x0 = 1, v0 = 0, w0 = 1) is
+// outside the band |x| <= tol; it stays inside after. Exact to a few ulps, any zeta > 0.
+double unit_settling_time(double zeta, double tol);
+
+// Natural frequency w0 (rad/s) for settling time ts (s) and damping ratio zeta.
+// exact: w0 = T1(zeta, tol) / ts. paper (eq. 1): w0 = -ln(tol) / (zeta ts).
+double natural_frequency(double ts, double zeta, bool paper, double tol);
+
+// Closed-form transition of the oscillator over h: [x, v](t + h) = P(h) [x, v](t). 16 bytes.
+struct Transition { float p00, p01, p10, p11; };
+Transition exact_transition(double w0, double zeta, double h);
+
+// The paper's Verlet scheme (Stormer-Verlet with the backward-difference velocity that the
+// damper needs): x1 = 2 x - x_prev + h^2 a, v = (x - x_prev) / h, substepped so that
+// w0 * h <= 0.5 (its stability needs w0 h < 2 undamped; 0.5 keeps the damping honest).
+int verlet_substeps(double w0, double h);
+void verlet_step(float w0, float zeta, float h, int substeps, float* x, float* v);
+
+}  // namespace pdl
+
+#endif  // PENDULA_SPRING_H

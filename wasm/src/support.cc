@@ -1,0 +1,146 @@
+// support.cc: memory accounting, the last-error record and the validation of defs.
+#include <stdlib.h>
+
+#include "core.h"
+
+namespace pdl {
+
+// ---- memory ----
+// A 16-byte header in front of every block holds its size, so that the bytes in use are exact
+// (the leak tests compare them before and after) whatever the allocator underneath.
+namespace {
+size_t g_in_use = 0;
+constexpr size_t kHeader = 16;
+}  // namespace
+
+void* mem_alloc(size_t bytes) {
+  if (bytes > (size_t(1) << 30)) return nullptr;
+  unsigned char* p = static_cast<unsigned char*>(calloc(1, bytes + kHeader));
+  if (!p) return nullptr;
+  memcpy(p, &bytes, sizeof(bytes));
+  g_in_use += bytes;
+  return p + kHeader;
+}
+
+void mem_free(void* ptr) {
+  if (!ptr) return;
+  unsigned char* p = static_cast<unsigned char*>(ptr) - kHeader;
+  size_t bytes;
+  memcpy(&bytes, p, sizeof(bytes));
+  g_in_use -= bytes;
+  free(p);
+}
+
+size_t mem_in_use() { return g_in_use; }
+
+// ---- errors ----
+namespace {
+pdl_ErrorInfo g_error = {PDL_OK, PDL_FIELD_NONE, -1, -1, 0.0, 0.0, 0.0};
+}  // namespace
+
+pdl_Status fail(pdl_Status status, pdl_Field field, int32_t joint, int32_t component, double value,
+                double min, double max) {
+  g_error.status = status;
+  g_error.field = field;
+  g_error.joint = joint;
+  g_error.component = component;
+  g_error.value = value;
+  g_error.min = min;
+  g_error.max = max;
+  return status;
+}
+
+pdl_Status ok() {
+  g_error.status = PDL_OK;
+  g_error.field = PDL_FIELD_NONE;
+  g_error.joint = -1;
+  g_error.component = -1;
+  return PDL_OK;
+}
+
+const pdl_ErrorInfo* last_error() { return &g_error; }
+
+// ---- validation ----
+namespace {
+
+// A finite value in [min, max]: NaN and +-Inf are invalid arguments, the rest out of range.
+pdl_Status check_range(double v, double min, double max, pdl_Field field, int32_t joint) {
+  if (!is_finite(v)) return fail(PDL_ERR_INVALID_ARGUMENT, field, joint, -1, v, min, max);
+  if (v < min || v > max) return fail(PDL_ERR_OUT_OF_RANGE, field, joint, -1, v, min, max);
+  return PDL_OK;
+}
+
+pdl_Status check_enum(int32_t v, int32_t count, pdl_Field field, int32_t joint) {
+  if (v < 0 || v >= count) return fail(PDL_ERR_INVALID_ARGUMENT, field, joint, -1, v, 0, count - 1);
+  return PDL_OK;
+}
+
+}  // namespace
+
+// Ranges of DESIGN.md, "Decisions where the paper is silent".
+constexpr double kMaxAngleLimit = kPi - 0.01;
+constexpr double kCoordinateLimit = 1e6;  // m
+
+pdl_Status check_world_def(const pdl_WorldDef& d) {
+  pdl_Status s;
+  if ((s = check_range(d.tolerance, 1e-4, 0.5, PDL_FIELD_TOLERANCE, -1))) return s;
+  if ((s = check_range(d.max_step, 1e-4, 1.0, PDL_FIELD_MAX_STEP, -1))) return s;
+  if ((s = check_enum(d.integrator, 2, PDL_FIELD_INTEGRATOR, -1))) return s;
+  if ((s = check_enum(d.settling, 2, PDL_FIELD_SETTLING, -1))) return s;
+  return PDL_OK;
+}
+
+pdl_Status check_joint_params(const pdl_JointParams& p, int32_t j) {
+  pdl_Status s;
+  if ((s = check_range(p.settling_time, 1e-3, 1e3, PDL_FIELD_SETTLING_TIME, j))) return s;
+  if ((s = check_range(p.damping_ratio, 1e-3, 1e3, PDL_FIELD_DAMPING_RATIO, j))) return s;
+  if ((s = check_range(p.inertia, 0.0, 1.0, PDL_FIELD_INERTIA, j))) return s;
+  if ((s = check_range(p.mass, 1e-6, 1e6, PDL_FIELD_MASS, j))) return s;
+  if ((s = check_range(p.weight, 0.0, 1e6, PDL_FIELD_WEIGHT, j))) return s;
+  if ((s = check_range(p.max_angle, 0.0, kMaxAngleLimit, PDL_FIELD_MAX_ANGLE, j))) return s;
+  if ((s = check_enum(p.target_space, 2, PDL_FIELD_TARGET_SPACE, j))) return s;
+  if ((s = check_enum(p.kinematic, 2, PDL_FIELD_KINEMATIC, j))) return s;
+  return PDL_OK;
+}
+
+pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit) {
+  if (!v) return fail(PDL_ERR_INVALID_ARGUMENT, field, joint);
+  for (int c = 0; c < n; ++c) {
+    if (!is_finite(v[c])) return fail(PDL_ERR_INVALID_ARGUMENT, field, joint, c, v[c], -limit, limit);
+    if (abs_d(v[c]) > limit) return fail(PDL_ERR_OUT_OF_RANGE, field, joint, c, v[c], -limit, limit);
+  }
+  return PDL_OK;
+}
+
+// A unit quaternion, to within 1e-2 in length (it is normalised on use).
+pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint) {
+  pdl_Status s;
+  if ((s = check_vector(q, 4, field, joint, 2.0))) return s;
+  const double len = sqrt_d(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (abs_d(len - 1.0) > 1e-2) return fail(PDL_ERR_OUT_OF_RANGE, field, joint, -1, len, 0.99, 1.01);
+  return PDL_OK;
+}
+
+pdl_Status tree_validate(const pdl_JointDef* joints, int32_t count) {
+  constexpr int32_t kMaxJoints = 1 << 20;
+  if (!joints) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_JOINTS);
+  if (count < 1 || count > kMaxJoints)
+    return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_JOINTS, -1, -1, count, 1, kMaxJoints);
+  pdl_Status s;
+  for (int32_t j = 0; j < count; ++j) {
+    const pdl_JointDef& d = joints[j];
+    // Parents first: a parent index below j also rules out every cycle.
+    if (d.parent < -1 || d.parent >= count)
+      return fail(PDL_ERR_INVALID_STRUCTURE, PDL_FIELD_PARENT, j, -1, d.parent, -1, j - 1);
+    if (d.parent >= j)
+      return fail(PDL_ERR_INVALID_STRUCTURE, PDL_FIELD_PARENT, j, -1, d.parent, -1, j - 1);
+    if ((s = check_vector(d.offset, 3, PDL_FIELD_OFFSET, j, kCoordinateLimit))) return s;
+    if ((s = check_vector(d.tail, 3, PDL_FIELD_TAIL, j, kCoordinateLimit))) return s;
+    const double len = sqrt_d(d.tail[0] * d.tail[0] + d.tail[1] * d.tail[1] + d.tail[2] * d.tail[2]);
+    if (len < 1e-6) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TAIL, j, -1, len, 1e-6, kCoordinateLimit);
+    if ((s = check_joint_params(d.params, j))) return s;
+  }
+  return PDL_OK;
+}
+
+}  // namespace pdl

@@ -1,0 +1,107 @@
+// tree.cc: a tree's storage (one block of SoA arrays), its parameters and its views.
+#include "core.h"
+#include "swing.h"
+
+namespace pdl {
+namespace {
+
+// Carves the block into arrays, 16-byte aligned. With base == nullptr it only measures.
+struct Carver {
+  unsigned char* base;
+  size_t used = 0;
+  template <class T>
+  T* take(T*& out, size_t n) {
+    used = (used + 15) & ~size_t(15);
+    out = base ? reinterpret_cast<T*>(base + used) : nullptr;
+    used += n * sizeof(T);
+    return out;
+  }
+};
+
+void carve(Tree* t, Carver& c) {
+  const size_t n = size_t(t->count);
+  c.take(t->parent, n);
+  c.take(t->offset, 3 * n);
+  c.take(t->tail, 3 * n);
+  c.take(t->tail_length, n);
+  c.take(t->rest, 4 * n);
+  c.take(t->params, n);
+  c.take(t->w0, n);
+  c.take(t->phi, n);
+  c.take(t->phi_h, n);
+  c.take(t->verlet_n, n);
+  c.take(t->verlet_h, n);
+  c.take(t->err, 2 * n);
+  c.take(t->rate, 2 * n);
+  c.take(t->pending, 3 * n);
+  c.take(t->local_in, 4 * n);
+  c.take(t->local_out, 4 * n);
+  c.take(t->tail_pos, 3 * n);
+  c.take(t->joint_pos, 3 * n);
+  c.take(t->anim_rot, 4 * n);
+  c.take(t->dev_rot, 4 * n);
+  c.take(t->dev_pos, 3 * n);
+  c.take(t->deviated, n);
+}
+
+}  // namespace
+
+Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count) {
+  Tree shape{};
+  shape.count = count;
+  Carver measure{nullptr};
+  carve(&shape, measure);
+  Tree* t = static_cast<Tree*>(mem_alloc(sizeof(Tree)));
+  if (!t) return nullptr;
+  unsigned char* block = static_cast<unsigned char*>(mem_alloc(measure.used));
+  if (!block) { mem_free(t); return nullptr; }
+  t->count = count;
+  Carver cut{block};
+  carve(t, cut);
+  t->root_rotation = qidentity();
+  for (int32_t j = 0; j < count; ++j) {
+    const pdl_JointDef& d = joints[j];
+    t->parent[j] = d.parent;
+    for (int c = 0; c < 3; ++c) {
+      t->offset[3 * j + c] = float(d.offset[c]);
+      t->tail[3 * j + c] = float(d.tail[c]);
+    }
+    const double len = sqrt_d(d.tail[0] * d.tail[0] + d.tail[1] * d.tail[1] + d.tail[2] * d.tail[2]);
+    t->tail_length[j] = float(len);
+    const V3 u{float(d.tail[0] / len), float(d.tail[1] / len), float(d.tail[2] / len)};
+    qstore(t->rest + 4 * j, rotation_from_y(u));
+    qstore(t->local_in + 4 * j, qidentity());
+    qstore(t->local_out + 4 * j, qidentity());
+    tree_set_params(t, world_def, j, d.params);
+  }
+  return t;
+}
+
+// The block is the second allocation; the Tree header the first.
+void tree_destroy(Tree* t) {
+  if (!t) return;
+  mem_free(t->parent);  // the first array starts the block
+  mem_free(t);
+}
+
+void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_JointParams& p) {
+  t->params[j] = p;
+  t->w0[j] = natural_frequency(p.settling_time, p.damping_ratio,
+                               wd.settling == PDL_SETTLING_PAPER, wd.tolerance);
+  t->phi_h[j] = 0.f;     // the transition is rebuilt at the next step
+  t->verlet_h[j] = 0.f;
+}
+
+float* tree_view(Tree* t, int32_t view) {
+  switch (view) {
+    case PDL_VIEW_LOCAL_ROTATIONS: return t->local_in;
+    case PDL_VIEW_OUTPUT_ROTATIONS: return t->local_out;
+    case PDL_VIEW_TAIL_POSITIONS: return t->tail_pos;
+    case PDL_VIEW_JOINT_POSITIONS: return t->joint_pos;
+    case PDL_VIEW_ERRORS: return t->err;
+    case PDL_VIEW_RATES: return t->rate;
+    default: return nullptr;
+  }
+}
+
+}  // namespace pdl

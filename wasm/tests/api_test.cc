@@ -1,0 +1,224 @@
+// The C ABI: every failure returns a status and names the field, joint and value, and leaves the
+// world as it was; ids go stale when destroyed; memory returns to its baseline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "testing.h"
+
+namespace {
+
+const pdl_ErrorInfo& err() { return *pdl_LastError(); }
+
+void expect_error(pdl_Status status, pdl_Field field, int joint, double value) {
+  EXPECT_EQ(err().status, status);
+  EXPECT_EQ(err().field, field);
+  EXPECT_EQ(err().joint, joint);
+  if (std::isnan(value)) EXPECT_TRUE(std::isnan(err().value));
+  else EXPECT_EQ(err().value, value);
+}
+
+// Everything a step can change, to compare before and after a failed call.
+std::vector<float> snapshot(const pendula::Tree& t) {
+  std::vector<float> s;
+  for (auto span : {t.output_rotations(), t.tail_positions(), t.joint_positions(), t.errors(), t.rates()})
+    s.insert(s.end(), span.data, span.data + span.size);
+  return s;
+}
+
+TEST(Api, AbiVersionAndSizes) {
+  EXPECT_EQ(pdl_AbiVersion(), PDL_ABI_VERSION);
+  EXPECT_EQ(pdl_SizeOf(0), int32_t(sizeof(pdl_WorldDef)));
+  EXPECT_EQ(pdl_SizeOf(2), int32_t(sizeof(pdl_JointDef)));
+  EXPECT_EQ(sizeof(pdl_JointDef), 112u);  // the TypeScript layer writes this layout
+  EXPECT_EQ(sizeof(pdl_JointParams), 56u);
+  EXPECT_EQ(sizeof(pdl_WorldDef), 24u);
+  EXPECT_EQ(sizeof(pdl_ErrorInfo), 40u);
+  EXPECT_EQ(pdl_SizeOf(9), -1);
+}
+
+TEST(Api, WorldDefIsValidated) {
+  pdl_WorldDef d = pdltest::world_def();
+  d.tolerance = NAN;
+  EXPECT_EQ(pdl_World_Create(&d), 0u);
+  expect_error(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_TOLERANCE, -1, NAN);
+  d = pdltest::world_def();
+  d.max_step = 0;
+  EXPECT_EQ(pdl_World_Create(&d), 0u);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_MAX_STEP, -1, 0);
+  EXPECT_EQ(err().min, 1e-4);
+  EXPECT_EQ(err().max, 1.0);
+  d = pdltest::world_def();
+  d.integrator = 7;
+  EXPECT_EQ(pdl_World_Create(&d), 0u);
+  expect_error(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_INTEGRATOR, -1, 7);
+  // null def: defaults
+  const pdl_WorldId w = pdl_World_Create(nullptr);
+  EXPECT_NE(w, 0u);
+  pdl_WorldDef got;
+  EXPECT_EQ(pdl_World_GetDef(w, &got), PDL_OK);
+  EXPECT_EQ(got.tolerance, 0.05);
+  EXPECT_EQ(got.max_step, 1.0 / 30);
+  EXPECT_EQ(pdl_World_Destroy(w), PDL_OK);
+}
+
+TEST(Api, BadTreesAreRejectedAndNameTheJoint) {
+  pendula::World world;
+  const int32_t heap = pdl_HeapInUse();
+  pdl_JointDef j[3];
+  for (auto& d : j) d = pdltest::pendulum(0.5, 0.5);
+  j[1].parent = 0;
+  j[2].parent = 1;
+
+  auto rejected = [&](pdl_Status status, pdl_Field field, int joint, double value) {
+    EXPECT_EQ(pdl_World_AddTree(world.id(), j, 3, nullptr, nullptr), 0u);
+    expect_error(status, field, joint, value);
+    EXPECT_EQ(pdl_World_TreeCount(world.id()), 0);
+    EXPECT_EQ(pdl_HeapInUse(), heap);
+    for (auto& d : j) d = pdltest::pendulum(0.5, 0.5);
+    j[1].parent = 0;
+    j[2].parent = 1;
+  };
+  j[2].parent = 2;  // itself: a cycle
+  rejected(PDL_ERR_INVALID_STRUCTURE, PDL_FIELD_PARENT, 2, 2);
+  j[1].parent = 2;  // after its child
+  rejected(PDL_ERR_INVALID_STRUCTURE, PDL_FIELD_PARENT, 1, 2);
+  j[2].parent = 9;  // unknown
+  rejected(PDL_ERR_INVALID_STRUCTURE, PDL_FIELD_PARENT, 2, 9);
+  j[0].parent = -2;
+  rejected(PDL_ERR_INVALID_STRUCTURE, PDL_FIELD_PARENT, 0, -2);
+  j[1].tail[1] = 0;  // zero length
+  rejected(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TAIL, 1, 0);
+  j[2].offset[1] = NAN;
+  rejected(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_OFFSET, 2, NAN);
+  j[0].offset[2] = 2e6;
+  rejected(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_OFFSET, 0, 2e6);
+  j[1].params.settling_time = -1;
+  rejected(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_SETTLING_TIME, 1, -1);
+  j[0].params.damping_ratio = 0;
+  rejected(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DAMPING_RATIO, 0, 0);
+  j[2].params.inertia = 1.5;
+  rejected(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_INERTIA, 2, 1.5);
+  j[2].params.max_angle = 3.2;
+  rejected(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_MAX_ANGLE, 2, 3.2);
+  j[0].params.target_space = 3;
+  rejected(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_TARGET_SPACE, 0, 3);
+  EXPECT_EQ(pdl_World_AddTree(world.id(), j, 0, nullptr, nullptr), 0u);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_JOINTS, -1, 0);
+  const double zero_rot[4] = {0, 0, 0, 0};
+  EXPECT_EQ(pdl_World_AddTree(world.id(), j, 3, nullptr, zero_rot), 0u);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_ROOT_ROTATION, -1, 0);
+  // And the valid one goes in.
+  EXPECT_NE(pdl_World_AddTree(world.id(), j, 3, nullptr, nullptr), 0u);
+  EXPECT_EQ(pdl_World_TreeCount(world.id()), 1);
+}
+
+TEST(Api, FailedCallsLeaveTheWorldIntact) {
+  pendula::World world, twin;
+  const pdl_JointDef j = pdltest::pendulum(0.5, 0.3);
+  pendula::Tree tree = world.add_tree(&j, 1), twin_tree = twin.add_tree(&j, 1);
+  tree.perturb(0, 0.1, 0, 0);
+  twin_tree.perturb(0, 0.1, 0, 0);
+  world.step(1.0 / 60);
+  twin.step(1.0 / 60);
+  const auto before = snapshot(tree);
+
+  for (double dt : {0.0, -1.0, 1.5, double(NAN), double(INFINITY)}) {
+    EXPECT_NE(world.step(dt), PDL_OK) << dt;
+    EXPECT_EQ(err().field, PDL_FIELD_DT);
+  }
+  EXPECT_EQ(err().status, PDL_ERR_INVALID_ARGUMENT);  // inf is not a number of seconds
+  EXPECT_EQ(tree.perturb(1, 1, 0, 0), PDL_ERR_UNKNOWN_JOINT);
+  expect_error(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, 1, 1);
+  EXPECT_EQ(tree.perturb(-1, 1, 0, 0), PDL_ERR_UNKNOWN_JOINT);
+  EXPECT_EQ(tree.perturb(0, 0, NAN, 0), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(err().component, 1);
+  EXPECT_EQ(tree.perturb(0, 0, 0, -3e6), PDL_ERR_OUT_OF_RANGE);
+  EXPECT_EQ(err().component, 2);
+  pdl_JointParams bad = tree.params(0);
+  bad.damping_ratio = NAN;
+  EXPECT_EQ(tree.set_params(0, bad), PDL_ERR_INVALID_ARGUMENT);
+  expect_error(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_DAMPING_RATIO, 0, NAN);
+  EXPECT_EQ(tree.params(0).damping_ratio, 0.3);
+  const double pos[3] = {0, 0, 0}, bad_rot[4] = {0, 0, 0, 2};
+  EXPECT_EQ(tree.set_root_transform(pos, bad_rot), PDL_ERR_OUT_OF_RANGE);
+
+  EXPECT_EQ(snapshot(tree), before);
+  // And the next step is the one the twin, which saw no bad call, takes.
+  world.step(1.0 / 60);
+  twin.step(1.0 / 60);
+  EXPECT_EQ(snapshot(tree), snapshot(twin_tree));
+}
+
+TEST(Api, StaleHandles) {
+  pendula::World world;
+  const pdl_JointDef j = pdltest::pendulum(0.5, 0.3);
+  const pdl_TreeId t = pdl_World_AddTree(world.id(), &j, 1, nullptr, nullptr);
+  ASSERT_NE(t, 0u);
+  EXPECT_EQ(pdl_Tree_Destroy(t), PDL_OK);
+  EXPECT_EQ(pdl_Tree_Destroy(t), PDL_ERR_INVALID_HANDLE);
+  expect_error(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, -1, double(t));
+  const double d[3] = {1, 0, 0};
+  EXPECT_EQ(pdl_Tree_Perturb(t, 0, d), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_Tree_GetView(t, PDL_VIEW_ERRORS), nullptr);
+  EXPECT_EQ(pdl_Tree_JointCount(t), -1);
+  // The slot is reused with a new generation: the old id stays dead.
+  const pdl_TreeId t2 = pdl_World_AddTree(world.id(), &j, 1, nullptr, nullptr);
+  EXPECT_NE(t2, t);
+  EXPECT_EQ(t2 & 0xffff, t & 0xffff);
+  EXPECT_EQ(pdl_Tree_JointCount(t), -1);
+  EXPECT_EQ(pdl_Tree_JointCount(t2), 1);
+  // A destroyed world takes its trees with it.
+  const pdl_WorldId w = pdl_World_Create(nullptr);
+  const pdl_TreeId t3 = pdl_World_AddTree(w, &j, 1, nullptr, nullptr);
+  EXPECT_EQ(pdl_World_Destroy(w), PDL_OK);
+  EXPECT_EQ(pdl_Tree_JointCount(t3), -1);
+  EXPECT_EQ(pdl_World_Step(w, 0.1), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_World_Destroy(w), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_World_Step(0, 0.1), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_Tree_GetView(t2, 99), nullptr);
+  expect_error(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_VIEW, -1, 99);
+}
+
+TEST(Api, HeapReturnsToBaseline) {
+  const int32_t base = pdl_HeapInUse();
+  const pdl_JointDef j = pdltest::pendulum(0.5, 0.3);
+  for (int round = 0; round < 3; ++round) {
+    const pdl_WorldId w = pdl_World_Create(nullptr);
+    std::vector<pdl_TreeId> trees;
+    for (int k = 0; k < 1000; ++k) trees.push_back(pdl_World_AddTree(w, &j, 1, nullptr, nullptr));
+    EXPECT_GT(pdl_HeapInUse(), base);
+    for (int k = 0; k < 1000; k += 2) EXPECT_EQ(pdl_Tree_Destroy(trees[k]), PDL_OK);
+    EXPECT_EQ(pdl_World_TreeCount(w), 500);
+    EXPECT_EQ(pdl_World_Step(w, 1.0 / 60), PDL_OK);
+    EXPECT_EQ(pdl_World_Destroy(w), PDL_OK);
+  }
+  // The slot tables themselves stay allocated (they are reused): measure after they exist.
+  const int32_t warm = pdl_HeapInUse();
+  const pdl_WorldId w = pdl_World_Create(nullptr);
+  for (int k = 0; k < 1000; ++k) pdl_World_AddTree(w, &j, 1, nullptr, nullptr);
+  pdl_World_Destroy(w);
+  EXPECT_EQ(pdl_HeapInUse(), warm);
+}
+
+TEST(Api, Gains) {
+  double out[4];
+  ASSERT_EQ(pdl_Gains(0.5, 0.5, PDL_SETTLING_PAPER, 0.05, out), PDL_OK);
+  const double w0 = -std::log(0.05) / (0.5 * 0.5);
+  EXPECT_DOUBLE_EQ(out[0], w0);
+  EXPECT_DOUBLE_EQ(out[1], w0 * w0);
+  EXPECT_DOUBLE_EQ(out[2], 2 * 0.5 * w0);
+  ASSERT_EQ(pdl_Gains(0.5, 1.0, PDL_SETTLING_EXACT, 0.05, out), PDL_OK);
+  EXPECT_NEAR(out[3], 4.74386, 1e-5);
+  EXPECT_NEAR(out[0], 4.74386 / 0.5, 1e-4);
+  EXPECT_EQ(pdl_Gains(0.0, 1.0, PDL_SETTLING_EXACT, 0.05, out), PDL_ERR_OUT_OF_RANGE);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_SETTLING_TIME, -1, 0);
+  EXPECT_EQ(pdl_Gains(0.5, 1.0, 2, 0.05, out), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(err().field, PDL_FIELD_SETTLING);
+  EXPECT_EQ(pdl_Gains(0.5, 1.0, 0, 0.9, out), PDL_ERR_OUT_OF_RANGE);
+  EXPECT_EQ(err().field, PDL_FIELD_TOLERANCE);
+}
+
+}  // namespace
