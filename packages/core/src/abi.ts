@@ -1,0 +1,79 @@
+/**
+ * The C ABI of `wasm/include/pendula/pendula.h`, as the loader binds it: export signatures,
+ * enum values and the byte layout of the def structs. Internal to the package.
+ * @internal
+ */
+
+/** Must equal `PDL_ABI_VERSION` of the module. */
+export const ABI_VERSION = 1;
+
+/** Status codes (`pdl_Status`). */
+export enum Status {
+  Ok = 0,
+  InvalidArgument = 1,
+  OutOfRange = 2,
+  InvalidStructure = 3,
+  InvalidHandle = 4,
+  OutOfMemory = 5,
+  UnknownJoint = 6,
+}
+
+/** Fields (`pdl_Field`), in the order of the header. */
+export const FIELD_NAMES = [
+  '', 'world', 'tree', 'joint', 'joints', 'parent', 'offset', 'tail', 'settlingTime',
+  'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'targetSpace', 'kinematic',
+  'integrator', 'settling', 'tolerance', 'maxStep', 'dt', 'displacement', 'rootPosition',
+  'rootRotation', 'view',
+] as const;
+
+/** Views (`pdl_View`). */
+export enum View {
+  LocalRotations = 0,
+  OutputRotations = 1,
+  TailPositions = 2,
+  JointPositions = 3,
+  Errors = 4,
+  Rates = 5,
+}
+
+/** Byte layouts, checked against `pdl_SizeOf` at load. */
+export const WORLD_DEF = { size: 24, tolerance: 0, maxStep: 8, integrator: 16, settling: 20 } as const;
+export const JOINT_PARAMS = {
+  size: 56, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40,
+  targetSpace: 48, kinematic: 52,
+} as const;
+export const JOINT_DEF = { size: 112, offset: 0, tail: 24, params: 48, parent: 104 } as const;
+export const ERROR_INFO = {
+  size: 40, status: 0, field: 4, joint: 8, component: 12, value: 16, min: 24, max: 32,
+} as const;
+
+type Ptr = number;
+
+/** The module's exports. */
+export interface Exports {
+  memory: WebAssembly.Memory;
+  _initialize?: () => void;
+  pdl_AbiVersion(): number;
+  pdl_SizeOf(which: number): number;
+  pdl_LastError(): Ptr;
+  pdl_Alloc(bytes: number): Ptr;
+  pdl_Free(ptr: Ptr): void;
+  pdl_HeapInUse(): number;
+  pdl_DefaultWorldDef(def: Ptr): void;
+  pdl_DefaultJointParams(params: Ptr): void;
+  pdl_DefaultJointDef(def: Ptr): void;
+  pdl_Gains(ts: number, zeta: number, settling: number, tolerance: number, out: Ptr): Status;
+  pdl_World_Create(def: Ptr): number;
+  pdl_World_Destroy(world: number): Status;
+  pdl_World_Step(world: number, dt: number): Status;
+  pdl_World_GetDef(world: number, out: Ptr): Status;
+  pdl_World_TreeCount(world: number): number;
+  pdl_World_AddTree(world: number, joints: Ptr, count: number, rootPosition: Ptr, rootRotation: Ptr): number;
+  pdl_Tree_Destroy(tree: number): Status;
+  pdl_Tree_JointCount(tree: number): number;
+  pdl_Tree_SetRootTransform(tree: number, position: Ptr, rotation: Ptr): Status;
+  pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr): Status;
+  pdl_Tree_GetJointParams(tree: number, joint: number, out: Ptr): Status;
+  pdl_Tree_SetJointParams(tree: number, joint: number, params: Ptr): Status;
+  pdl_Tree_GetView(tree: number, view: number): Ptr;
+}

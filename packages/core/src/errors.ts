@@ -1,0 +1,134 @@
+import { ERROR_INFO, FIELD_NAMES, Status } from './abi.js';
+
+/** What went wrong, as a stable string for `switch` and tests. */
+export type PendulaErrorCode =
+  /** A value that is not a number, a wrong type, an unknown option or enum value. */
+  | 'INVALID_ARGUMENT'
+  /** A finite number outside its documented range. */
+  | 'OUT_OF_RANGE'
+  /** A tree whose joints are not given parents first, with a cycle or an unknown parent. */
+  | 'INVALID_STRUCTURE'
+  /** A joint index outside the tree. */
+  | 'UNKNOWN_JOINT'
+  /** A world or tree used after `dispose()`. */
+  | 'DISPOSED'
+  /** The WASM heap could not grow; nothing was changed. */
+  | 'OUT_OF_MEMORY'
+  /** The module could not be fetched, compiled or instantiated. */
+  | 'LOAD_FAILED'
+  /** The module's ABI version or struct layout is not the one this package was built for. */
+  | 'ABI_MISMATCH'
+  /** The module trapped; this instance is dead, load a new one. */
+  | 'ABORTED'
+  /** An invalid handle reached the core (a bug of this package: please report it). */
+  | 'INVALID_HANDLE';
+
+/**
+ * The one error class of Pendula. Its message names the field and the value at fault; a call
+ * that throws it has changed nothing.
+ */
+export class PendulaError extends Error {
+  override readonly name = 'PendulaError';
+  /** The kind of failure. */
+  readonly code: PendulaErrorCode;
+  /** The field at fault, as written in the call (`'joints[2].settlingTime'`), if any. */
+  readonly field: string | undefined;
+  /** The offending value, if any. */
+  readonly value: unknown;
+
+  constructor(code: PendulaErrorCode, message: string, field?: string, value?: unknown) {
+    super(message);
+    this.code = code;
+    this.field = field;
+    this.value = value;
+  }
+}
+
+const CODES: Record<number, PendulaErrorCode> = {
+  [Status.InvalidArgument]: 'INVALID_ARGUMENT',
+  [Status.OutOfRange]: 'OUT_OF_RANGE',
+  [Status.InvalidStructure]: 'INVALID_STRUCTURE',
+  [Status.InvalidHandle]: 'INVALID_HANDLE',
+  [Status.OutOfMemory]: 'OUT_OF_MEMORY',
+  [Status.UnknownJoint]: 'UNKNOWN_JOINT',
+};
+
+const UNITS: Partial<Record<string, string>> = {
+  offset: ' m', tail: ' m', settlingTime: ' s', maxAngle: ' rad', mass: ' kg', maxStep: ' s',
+  dt: ' s', displacement: ' m', rootPosition: ' m',
+};
+
+/** How a failure's field is written for the call it came from. */
+export interface ErrorContext {
+  /** Prefix of joint fields: `'joints'` for addTree (→ `joints[2].tail`), none elsewhere. */
+  jointArray?: boolean;
+  /** Number of joints of the tree, for unknown-joint messages. */
+  jointCount?: number;
+}
+
+/** Reads `pdl_LastError()` and turns it into a PendulaError with a message for people. */
+export function errorFromCore(view: DataView, ptr: number, ctx: ErrorContext = {}): PendulaError {
+  const status = view.getInt32(ptr + ERROR_INFO.status, true);
+  const fieldId = view.getInt32(ptr + ERROR_INFO.field, true);
+  const joint = view.getInt32(ptr + ERROR_INFO.joint, true);
+  const component = view.getInt32(ptr + ERROR_INFO.component, true);
+  const value = view.getFloat64(ptr + ERROR_INFO.value, true);
+  const min = view.getFloat64(ptr + ERROR_INFO.min, true);
+  const max = view.getFloat64(ptr + ERROR_INFO.max, true);
+  const code = CODES[status] ?? 'INVALID_ARGUMENT';
+  const name = FIELD_NAMES[fieldId] ?? `field ${fieldId}`;
+  const unit = UNITS[name] ?? '';
+
+  let path: string = name + (component >= 0 ? `[${component}]` : '');
+  if (joint >= 0 && fieldId !== 3) {
+    path = ctx.jointArray ? `joints[${joint}].${path}` : `${path} (joint ${joint})`;
+  }
+
+  let message: string;
+  if (status === Status.UnknownJoint) {
+    const n = ctx.jointCount ?? max + 1;
+    message = `joint ${value} does not exist: this tree has ${n} joint${n === 1 ? '' : 's'} (0..${n - 1})`;
+  } else if (status === Status.InvalidStructure && name === 'parent') {
+    if (value < -1) message = `${path} must be -1 (a root) or the index of an earlier joint, got ${value}`;
+    else if (value === joint) message = `${path} is ${value}: a joint cannot be its own parent (a cycle)`;
+    else if (ctx.jointCount !== undefined && value >= ctx.jointCount)
+      message = `${path} is ${value}, which is not a joint of this tree (give -1 for a root or an earlier joint's index)`;
+    else message = `${path} is ${value}: parents must come before their children (joint ${joint} is given before joint ${value}; a cycle shows this way too)`;
+  } else if (name === 'tail' && component < 0) {
+    message = `${path} must have a length of at least ${min} m, got ${value}`;
+  } else if (name === 'rootRotation' && component < 0) {
+    message = `${path} must be a unit quaternion [x, y, z, w] (length in [${min}, ${max}]), got length ${value}`;
+  } else if (name === 'joints') {
+    message = `joints must hold ${min} to ${max} joints, got ${value}`;
+  } else if (status === Status.InvalidHandle) {
+    message = `invalid ${name} handle ${value}: it was destroyed`;
+  } else if (status === Status.OutOfMemory) {
+    message = `out of memory while creating a ${name}: the WebAssembly heap could not grow (nothing was changed)`;
+  } else if (status === Status.InvalidArgument && Number.isNaN(value)) {
+    message = `${path} must be a finite number, got NaN`;
+  } else if (status === Status.InvalidArgument && !Number.isFinite(value)) {
+    message = `${path} must be a finite number, got ${value}`;
+  } else if (status === Status.InvalidArgument) {
+    message = `${path} has an invalid value ${value}`;
+  } else if (name === 'dt') {
+    message = `dt must be in (0, ${max}] s, got ${value}`;
+  } else if (min === -max) {
+    message = `${path} must be within ±${max}${unit}, got ${value}`;
+  } else {
+    message = `${path} must be in [${min}, ${max}]${unit}, got ${value}`;
+  }
+  return new PendulaError(code, message, path, value);
+}
+
+/** A TypeScript-side check failed before anything reached the core. */
+export function invalidArgument(field: string, expected: string, value: unknown): PendulaError {
+  return new PendulaError('INVALID_ARGUMENT', `${field} must be ${expected}, got ${describe(value)}`, field, value);
+}
+
+export function describe(value: unknown): string {
+  if (typeof value === 'string') return `'${value}'`;
+  if (Array.isArray(value)) return `[${value.map(describe).join(', ')}]`;
+  if (value === null || typeof value !== 'object') return String(value);
+  if (ArrayBuffer.isView(value)) return `${value.constructor.name}(${(value as unknown as ArrayLike<number>).length})`;
+  return 'an object';
+}

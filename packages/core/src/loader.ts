@@ -1,0 +1,110 @@
+import { ABI_VERSION, ERROR_INFO, JOINT_DEF, JOINT_PARAMS, WORLD_DEF, type Exports } from './abi.js';
+import { PendulaError } from './errors.js';
+import { Pendula } from './pendula.js';
+
+/** Where the module comes from. */
+export type WasmSource =
+  | BufferSource
+  | URL
+  | string
+  | Response
+  | PromiseLike<Response>
+  | WebAssembly.Module;
+
+/** Options of {@link loadPendula}. */
+export interface LoadOptions {
+  /**
+   * The compiled core: its bytes, a URL (or URL string) to fetch (or to read, for `file:` URLs
+   * in Node), a `Response`, or an already compiled `WebAssembly.Module`.
+   * @default the `pendula.wasm` shipped next to this package (`../wasm/pendula.wasm`)
+   */
+  wasm?: WasmSource;
+}
+
+/** The shipped module, found relative to this file both in `src/` and in `dist/`. */
+function defaultUrl(): URL {
+  return new URL('../wasm/pendula.wasm', import.meta.url);
+}
+
+async function readFileUrl(url: URL): Promise<Uint8Array> {
+  // Kept out of bundlers' sight: browsers never take this path.
+  const fsName = 'node:fs/promises';
+  const fs = (await import(/* @vite-ignore */ fsName)) as typeof import('node:fs/promises');
+  return fs.readFile(url);
+}
+
+async function compile(source: WasmSource): Promise<WebAssembly.Module> {
+  if (source instanceof WebAssembly.Module) return source;
+  if (typeof source === 'string' || source instanceof URL) {
+    const url = source instanceof URL ? source : new URL(source, globalThis.location?.href ?? import.meta.url);
+    if (url.protocol === 'file:') return WebAssembly.compile(await readFileUrl(url) as BufferSource);
+    return compile(await fetch(url));
+  }
+  if (ArrayBuffer.isView(source) || source instanceof ArrayBuffer) return WebAssembly.compile(source);
+  const response = await (source as PromiseLike<Response>);
+  if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText} for ${response.url}`);
+  const type = response.headers.get('content-type') ?? '';
+  if (type.startsWith('application/wasm') && typeof WebAssembly.compileStreaming === 'function') {
+    return WebAssembly.compileStreaming(response);
+  }
+  return WebAssembly.compile(await response.arrayBuffer());
+}
+
+/**
+ * Loads and instantiates the Pendula core. Call once and share the result: every world made
+ * from it lives in the same WebAssembly memory.
+ *
+ * ```ts
+ * const pendula = await loadPendula();
+ * const world = pendula.createWorld();
+ * ```
+ * @throws PendulaError `LOAD_FAILED` when the module cannot be fetched or compiled,
+ *   `ABI_MISMATCH` when it is not the version this package was built for.
+ */
+export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
+  let module: WebAssembly.Module;
+  const source = options.wasm ?? defaultUrl();
+  try {
+    module = await compile(source);
+  } catch (cause) {
+    const where = typeof source === 'string' || source instanceof URL ? ` from ${String(source)}` : '';
+    const err = new PendulaError('LOAD_FAILED', `could not load the Pendula WebAssembly module${where}: ${(cause as Error).message ?? cause}`);
+    (err as { cause?: unknown }).cause = cause;
+    throw err;
+  }
+  let pendula: Pendula | undefined;
+  const imports = {
+    env: {
+      // Memory grew: typed-array views over the old buffer are detached. Views are re-created
+      // lazily, on the next access that sees a different buffer.
+      emscripten_notify_memory_growth: (_index: number): void => {},
+    },
+    wasi_snapshot_preview1: {
+      // Only reachable through abort(): the instance cannot be trusted after it.
+      proc_exit: (code: number): never => {
+        pendula?.markDead();
+        throw new PendulaError('ABORTED', `the Pendula core aborted (exit code ${code}); load a new instance`);
+      },
+    },
+  };
+  let instance: WebAssembly.Instance;
+  try {
+    instance = await WebAssembly.instantiate(module, imports);
+  } catch (cause) {
+    throw new PendulaError('LOAD_FAILED', `could not instantiate the Pendula WebAssembly module: ${(cause as Error).message}`);
+  }
+  const exports = instance.exports as unknown as Exports;
+  exports._initialize?.();
+  const version = exports.pdl_AbiVersion();
+  const sizes = [WORLD_DEF.size, JOINT_PARAMS.size, JOINT_DEF.size, ERROR_INFO.size];
+  const actual = sizes.map((_, i) => exports.pdl_SizeOf(i));
+  if (version !== ABI_VERSION || actual.some((s, i) => s !== sizes[i])) {
+    throw new PendulaError(
+      'ABI_MISMATCH',
+      `the Pendula WebAssembly module has ABI version ${version} (struct sizes ${actual.join(', ')}), ` +
+        `but this @pendula/core expects version ${ABI_VERSION} (sizes ${sizes.join(', ')}): rebuild it with wasm/build-wasm.sh`,
+    );
+  }
+  pendula = new Pendula(exports);
+  return pendula;
+}

@@ -1,0 +1,82 @@
+import { WORLD_DEF, type Exports } from './abi.js';
+import { invalidArgument } from './errors.js';
+import { Heap } from './heap.js';
+import { checkOptions, settlingCode } from './validate.js';
+import type { Gains, GainsOptions, WorldOptions } from './types.js';
+import { World } from './world.js';
+
+const GAINS_KEYS = ['settling', 'tolerance'] as const;
+const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep'] as const;
+
+/** A loaded Pendula core (from {@link loadPendula}): makes worlds and computes gains. */
+export class Pendula {
+  /** @internal */
+  readonly heap: Heap;
+
+  /** @internal Use `loadPendula()`. */
+  constructor(exports: Exports) {
+    this.heap = new Heap(exports);
+  }
+
+  /** @internal */
+  markDead(): void {
+    this.heap.dead = true;
+  }
+
+  /**
+   * Spring gains per unit mass for a settling time and a damping ratio, as a world computes them.
+   * @param settlingTime Ts, s, in [1e-3, 1e3].
+   * @param dampingRatio ζ in [1e-3, 1e3].
+   */
+  gains(settlingTime: number, dampingRatio: number, options: GainsOptions = {}): Gains {
+    this.heap.checkAlive();
+    checkOptions(options, GAINS_KEYS, 'options');
+    if (typeof settlingTime !== 'number') throw invalidArgument('settlingTime', 'a number', settlingTime);
+    if (typeof dampingRatio !== 'number') throw invalidArgument('dampingRatio', 'a number', dampingRatio);
+    const tolerance = options.tolerance ?? 0.05;
+    if (typeof tolerance !== 'number') throw invalidArgument('tolerance', 'a number', tolerance);
+    const settling = settlingCode(options.settling ?? 'exact', 'settling');
+    const out = this.heap.scratch;
+    this.heap.check(this.heap.exports.pdl_Gains(settlingTime, dampingRatio, settling, tolerance, out));
+    const f64 = this.heap.f64;
+    const at = out >> 3;
+    return { w0: f64[at]!, k: f64[at + 1]!, c: f64[at + 2]!, unitSettlingTime: f64[at + 3]! };
+  }
+
+  /** A new, empty world. Dispose it (or let `using` do it) when done. */
+  createWorld(options: WorldOptions = {}): World {
+    this.heap.checkAlive();
+    checkOptions(options, WORLD_KEYS, 'options');
+    const heap = this.heap;
+    const def = heap.scratch;
+    heap.exports.pdl_DefaultWorldDef(def);
+    const f64 = heap.f64, i32 = heap.i32;
+    if (options.tolerance !== undefined) {
+      if (typeof options.tolerance !== 'number') throw invalidArgument('tolerance', 'a number', options.tolerance);
+      f64[(def + WORLD_DEF.tolerance) >> 3] = options.tolerance;
+    }
+    if (options.maxStep !== undefined) {
+      if (typeof options.maxStep !== 'number') throw invalidArgument('maxStep', 'a number', options.maxStep);
+      f64[(def + WORLD_DEF.maxStep) >> 3] = options.maxStep;
+    }
+    if (options.integrator !== undefined) {
+      const code = ['exact', 'verlet'].indexOf(options.integrator);
+      if (code < 0) throw invalidArgument('integrator', "'exact' or 'verlet'", options.integrator);
+      i32[(def + WORLD_DEF.integrator) >> 2] = code;
+    }
+    if (options.settling !== undefined) i32[(def + WORLD_DEF.settling) >> 2] = settlingCode(options.settling, 'settling');
+    const id = heap.exports.pdl_World_Create(def);
+    if (!id) throw heap.lastError();
+    return new World(heap, id);
+  }
+
+  /** Bytes of the WASM heap in use by worlds, trees and scratch (for leak checks). */
+  heapInUse(): number {
+    return this.heap.exports.pdl_HeapInUse();
+  }
+
+  /** The module's WebAssembly memory (its buffer changes when it grows). */
+  get memory(): WebAssembly.Memory {
+    return this.heap.exports.memory;
+  }
+}

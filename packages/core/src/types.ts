@@ -1,0 +1,131 @@
+/** A 3-vector [x, y, z]: an array, a typed array or any array-like of 3 numbers. */
+export type Vec3 = ArrayLike<number>;
+/** A unit quaternion [x, y, z, w] (three.js order), as an array-like of 4 numbers. */
+export type Quat = ArrayLike<number>;
+
+/** How each swing component is integrated over a step. */
+export type Integrator = 'exact' | 'verlet';
+/** How settling time and damping ratio become a natural frequency. */
+export type SettlingMode = 'exact' | 'paper';
+/** The frame a joint's target direction is taken in. */
+export type TargetSpace = 'world' | 'parent';
+
+/** Options of `pendula.createWorld()`. Fixed for the world's life. */
+export interface WorldOptions {
+  /**
+   * `'exact'`: the closed-form transition of the damped oscillator over each step, exact and
+   * stable at any frame rate. `'verlet'`: the paper's Verlet scheme (substepped so that
+   * w0·h ≤ 0.5), kept for fidelity and comparison.
+   * @default 'exact'
+   */
+  integrator?: Integrator;
+  /**
+   * `'exact'`: w0 = T1(ζ)/Ts, where T1 is the true settling time of the unit-frequency step
+   * response: the error really stays inside the band after Ts, for any ζ. `'paper'`: the paper's
+   * eq. (1), ζ·w0 = −ln(tolerance)/Ts, the envelope of the underdamped response (58% late at
+   * ζ = 1, 32% early at ζ = 0.7). Note that T1(ζ) jumps where a lobe of the response crosses the
+   * band (by 35% near ζ = 0.69, 26% near 0.43, 20% near 0.30): a live damping slider in exact mode
+   * changes the frequency in steps there; paper mode is continuous.
+   * @default 'exact'
+   */
+  settling?: SettlingMode;
+  /**
+   * The settling band, as a fraction of the peak error, in [1e-4, 0.5].
+   * @default 0.05
+   */
+  tolerance?: number;
+  /**
+   * Longest substep, s, in [1e-4, 1]: `step(dt)` splits dt into equal substeps of at most this.
+   * @default 1/30
+   */
+  maxStep?: number;
+}
+
+/** Parameters of one joint; every field may change at run time with `tree.setJointParams`. */
+export interface JointParams {
+  /** Settling time Ts, s, in [1e-3, 1e3]: the reaction lasts this long. @default 0.5 */
+  settlingTime?: number;
+  /** Damping ratio ζ in [1e-3, 1e3]: < 1 underdamped (overshoots), 1 critical. @default 0.5 */
+  dampingRatio?: number;
+  /**
+   * λ in [0, 1]: 0 is the paper's superimposed layer (only the deviation of the parent's motion
+   * counts); 1 keeps the mass point in place like a spring bone. Used by father pursuit, which
+   * arrives with pendulum trees. @default 0
+   */
+  inertia?: number;
+  /** Mass, kg, in [1e-6, 1e6] (for the 'mass' aggregate of trees). @default 1 */
+  mass?: number;
+  /** Branch importance in [0, 1e6] (for the 'weight' aggregate of trees). @default 1 */
+  weight?: number;
+  /** Largest swing error, rad, in [0, π − 0.01]. @default π − 0.01 */
+  maxAngle?: number;
+  /**
+   * `'world'` (the paper): the target is the animated world direction. `'parent'`: the animated
+   * local rotation rides on the parent's deviated frame. The same for a root. @default 'world'
+   */
+  targetSpace?: TargetSpace;
+  /** Pinned to the animation: no error, ignores pushes. @default false */
+  kinematic?: boolean;
+}
+
+/** One joint of a new tree. */
+export interface JointDef extends JointParams {
+  /** Index of the parent joint, given before this one; -1 for a root. */
+  parent: number;
+  /** Position in the parent's frame (a root: in the root transform's frame), m. @default [0, 0, 0] */
+  offset?: Vec3;
+  /**
+   * The pendulum bar in the joint's own frame, m (direction times length, length ≥ 1e-6): for a
+   * joint with children, the offset of its primary child; for a leaf, a virtual tail.
+   */
+  tail: Vec3;
+}
+
+/** A new tree: its joints (parents first) and its root transform. */
+export interface TreeDef {
+  joints: readonly JointDef[];
+  /** World position of the root frame, m. @default [0, 0, 0] */
+  rootPosition?: Vec3;
+  /** World rotation of the root frame, unit quaternion [x, y, z, w]. @default [0, 0, 0, 1] */
+  rootRotation?: Quat;
+}
+
+/** Spring gains per unit mass (multiply k and c by the mass for forces). */
+export interface Gains {
+  /** Natural frequency w0, rad/s. */
+  w0: number;
+  /** Stiffness k = w0², 1/s². */
+  k: number;
+  /** Damping c = 2ζ·w0, 1/s. */
+  c: number;
+  /** Settling time of the unit-frequency response, T1 = w0·Ts (dimensionless). */
+  unitSettlingTime: number;
+}
+
+/** Options of `pendula.gains()`. */
+export interface GainsOptions {
+  /** @default 'exact' */
+  settling?: SettlingMode;
+  /** @default 0.05 */
+  tolerance?: number;
+}
+
+/** The defaults of every joint parameter (DESIGN.md, "Decisions where the paper is silent"). */
+export const DEFAULT_JOINT_PARAMS: Readonly<Required<JointParams>> = Object.freeze({
+  settlingTime: 0.5,
+  dampingRatio: 0.5,
+  inertia: 0,
+  mass: 1,
+  weight: 1,
+  maxAngle: Math.PI - 0.01,
+  targetSpace: 'world',
+  kinematic: false,
+});
+
+/** The defaults of the world options. */
+export const DEFAULT_WORLD_OPTIONS: Readonly<Required<WorldOptions>> = Object.freeze({
+  integrator: 'exact',
+  settling: 'exact',
+  tolerance: 0.05,
+  maxStep: 1 / 30,
+});

@@ -1,0 +1,87 @@
+import { JOINT_PARAMS } from './abi.js';
+import { describe, invalidArgument, PendulaError } from './errors.js';
+import type { JointParams } from './types.js';
+
+/**
+ * The checks only TypeScript can make (types, option names, enum strings) before the core checks
+ * every value and range. Internal to the package.
+ * @internal
+ */
+
+/** Rejects keys that are not options (a typo would otherwise be silently ignored). */
+export function checkOptions(obj: unknown, keys: readonly string[], path: string): void {
+  if (obj === null || typeof obj !== 'object') throw invalidArgument(path, 'an object', obj);
+  for (const key of Object.keys(obj)) {
+    if (keys.includes(key)) continue;
+    const near = keys.find((k) => k.toLowerCase() === key.toLowerCase());
+    const hint = near ? ` (did you mean '${near}'?)` : ` (known: ${keys.join(', ')})`;
+    throw new PendulaError('INVALID_ARGUMENT', `${path} has an unknown field '${key}'${hint}`, `${path}.${key}`, key);
+  }
+}
+
+export function settlingCode(value: unknown, path: string): number {
+  const code = ['exact', 'paper'].indexOf(value as string);
+  if (code < 0) throw invalidArgument(path, "'exact' or 'paper'", value);
+  return code;
+}
+
+/** Throws unless v is an array-like of n numbers (NaN is left for the core to name). */
+export function checkVector(v: unknown, n: number, path: string): asserts v is ArrayLike<number> {
+  const ok = v !== null && typeof v === 'object' && (v as ArrayLike<unknown>).length === n;
+  if (ok) {
+    for (let i = 0; i < n; i++) {
+      if (typeof (v as ArrayLike<unknown>)[i] !== 'number') throw invalidArgument(`${path}[${i}]`, 'a number', (v as ArrayLike<unknown>)[i]);
+    }
+    return;
+  }
+  throw new PendulaError('INVALID_ARGUMENT', `${path} must be an array of ${n} numbers, got ${describe(v)}`, path, v);
+}
+
+export function checkJointIndex(joint: unknown, count: number): asserts joint is number {
+  if (typeof joint !== 'number' || !Number.isInteger(joint)) throw invalidArgument('joint', 'an integer joint index', joint);
+  if (joint < 0 || joint >= count) {
+    throw new PendulaError('UNKNOWN_JOINT', `joint ${joint} does not exist: this tree has ${count} joint${count === 1 ? '' : 's'} (0..${count - 1})`, 'joint', joint);
+  }
+}
+
+export const PARAM_KEYS = [
+  'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'targetSpace', 'kinematic',
+] as const;
+
+const NUMERIC = ['settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle'] as const;
+
+/**
+ * Writes the given fields of p over a pdl_JointParams at byte address base (prefilled with the
+ * defaults or the current values). prefix names the fields in errors ('joints[2].').
+ */
+export function writeJointParams(f64: Float64Array, i32: Int32Array, base: number, p: JointParams, prefix: string): void {
+  for (const key of NUMERIC) {
+    const v = p[key];
+    if (v === undefined) continue;
+    if (typeof v !== 'number') throw invalidArgument(prefix + key, 'a number', v);
+    f64[(base + JOINT_PARAMS[key]) >> 3] = v;
+  }
+  if (p.targetSpace !== undefined) {
+    const code = ['world', 'parent'].indexOf(p.targetSpace);
+    if (code < 0) throw invalidArgument(prefix + 'targetSpace', "'world' or 'parent'", p.targetSpace);
+    i32[(base + JOINT_PARAMS.targetSpace) >> 2] = code;
+  }
+  if (p.kinematic !== undefined) {
+    if (typeof p.kinematic !== 'boolean') throw invalidArgument(prefix + 'kinematic', 'a boolean', p.kinematic);
+    i32[(base + JOINT_PARAMS.kinematic) >> 2] = p.kinematic ? 1 : 0;
+  }
+}
+
+/** Reads a pdl_JointParams at byte address base. */
+export function readJointParams(f64: Float64Array, i32: Int32Array, base: number): Required<JointParams> {
+  return {
+    settlingTime: f64[(base + JOINT_PARAMS.settlingTime) >> 3]!,
+    dampingRatio: f64[(base + JOINT_PARAMS.dampingRatio) >> 3]!,
+    inertia: f64[(base + JOINT_PARAMS.inertia) >> 3]!,
+    mass: f64[(base + JOINT_PARAMS.mass) >> 3]!,
+    weight: f64[(base + JOINT_PARAMS.weight) >> 3]!,
+    maxAngle: f64[(base + JOINT_PARAMS.maxAngle) >> 3]!,
+    targetSpace: i32[(base + JOINT_PARAMS.targetSpace) >> 2] === 1 ? 'parent' : 'world',
+    kinematic: i32[(base + JOINT_PARAMS.kinematic) >> 2] === 1,
+  };
+}

@@ -1,0 +1,275 @@
+import { JOINT_DEF, View, WORLD_DEF } from './abi.js';
+import { invalidArgument, PendulaError } from './errors.js';
+import type { Heap } from './heap.js';
+import type { Integrator, JointDef, JointParams, Quat, SettlingMode, TreeDef, Vec3, WorldOptions } from './types.js';
+import { checkJointIndex, checkOptions, checkVector, PARAM_KEYS, readJointParams, writeJointParams } from './validate.js';
+
+const TREE_KEYS = ['joints', 'rootPosition', 'rootRotation'] as const;
+const JOINT_KEYS = ['parent', 'offset', 'tail', ...PARAM_KEYS] as const;
+
+function disposedError(what: string): PendulaError {
+  return new PendulaError('DISPOSED', `this ${what} was disposed; create a new one`, what);
+}
+
+/**
+ * A world: many trees stepped together. Made by `pendula.createWorld()`; owns its trees.
+ */
+export class World {
+  /** @internal */
+  readonly heap: Heap;
+  private id: number;
+  private readonly trees = new Set<Tree>();
+  /** The options this world was created with, defaults filled in. */
+  readonly options: Readonly<Required<WorldOptions>>;
+
+  /** @internal Use `pendula.createWorld()`. */
+  constructor(heap: Heap, id: number) {
+    this.heap = heap;
+    this.id = id;
+    const def = heap.scratch;
+    heap.check(heap.exports.pdl_World_GetDef(id, def));
+    const f64 = heap.f64, i32 = heap.i32;
+    this.options = Object.freeze({
+      integrator: (['exact', 'verlet'] as const)[i32[(def + WORLD_DEF.integrator) >> 2]!] as Integrator,
+      settling: (['exact', 'paper'] as const)[i32[(def + WORLD_DEF.settling) >> 2]!] as SettlingMode,
+      tolerance: f64[(def + WORLD_DEF.tolerance) >> 3]!,
+      maxStep: f64[(def + WORLD_DEF.maxStep) >> 3]!,
+    });
+  }
+
+  /** True after `dispose()`. */
+  get disposed(): boolean {
+    return this.id === 0;
+  }
+
+  /** The number of live trees. */
+  get treeCount(): number {
+    return this.trees.size;
+  }
+
+  /** @internal */
+  alive(): number {
+    if (this.id === 0) throw disposedError('world');
+    this.heap.checkAlive();
+    return this.id;
+  }
+
+  /**
+   * Adds a tree of joints, given parents first. Validated whole: on any error nothing is added.
+   * ```ts
+   * const rope = world.addTree({ joints: [{ parent: -1, tail: [0, -0.5, 0], dampingRatio: 0.3 }] });
+   * ```
+   */
+  addTree(def: TreeDef): Tree {
+    const worldId = this.alive();
+    const heap = this.heap;
+    checkOptions(def, TREE_KEYS, 'tree');
+    const joints = def.joints;
+    if (!Array.isArray(joints)) throw invalidArgument('joints', 'an array of joint definitions', joints);
+    const count = joints.length;
+    for (let j = 0; j < count; j++) {
+      const joint = joints[j] as JointDef;
+      const path = `joints[${j}]`;
+      checkOptions(joint, JOINT_KEYS, path);
+      if (typeof joint.parent !== 'number' || !Number.isInteger(joint.parent)) {
+        throw invalidArgument(`${path}.parent`, 'an integer: -1 for a root or the index of an earlier joint', joint.parent);
+      }
+      if (joint.offset !== undefined) checkVector(joint.offset, 3, `${path}.offset`);
+      checkVector(joint.tail, 3, `${path}.tail`);
+    }
+    if (def.rootPosition !== undefined) checkVector(def.rootPosition, 3, 'rootPosition');
+    if (def.rootRotation !== undefined) checkVector(def.rootRotation, 4, 'rootRotation');
+
+    const bytes = Math.max(1, count) * JOINT_DEF.size;
+    const block = heap.exports.pdl_Alloc(bytes + 64);  // joints, then root position and rotation
+    if (!block) throw new PendulaError('OUT_OF_MEMORY', `out of memory for a tree of ${count} joints`);
+    try {
+      const f64 = heap.f64, i32 = heap.i32;  // after the allocation, which may grow memory
+      for (let j = 0; j < count; j++) {
+        const joint = joints[j] as JointDef;
+        const base = block + j * JOINT_DEF.size;
+        heap.exports.pdl_DefaultJointDef(base);
+        i32[(base + JOINT_DEF.parent) >> 2] = joint.parent;
+        if (joint.offset !== undefined) heap.writeF64(base + JOINT_DEF.offset, joint.offset, 3);
+        heap.writeF64(base + JOINT_DEF.tail, joint.tail, 3);
+        writeJointParams(f64, i32, base + JOINT_DEF.params, joint, `joints[${j}].`);
+      }
+      const pos = block + bytes, rot = pos + 24;
+      if (def.rootPosition !== undefined) heap.writeF64(pos, def.rootPosition, 3);
+      if (def.rootRotation !== undefined) heap.writeF64(rot, def.rootRotation, 4);
+      const id = heap.exports.pdl_World_AddTree(
+        worldId, block, count,
+        def.rootPosition !== undefined ? pos : 0,
+        def.rootRotation !== undefined ? rot : 0,
+      );
+      if (!id) throw heap.lastError({ jointArray: true, jointCount: count });
+      const tree = new Tree(this, id, count);
+      this.trees.add(tree);
+      return tree;
+    } finally {
+      heap.exports.pdl_Free(block);
+    }
+  }
+
+  /**
+   * Advances every tree by dt seconds (split into equal substeps of at most `maxStep`).
+   * Allocates nothing; throws only for an invalid dt (in (0, 1] s) or a disposed world.
+   */
+  step(dt: number): void {
+    const id = this.alive();
+    const status = this.heap.exports.pdl_World_Step(id, dt);
+    if (status !== 0) throw this.heap.lastError();
+  }
+
+  /** Frees the world and all its trees. Safe to call twice. */
+  dispose(): void {
+    if (this.id === 0) return;
+    for (const tree of this.trees) tree.forget();
+    this.trees.clear();
+    if (!this.heap.dead) this.heap.exports.pdl_World_Destroy(this.id);
+    this.id = 0;
+  }
+
+  /** @internal */
+  removeTree(tree: Tree): void {
+    this.trees.delete(tree);
+  }
+
+  declare [Symbol.dispose]: () => void;
+}
+
+/**
+ * A tree of pendulums in a world (a single pendulum is a one-joint tree). Its typed arrays are
+ * views of the WASM memory: write `localRotations` before `world.step`, read the outputs after.
+ * A view is re-created only when the memory grows, so keep the tree, not the array.
+ */
+export class Tree {
+  /** The world that owns this tree. */
+  readonly world: World;
+  /** Number of joints. */
+  readonly jointCount: number;
+  private id: number;
+  private buffer: ArrayBuffer | null = null;
+  private views: Float32Array[] = [];
+
+  /** @internal Use `world.addTree()`. */
+  constructor(world: World, id: number, jointCount: number) {
+    this.world = world;
+    this.id = id;
+    this.jointCount = jointCount;
+  }
+
+  /** True after `dispose()` (of the tree or of its world). */
+  get disposed(): boolean {
+    return this.id === 0;
+  }
+
+  private alive(): number {
+    if (this.id === 0) throw disposedError('tree');
+    this.world.heap.checkAlive();
+    return this.id;
+  }
+
+  private view(which: View): Float32Array {
+    const id = this.alive();
+    const heap = this.world.heap;
+    const buffer = heap.memoryBuffer;
+    if (buffer !== this.buffer) {
+      const n = this.jointCount;
+      const per = [4, 4, 3, 3, 2, 2];
+      this.views = per.map((k, v) => new Float32Array(buffer, heap.exports.pdl_Tree_GetView(id, v), k * n));
+      this.buffer = buffer;
+    }
+    return this.views[which]!;
+  }
+
+  /** In: the animated local rotation of each joint, 4 floats (x, y, z, w) per joint. Identity at creation. */
+  get localRotations(): Float32Array { return this.view(View.LocalRotations); }
+  /**
+   * Out: the deviated local rotation of each joint, ready for the bones: 4 per joint. Equal to
+   * `localRotations`, bit for bit, for a joint with no error.
+   */
+  get outputRotations(): Float32Array { return this.view(View.OutputRotations); }
+  /** Out: world position of each mass point (the bar's end), m, 3 per joint. */
+  get tailPositions(): Float32Array { return this.view(View.TailPositions); }
+  /** Out: world position of each joint (the pendulum's anchor), m, 3 per joint. */
+  get jointPositions(): Float32Array { return this.view(View.JointPositions); }
+  /** Out: swing error (a, b) of each joint in its target frame, rad, 2 per joint. */
+  get errors(): Float32Array { return this.view(View.Errors); }
+  /** Out: rate of the swing error, rad/s, 2 per joint. */
+  get rates(): Float32Array { return this.view(View.Rates); }
+
+  /** Sets this frame's root transform: position (m) and unit rotation [x, y, z, w]. Allocates nothing. */
+  setRootTransform(position: Vec3, rotation: Quat): void {
+    const id = this.alive();
+    const heap = this.world.heap;
+    if (position?.length !== 3) checkVector(position, 3, 'position');
+    if (rotation?.length !== 4) checkVector(rotation, 4, 'rotation');
+    const pos = heap.scratch, rot = pos + 24;
+    heap.writeF64(pos, position, 3);
+    heap.writeF64(rot, rotation, 4);
+    heap.check(heap.exports.pdl_Tree_SetRootTransform(id, pos, rot));
+  }
+
+  /**
+   * Displaces the mass point of `joint` by `displacement` (m, world space) at the next step: the
+   * pendulum turns about its anchor toward the displaced point, then springs back. Pushes given
+   * before one step add up. Allocates nothing.
+   */
+  perturb(joint: number, displacement: Vec3): void {
+    const id = this.alive();
+    checkJointIndex(joint, this.jointCount);
+    if (displacement?.length !== 3) checkVector(displacement, 3, 'displacement');
+    const heap = this.world.heap;
+    heap.writeF64(heap.scratch, displacement, 3);
+    heap.check(heap.exports.pdl_Tree_Perturb(id, joint, heap.scratch), { jointCount: this.jointCount });
+  }
+
+  /** The parameters of `joint`. */
+  getJointParams(joint: number): Required<JointParams> {
+    const id = this.alive();
+    checkJointIndex(joint, this.jointCount);
+    const heap = this.world.heap;
+    heap.check(heap.exports.pdl_Tree_GetJointParams(id, joint, heap.scratch));
+    return readJointParams(heap.f64, heap.i32, heap.scratch);
+  }
+
+  /**
+   * Changes some parameters of `joint`, from the next step on. The error and its rate are kept,
+   * so the pose does not jump. On an invalid value nothing changes.
+   */
+  setJointParams(joint: number, params: JointParams): void {
+    const id = this.alive();
+    checkJointIndex(joint, this.jointCount);
+    checkOptions(params, PARAM_KEYS, 'params');
+    const heap = this.world.heap;
+    const base = heap.scratch;
+    heap.check(heap.exports.pdl_Tree_GetJointParams(id, joint, base));
+    writeJointParams(heap.f64, heap.i32, base, params, '');
+    heap.check(heap.exports.pdl_Tree_SetJointParams(id, joint, base), { jointCount: this.jointCount });
+  }
+
+  /** Frees the tree. Safe to call twice; its views must not be used after. */
+  dispose(): void {
+    if (this.id === 0) return;
+    if (!this.world.heap.dead) this.world.heap.exports.pdl_Tree_Destroy(this.id);
+    this.world.removeTree(this);
+    this.forget();
+  }
+
+  /** @internal The world freed this tree. */
+  forget(): void {
+    this.id = 0;
+    this.views = [];
+    this.buffer = null;
+  }
+
+  declare [Symbol.dispose]: () => void;
+}
+
+// `using world = pendula.createWorld()` where the runtime has explicit resource management.
+const disposeSymbol = (Symbol as { dispose?: symbol }).dispose;
+if (typeof disposeSymbol === 'symbol') {
+  Object.defineProperty(World.prototype, disposeSymbol, { value: World.prototype.dispose });
+  Object.defineProperty(Tree.prototype, disposeSymbol, { value: Tree.prototype.dispose });
+}
