@@ -1,0 +1,52 @@
+// The loader: every source it accepts, the imports the module may have, failures it reports.
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { loadPendula, PendulaError } from '@pendula/core';
+
+const wasmUrl = new URL('../../packages/core/wasm/pendula.wasm', import.meta.url);
+const bytes = readFileSync(wasmUrl);
+
+async function works(p: Awaited<ReturnType<typeof loadPendula>>): Promise<void> {
+  const w = p.createWorld();
+  const t = w.addTree({ joints: [{ parent: -1, tail: [0, -1, 0] }] });
+  t.perturb(0, [0.5, 0, 0]);
+  w.step(1 / 60);
+  expect(t.errors[0]).toBeGreaterThan(0.4);
+  w.dispose();
+}
+
+describe('loadPendula', () => {
+  it('finds the shipped module by default', async () => { await works(await loadPendula()); });
+  it('takes bytes', async () => { await works(await loadPendula({ wasm: new Uint8Array(bytes) })); });
+  it('takes a file URL and a compiled module', async () => {
+    await works(await loadPendula({ wasm: wasmUrl }));
+    await works(await loadPendula({ wasm: await WebAssembly.compile(new Uint8Array(bytes)) }));
+  });
+  it('takes a Response', async () => {
+    await works(await loadPendula({ wasm: new Response(new Uint8Array(bytes), { headers: { 'content-type': 'application/wasm' } }) }));
+  });
+
+  it('keeps the import list to what the loader provides', () => {
+    const imports = WebAssembly.Module.imports(new WebAssembly.Module(new Uint8Array(bytes)));
+    expect(imports.map((i) => `${i.module}.${i.name}`)).toEqual(['env.emscripten_notify_memory_growth']);
+  });
+
+  it('reports a broken module as LOAD_FAILED', async () => {
+    const e = await loadPendula({ wasm: new Uint8Array([0, 97, 115, 109, 9, 9]) }).catch((x: unknown) => x);
+    expect(e).toBeInstanceOf(PendulaError);
+    expect((e as PendulaError).code).toBe('LOAD_FAILED');
+    const missing = await loadPendula({ wasm: new URL('file:///nonexistent/pendula.wasm') }).catch((x: unknown) => x);
+    expect((missing as PendulaError).code).toBe('LOAD_FAILED');
+    expect((missing as PendulaError).message).toContain('/nonexistent/pendula.wasm');
+  });
+
+  it('gives every instance its own memory', async () => {
+    const a = await loadPendula(), b = await loadPendula();
+    expect(a.memory).not.toBe(b.memory);
+    const before = b.heapInUse();
+    const w = a.createWorld();
+    w.addTree({ joints: [{ parent: -1, tail: [0, -1, 0] }] });
+    expect(b.heapInUse()).toBe(before);
+    w.dispose();
+  });
+});
