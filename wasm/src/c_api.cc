@@ -78,6 +78,17 @@ int32_t substep_count(double dt, double max_step) {
   return int32_t(c < r ? c + 1.0 : (c < 1.0 ? 1.0 : c));
 }
 
+Q4 to_rotation(const double* q) {
+  return qnormalize(Q4{float(q[0]), float(q[1]), float(q[2]), float(q[3])});
+}
+
+// Validates a root transform: position (3, m) and rotation (4, unit quaternion).
+pdl_Status check_root_transform(const double* position, const double* rotation) {
+  pdl_Status s;
+  if ((s = check_vector(position, 3, PDL_FIELD_ROOT_POSITION, -1, 1e6))) return s;
+  return check_rotation(rotation, PDL_FIELD_ROOT_ROTATION, -1);
+}
+
 }  // namespace
 
 World* get_world(pdl_WorldId id) {
@@ -124,6 +135,10 @@ PDL_EXPORT(pdl_DefaultWorldDef) void pdl_DefaultWorldDef(pdl_WorldDef* d) {
   d->max_step = 1.0 / 30.0;
   d->integrator = PDL_INTEGRATOR_EXACT;
   d->settling = PDL_SETTLING_EXACT;
+  d->iterations = 1;
+  d->aggregate = PDL_AGGREGATE_SUM;
+  d->sleep = 1;
+  d->reserved_ = 0;
 }
 
 PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* p) {
@@ -210,6 +225,14 @@ PDL_EXPORT(pdl_World_TreeCount) int32_t pdl_World_TreeCount(pdl_WorldId id) {
   return w ? w->tree_count : -1;
 }
 
+PDL_EXPORT(pdl_World_GetStats) pdl_Status pdl_World_GetStats(pdl_WorldId id, int32_t* out) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_NONE);
+  for (int k = 0; k < 4; ++k) out[k] = w->stats[k];
+  return ok();
+}
+
 PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) {
   World* w = get_world(id);
   if (!w) return PDL_ERR_INVALID_HANDLE;
@@ -217,8 +240,17 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   if (!(dt > 0.0) || dt > 1.0) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DT, -1, -1, dt, 0.0, 1.0);
   const int32_t n = substep_count(dt, w->def.max_step);
   const float h = float(dt / double(n));
-  for (int32_t k = 0; k < w->tree_count; ++k)
-    tree_step(static_cast<Tree*>(g_trees.find(w->trees[k])), w->def, h, n);
+  int32_t integrated = 0, awake = 0;
+  for (int32_t k = 0; k < w->tree_count; ++k) {
+    Tree* t = static_cast<Tree*>(g_trees.find(w->trees[k]));
+    tree_step(t, w->def, h, n);
+    integrated += t->integrated;
+    awake += t->awake;
+  }
+  w->stats[0] = integrated;
+  w->stats[1] = awake;
+  w->stats[2] = w->tree_count - awake;
+  w->stats[3] = n;
   return ok();
 }
 
@@ -246,10 +278,10 @@ pdl_TreeId pdl_World_AddTree(pdl_WorldId id, const pdl_JointDef* joints, int32_t
   if (!tid) { tree_destroy(t); fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_TREE); return 0; }
   t->world = id;
   if (root_position) for (int c = 0; c < 3; ++c) t->root_position[c] = root_position[c];
-  if (root_rotation)
-    t->root_rotation = qnormalize(Q4{float(root_rotation[0]), float(root_rotation[1]),
-                                     float(root_rotation[2]), float(root_rotation[3])});
-  tree_step(t, w->def, 0.f, 0);  // outputs of the initial pose
+  if (root_rotation) t->root_rotation = to_rotation(root_rotation);
+  for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
+  t->prev_root_rotation = t->root_rotation;
+  tree_pose(t);  // outputs of the initial pose
   w->trees[w->tree_count++] = tid;
   ok();
   return tid;
@@ -274,30 +306,71 @@ PDL_EXPORT(pdl_Tree_SetRootTransform)
 pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId id, const double* position, const double* rotation) {
   Tree* t = get_tree(id);
   if (!t) return PDL_ERR_INVALID_HANDLE;
-  pdl_Status s;
-  if ((s = check_vector(position, 3, PDL_FIELD_ROOT_POSITION, -1, 1e6))) return s;
-  if ((s = check_rotation(rotation, PDL_FIELD_ROOT_ROTATION, -1))) return s;
+  if (pdl_Status s = check_root_transform(position, rotation)) return s;
   for (int c = 0; c < 3; ++c) t->root_position[c] = position[c];
-  t->root_rotation = qnormalize(Q4{float(rotation[0]), float(rotation[1]), float(rotation[2]),
-                                   float(rotation[3])});
+  t->root_rotation = to_rotation(rotation);
   return ok();
 }
 
 PDL_EXPORT(pdl_Tree_Perturb)
-pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displacement) {
+pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displacement, double duration) {
   Tree* t = get_tree(id);
   if (!t) return PDL_ERR_INVALID_HANDLE;
   if (joint < 0 || joint >= t->count)
     return fail(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, joint, -1, joint, 0, t->count - 1);
   pdl_Status s;
   if ((s = check_vector(displacement, 3, PDL_FIELD_DISPLACEMENT, joint, 1e6))) return s;
-  // Pushes given before one step add up; the sum is bounded like a single one.
-  float* pend = t->pending + 3 * joint;
+  if (!is_finite(duration)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
+  if (duration < 0.0 || duration > 60.0)
+    return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
+  // Pushes under way add up; the sum is bounded like a single one.
+  float* left = t->push_left + 3 * joint;
   double sum[3];
-  for (int c = 0; c < 3; ++c) sum[c] = double(pend[c]) + displacement[c];
+  for (int c = 0; c < 3; ++c) sum[c] = double(left[c]) + displacement[c];
   if ((s = check_vector(sum, 3, PDL_FIELD_DISPLACEMENT, joint, 1e6))) return s;
-  for (int c = 0; c < 3; ++c) pend[c] = float(sum[c]);
+  for (int c = 0; c < 3; ++c) left[c] = float(sum[c]);
+  if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);
+  t->awake = 1;
   return ok();
+}
+
+PDL_EXPORT(pdl_Tree_Teleport)
+pdl_Status pdl_Tree_Teleport(pdl_TreeId id, const double* position, const double* rotation) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  if (pdl_Status s = check_root_transform(position, rotation)) return s;
+  tree_teleport(t, position, to_rotation(rotation));
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_SetOptions)
+pdl_Status pdl_Tree_SetOptions(pdl_TreeId id, int32_t iterations, int32_t aggregate) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  if (iterations != -1 && (iterations < 1 || iterations > 16))
+    return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_ITERATIONS, -1, -1, iterations, 1, 16);
+  if (aggregate < -1 || aggregate > PDL_AGGREGATE_WEIGHT)
+    return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_AGGREGATE, -1, -1, aggregate, 0, PDL_AGGREGATE_WEIGHT);
+  t->iterations = iterations;
+  t->aggregate = aggregate;
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_SettleTime) double pdl_Tree_SettleTime(pdl_TreeId id, int32_t joint) {
+  Tree* t = get_tree(id);
+  if (!t) return -1.0;
+  if (joint < -1 || joint >= t->count) {
+    fail(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, joint, -1, joint, 0, t->count - 1);
+    return -1.0;
+  }
+  World* w = static_cast<World*>(g_worlds.find(t->world));
+  ok();
+  return tree_settle_time(t, w->def, joint);
+}
+
+PDL_EXPORT(pdl_Tree_IsSleeping) int32_t pdl_Tree_IsSleeping(pdl_TreeId id) {
+  Tree* t = get_tree(id);
+  return t ? (t->awake ? 0 : 1) : -1;
 }
 
 PDL_EXPORT(pdl_Tree_GetJointParams)
@@ -321,7 +394,9 @@ pdl_Status pdl_Tree_SetJointParams(pdl_TreeId id, int32_t joint, const pdl_Joint
   pdl_Status s;
   if ((s = check_joint_params(*params, joint))) return s;
   World* w = static_cast<World*>(g_worlds.find(t->world));
+  tree_reexpress(t, joint, *params);
   tree_set_params(t, w->def, joint, *params);
+  tree_update_flags(t);
   return ok();
 }
 

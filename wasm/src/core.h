@@ -31,12 +31,21 @@ pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint);
 
 // One tree: a block of structure-of-arrays storage, one entry per joint, parents first.
 // Everything lives in a single allocation made at creation: stepping never allocates, and the
-// arrays JavaScript views never move.
+// arrays JavaScript views never move. Positions are relative to root_position (precision does
+// not depend on where the tree stands); rotations are world space.
 struct Tree {
   int32_t count;
-  uint32_t world;           // the owning world's id
-  double root_position[3];  // m, world space; the tree computes relative to it (precision)
+  uint32_t world;             // the owning world's id
+  double root_position[3];    // m, world space, this frame
   Q4 root_rotation;
+  double prev_root_position[3];  // at the last step: the inertia memory is relative to it
+  Q4 prev_root_rotation;
+  int32_t iterations;         // -1: the world's
+  int32_t aggregate;          // -1: the world's
+  int32_t awake;              // 0 while sleeping: the output is the animation
+  int32_t has_inertia;        // some joint has inertia > 0: root and animation motion wake it
+  int32_t integrated;         // joints integrated by the last step (work counter)
+  float peak;                 // largest |e| since the tree last rested, rad
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root
@@ -56,7 +65,11 @@ struct Tree {
   // state
   float* err;               // 2n, swing error (a, b) in the target frame, rad
   float* rate;              // 2n, rad/s
-  float* pending;           // 3n, displacement of the mass point waiting for the next step, m
+  float* push_left;         // 3n, displacement of the mass point still to apply, m
+  float* push_time;         // n, s over which push_left is spread (0: at the next substep)
+  float* memory;            // 3n, mass point at the end of the last step (inertia), m
+  float* last_input;        // 4n, local rotations of the last step (a sleeping tree with inertia
+                            //     wakes when they change)
 
   // per-frame input and output (the views)
   float* local_in;          // 4n, animated local rotations
@@ -64,10 +77,20 @@ struct Tree {
   float* tail_pos;          // 3n, m, world
   float* joint_pos;         // 3n, m, world
 
-  // scratch of the step, relative to root_position
+  // scratch of the step
   float* anim_rot;          // 4n, animated world rotation W_i
-  float* dev_rot;           // 4n, deviated world rotation D_i
-  float* dev_pos;           // 3n, deviated joint position
+  float* pre_rot;           // 4n, deviated rotation D_i of the pre-pose (last errors, this frame)
+  float* pre_pos;           // 3n, anchor A1 of the pre-pose
+  float* dev_rot;           // 4n, deviated rotation D_i as the forward pass updates it
+  float* dev_pos;           // 3n, anchor A2 as the forward pass updates it
+  float* mass;              // 3n, the mass point the forward pass holds (B1, B3 or inertial)
+  float* spin;              // 3n, son pursuit: weighted sum of rotation vectors of the pulls, rad
+  float* pull;              // 3n, son pursuit: weighted sum of anchor displacements, m
+  float* pull_weight;       // n, son pursuit: sum of the children's aggregate weights
+  float* hit;               // 3n, this substep's own push, m
+  float* goal;              // 3n, where this substep's push puts the mass point (iterations > 1)
+  uint8_t* pulled;          // n, a push or a child's pull reached the joint this substep
+  uint8_t* changed;         // n, the forward pass moved the joint's frame (D or A)
   uint8_t* deviated;        // n, D_i differs from W_i (some error on the way from the root)
 };
 
@@ -76,6 +99,7 @@ struct World {
   uint32_t* trees;          // ids of the trees, in creation order
   int32_t tree_count;
   int32_t tree_capacity;
+  int32_t stats[4];         // of the last step, see pdl_World_GetStats
 };
 
 // Look-ups: null for a null, stale or destroyed id (and the last error says so).
@@ -88,7 +112,12 @@ void tree_destroy(Tree* tree);
 pdl_Status tree_validate(const pdl_JointDef* joints, int32_t count);
 void tree_set_params(Tree* tree, const pdl_WorldDef& world_def, int32_t joint,
                      const pdl_JointParams& params);
+void tree_update_flags(Tree* tree);  // has_inertia, after parameters change
 void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps);
+void tree_pose(Tree* tree);  // outputs of the current state and animation, without advancing
+void tree_teleport(Tree* tree, const double* position, Q4 rotation);
+void tree_reexpress(Tree* tree, int32_t joint, const pdl_JointParams& next);
+double tree_settle_time(const Tree* tree, const pdl_WorldDef& world_def, int32_t joint);
 float* tree_view(Tree* tree, int32_t view);
 
 }  // namespace pdl

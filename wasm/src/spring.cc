@@ -97,17 +97,38 @@ double natural_frequency(double ts, double zeta, bool paper, double tol) {
   return unit_settling_time(zeta, tol) / ts;
 }
 
-Transition exact_transition(double w0, double zeta, double h) {
+TransitionD exact_transition_d(double w0, double zeta, double h) {
   // The unit-frequency response over the dimensionless time w0 h; S scales by 1 / w0.
   const EC_ES r = response(zeta, w0 * h);
   const double es = r.es / w0;
   const double a = zeta * w0;
-  Transition t;
-  t.p00 = float(r.ec + a * es);
-  t.p01 = float(es);
-  t.p10 = float(-(w0 * w0) * es);
-  t.p11 = float(r.ec - a * es);
-  return t;
+  return TransitionD{r.ec + a * es, es, -(w0 * w0) * es, r.ec - a * es};
+}
+
+Transition exact_transition(double w0, double zeta, double h) {
+  const TransitionD d = exact_transition_d(w0, zeta, h);
+  return Transition{float(d.p00), float(d.p01), float(d.p10), float(d.p11)};
+}
+
+double response_bound(double w0, double zeta, double x, double v) {
+  const double a = zeta * w0;
+  if (zeta < 1.0) {
+    const double wd = w0 * sqrt_d((1.0 - zeta) * (1.0 + zeta));
+    const double y = (v + a * x) / wd;
+    return sqrt_d(x * x + y * y);
+  }
+  // max over t of e^(-a t) sinh(w t) / w = (e^(r1 t) - e^(r2 t)) / (2 w), r1,2 = -a +- w, reached
+  // at t* = ln(r2 / r1) / (r1 - r2); 1 / (e a) in the critical limit w -> 0.
+  const double w = w0 * sqrt_d((zeta - 1.0) * (zeta + 1.0));
+  double smax;
+  if (w < 1e-6 * a) {
+    smax = 1.0 / (2.71828182845904523536 * a);
+  } else {
+    const double r1 = -w0 / (zeta + sqrt_d((zeta - 1.0) * (zeta + 1.0))), r2 = -a - w;
+    const double ts = log_d(r2 / r1) / (r1 - r2);
+    smax = (exp_d(r1 * ts) - exp_d(r2 * ts)) / (2.0 * w);
+  }
+  return abs_d(x) + abs_d(v + a * x) * smax;
 }
 
 int verlet_substeps(double w0, double h) {

@@ -19,7 +19,14 @@ double natural_frequency(double ts, double zeta, bool paper, double tol);
 
 // Closed-form transition of the oscillator over h: [x, v](t + h) = P(h) [x, v](t). 16 bytes.
 struct Transition { float p00, p01, p10, p11; };
+struct TransitionD { double p00, p01, p10, p11; };  // the same in double, for queries
+TransitionD exact_transition_d(double w0, double zeta, double h);
 Transition exact_transition(double w0, double zeta, double h);
+
+// A bound B on the free response from (x, v): |x(t)| <= B for every t >= 0.
+//   zeta < 1: the amplitude sqrt(x^2 + ((v + zeta w0 x) / wd)^2) (|x(t)| <= B e^(-zeta w0 t));
+//   zeta >= 1: |x| + |v + zeta w0 x| max_t e^(-zeta w0 t) S(t), since e^(-zeta w0 t) C(t) <= 1.
+double response_bound(double w0, double zeta, double x, double v);
 
 // The paper's Verlet scheme (Stormer-Verlet with the backward-difference velocity that the
 // damper needs): x1 = 2 x - x_prev + h^2 a, v = (x - x_prev) / h, substepped so that

@@ -1,12 +1,25 @@
-// step.cc: one step of a tree: pose, perturbation, integration, outputs.
+// step.cc: one step of a tree, the paper's final workflow (section 3.3.3) in two linear passes.
 //
-// Frames of joint i (rotations are world space, positions relative to the tree's root position):
+// Frames of joint i (rotations world space, positions relative to the tree's root position):
 //   W_i = W_parent * q_i                  the animated frame (q_i: the animated local rotation)
 //   F_i = W_i ('world', the paper) or D_parent * q_i ('parent')     the target frame
 //   G_i = F_i * rest_i                    the frame in which the bar at rest is +Y
 //   D_i = G_i * swing(e_i) * rest_i^-1 = F_i * (rest_i swing(e_i) rest_i^-1)   the deviated frame
 // A root's parent frame is the root transform. The anchor of joint i is its deviated joint
 // position A_i = A_parent + D_parent * offset_i, its mass point B_i = A_i + L_i * G_i bar(e_i).
+//
+// Each substep:
+//  1. Pre-pose: this frame's animation with the last errors: W, D1, A1, B1. A joint with inertia
+//     lambda > 0 holds its mass between B1 and where it was at the end of the last step.
+//  2. Son pursuit, bottom-up (a backward FABRIK pass): a pushed joint's mass goes B1 -> B3 =
+//     B1 + delta, its bar turns about A1 onto B3, and its anchor is pulled onto the line A1B3 with
+//     |A3B3| = L: the pull A3 - A1 = unit(A1B3) (|A1B3| - L) perturbs the parent at the point
+//     where the joint attaches, and so on up to a root or kinematic joint, which absorbs it. A
+//     joint's own push and its children's pulls (combined by `aggregate`) add up.
+//  3. Father pursuit, top-down, with integration: each joint's mass is held where step 2 left it,
+//     its anchor goes where the parent now puts it (A2), the bar A2 -> mass gives the error, then
+//     the springs integrate and the joint's new frame moves its children in turn.
+// `iterations` > 1 repeats 2 and 3 (without integrating) on what the pushes have not reached yet.
 #include "core.h"
 #include "swing.h"
 
@@ -30,6 +43,10 @@ inline void clamp_swing(float max_angle, float* a, float* b, float* va, float* v
 // (1e-30 rad is no motion at any scale).
 constexpr float kFlush = 1e-30f;
 inline float flush(float x) { return (x < kFlush && x > -kFlush) ? 0.f : x; }
+
+// A tree sleeps when every error is below this (rad) and every rate below it times w0: far
+// below what shows (0.1 mm at the end of a 1 m bar), so snapping to zero is invisible.
+constexpr float kSleepAngle = 1e-4f;
 
 inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float* a, float* b,
                       float* va, float* vb) {
@@ -55,89 +72,410 @@ inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float
   *a = flush(*a); *b = flush(*b); *va = flush(*va); *vb = flush(*vb);
 }
 
-}  // namespace
+inline bool same3(const float* a, const float* b) { return memcmp(a, b, 12) == 0; }
+inline bool same4(const float* a, const float* b) { return memcmp(a, b, 16) == 0; }
+inline bool is_zero3(const float* v) { return v[0] == 0.f && v[1] == 0.f && v[2] == 0.f; }
 
-// substeps == 0 poses the tree (outputs from the current state) without advancing it.
-void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps) {
+// The rotation vector (axis * angle) turning direction u onto direction v; zero when they are
+// parallel (or antiparallel: no preferred axis) or degenerate.
+inline V3 rotation_between(V3 u, V3 v) {
+  const V3 c = cross(u, v);
+  const double s = sqrt_d(double(c.x) * c.x + double(c.y) * c.y + double(c.z) * c.z);
+  const double d = double(u.x) * v.x + double(u.y) * v.y + double(u.z) * v.z;
+  if (!(s > 1e-12 * (double(length(u)) * length(v)))) return V3{0.f, 0.f, 0.f};
+  const float k = float(atan2_d(s, d) / s);
+  return mul(c, k);
+}
+
+// v turned by the rotation vector w (Rodrigues, through the unit quaternion of w).
+inline V3 rotate_by(V3 w, V3 v) {
+  const double th = sqrt_d(double(w.x) * w.x + double(w.y) * w.y + double(w.z) * w.z);
+  if (th == 0.0) return v;
+  double s, c;
+  sincos_d(0.5 * th, &s, &c);
+  const float k = float(s / th);
+  return qrot(Q4{w.x * k, w.y * k, w.z * k, float(c)}, v);
+}
+
+// A pull at point x of a pendulum anchored at a: the displacement d of x turns the bar a->x
+// onto a->(x + d) (returned as a rotation vector), and drags the anchor along the new line
+// so that the distance is kept: the anchor's displacement unit(r3) (|r3| - |r|).
+inline void pull_about(V3 anchor, V3 x, V3 d, V3* spin, V3* drag) {
+  const V3 r = sub(x, anchor), r3 = add(r, d);
+  const float lr = length(r), lr3 = length(r3);
+  *spin = rotation_between(r, r3);
+  *drag = lr3 > 0.f ? mul(r3, (lr3 - lr) / lr3) : V3{0.f, 0.f, 0.f};
+}
+
+int32_t tree_iterations(const Tree* t, const pdl_WorldDef& wd) {
+  return t->iterations > 0 ? t->iterations : wd.iterations;
+}
+int32_t tree_aggregate(const Tree* t, const pdl_WorldDef& wd) {
+  return t->aggregate >= 0 ? t->aggregate : wd.aggregate;
+}
+
+// 1. The pre-pose, and the mass points the forward pass would hold with no push.
+void pre_pose(Tree* t) {
   const int32_t n = t->count;
-  const Q4 root = t->root_rotation;
-  const int32_t passes = substeps > 0 ? substeps : 1;
-  for (int32_t s = 0; s < passes; ++s) {
-    const bool advance = substeps > 0;
-    const bool last = s == passes - 1;
-    for (int32_t i = 0; i < n; ++i) {
-      const int32_t p = t->parent[i];
-      const pdl_JointParams& prm = t->params[i];
-      const float* in = t->local_in + 4 * i;
-      const Q4 q = qnormalize(qload(in));
-      Q4 wp = root, dp = root;
-      V3 ap{0.f, 0.f, 0.f};
-      bool parent_deviated = false;
-      if (p >= 0) {
-        wp = qload(t->anim_rot + 4 * p);
-        dp = qload(t->dev_rot + 4 * p);
-        ap = vload(t->dev_pos + 3 * p);
-        parent_deviated = t->deviated[p] != 0;
-      }
-      const Q4 w = qmul(wp, q);
-      const V3 anchor = add(ap, qrot(dp, vload(t->offset + 3 * i)));
-      const bool parent_space = prm.target_space == PDL_SPACE_PARENT;
-      const Q4 f = parent_space ? qmul(dp, q) : w;
-      const Q4 rest = qload(t->rest + 4 * i);
-      const Q4 g = qmul(f, rest);
-      const float len = t->tail_length[i];
+  for (int32_t i = 0; i < n; ++i) {
+    const int32_t p = t->parent[i];
+    const pdl_JointParams& prm = t->params[i];
+    const Q4 q = qnormalize(qload(t->local_in + 4 * i));
+    Q4 wp = t->root_rotation, dp = t->root_rotation;
+    V3 ap{0.f, 0.f, 0.f};
+    if (p >= 0) {
+      wp = qload(t->anim_rot + 4 * p);
+      dp = qload(t->pre_rot + 4 * p);
+      ap = vload(t->pre_pos + 3 * p);
+    }
+    const Q4 w = qmul(wp, q);
+    const V3 anchor = add(ap, qrot(dp, vload(t->offset + 3 * i)));
+    const Q4 f = prm.target_space == PDL_SPACE_PARENT ? qmul(dp, q) : w;
+    const Q4 rest = qload(t->rest + 4 * i);
+    const float a = t->err[2 * i], b = t->err[2 * i + 1];
+    const float len = t->tail_length[i];
+    const bool zero = a == 0.f && b == 0.f;
+    const Q4 dev = zero ? f : qmul(f, qmul(qmul(rest, swing_rotation(a, b)), qconj(rest)));
+    const V3 b1 = add(anchor, mul(qrot(qmul(f, rest), swing_bar(a, b)), len));
+    qstore(t->anim_rot + 4 * i, w);
+    qstore(t->pre_rot + 4 * i, dev);
+    vstore(t->pre_pos + 3 * i, anchor);
+    V3 held = b1;
+    uint8_t moved = 0;
+    if (prm.inertia > 0.0 && !prm.kinematic) {
+      // Inertia: the mass stays (a fraction lambda of the way) where it was in world space; the
+      // forward pass turns the bar from the new anchor toward it.
+      const V3 mem = vload(t->memory + 3 * i);
+      held = add(b1, mul(sub(mem, b1), float(prm.inertia)));
+      moved = same3(&held.x, &b1.x) ? 0 : 1;
+    }
+    vstore(t->mass + 3 * i, held);
+    t->pulled[i] = moved;
+  }
+}
 
-      float a = t->err[2 * i], b = t->err[2 * i + 1];
-      float va = t->rate[2 * i], vb = t->rate[2 * i + 1];
-      float* pend = t->pending + 3 * i;
-      if (prm.kinematic) {
-        a = b = va = vb = 0.f;
-        pend[0] = pend[1] = pend[2] = 0.f;
-      } else if (advance) {
-        if (s == 0 && (pend[0] != 0.f || pend[1] != 0.f || pend[2] != 0.f)) {
-          // Son pursuit on the joint's own mass: B3 = B1 + delta; the error becomes the swing
-          // that points the bar from the anchor A1 at B3 (the paper's error + angle(A1B1, A1B3)).
-          const V3 b1 = add(anchor, mul(qrot(g, swing_bar(a, b)), len));
-          const V3 d = sub(add(b1, vload(pend)), anchor);
-          if (length(d) > 1e-6f * len) swing_error(qrot(qconj(g), d), &a, &b);
-          pend[0] = pend[1] = pend[2] = 0.f;
+// This substep's share of each joint's push, spread over its duration.
+void take_pushes(Tree* t, float h) {
+  for (int32_t i = 0; i < t->count; ++i) {
+    float* left = t->push_left + 3 * i;
+    float* hit = t->hit + 3 * i;
+    if (is_zero3(left)) { hit[0] = hit[1] = hit[2] = 0.f; continue; }
+    float& time = t->push_time[i];
+    if (time > h) {
+      const float k = h / time;
+      for (int c = 0; c < 3; ++c) { hit[c] = left[c] * k; left[c] -= hit[c]; }
+      time -= h;
+    } else {
+      for (int c = 0; c < 3; ++c) { hit[c] = left[c]; left[c] = 0.f; }
+      time = 0.f;
+    }
+    if (t->params[i].kinematic) hit[0] = hit[1] = hit[2] = 0.f;  // absorbed
+  }
+}
+
+// 2. Son pursuit. hits[i]: the displacement of joint i's own mass point (3n), or null.
+// Returns whether anything was pulled.
+bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits) {
+  const int32_t n = t->count;
+  const int32_t mode = tree_aggregate(t, wd);
+  bool any = false;
+  for (int32_t i = 0; i < n; ++i) {
+    t->spin[3 * i] = t->spin[3 * i + 1] = t->spin[3 * i + 2] = 0.f;
+    t->pull[3 * i] = t->pull[3 * i + 1] = t->pull[3 * i + 2] = 0.f;
+    t->pull_weight[i] = 0.f;
+  }
+  for (int32_t i = n - 1; i >= 0; --i) {
+    const pdl_JointParams& prm = t->params[i];
+    const float* hit = hits + 3 * i;
+    const bool own = !is_zero3(hit);
+    if (prm.kinematic || (!own && t->pull_weight[i] == 0.f)) continue;  // absorbed, or untouched
+    const V3 anchor = vload(t->pre_pos + 3 * i);
+    const V3 m = vload(t->mass + 3 * i);
+    // The children's pulls, combined: sums for 'sum', weighted means otherwise.
+    V3 spin = vload(t->spin + 3 * i), drag = vload(t->pull + 3 * i);
+    if (mode != PDL_AGGREGATE_SUM && t->pull_weight[i] > 0.f) {
+      const float k = 1.f / t->pull_weight[i];
+      spin = mul(spin, k);
+      drag = mul(drag, k);
+    }
+    if (own) {
+      V3 s, d;
+      pull_about(anchor, m, vload(hit), &s, &d);
+      spin = add(spin, s);
+      drag = add(drag, d);
+    }
+    // The parent moves rigidly: turned about its anchor, then dragged (FABRIK). For a single push
+    // this puts the mass point exactly at B3 = B1 + delta, where the forward pass holds it.
+    vstore(t->mass + 3 * i, add(add(anchor, drag), rotate_by(spin, sub(m, anchor))));
+    t->pulled[i] = 1;
+    any = true;
+    const int32_t p = t->parent[i];
+    if (p < 0 || t->params[p].kinematic || is_zero3(&drag.x)) continue;  // a fixed anchor
+    // The pull reaches the parent at the point where this joint attaches: its anchor.
+    V3 s, d;
+    pull_about(vload(t->pre_pos + 3 * p), anchor, drag, &s, &d);
+    const float w = mode == PDL_AGGREGATE_MASS ? float(prm.mass)
+                  : mode == PDL_AGGREGATE_WEIGHT ? float(prm.weight) : 1.f;
+    if (w == 0.f) continue;
+    float* ps = t->spin + 3 * p;
+    float* pp = t->pull + 3 * p;
+    ps[0] += w * s.x; ps[1] += w * s.y; ps[2] += w * s.z;
+    pp[0] += w * d.x; pp[1] += w * d.y; pp[2] += w * d.z;
+    t->pull_weight[p] += w;
+  }
+  return any;
+}
+
+// 3. Father pursuit, integrating when `advance`; the last pass also writes the outputs.
+void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs) {
+  const int32_t n = t->count;
+  for (int32_t i = 0; i < n; ++i) {
+    const int32_t p = t->parent[i];
+    const pdl_JointParams& prm = t->params[i];
+    const float* in = t->local_in + 4 * i;
+    const Q4 q = qnormalize(qload(in));
+    Q4 dp = t->root_rotation;
+    V3 ap{0.f, 0.f, 0.f};
+    bool parent_changed = false, parent_deviated = false;
+    if (p >= 0) {
+      dp = qload(t->dev_rot + 4 * p);
+      ap = vload(t->dev_pos + 3 * p);
+      parent_changed = t->changed[p] != 0;
+      parent_deviated = t->deviated[p] != 0;
+    }
+    // Computed exactly as in the pre-pose: an unchanged parent gives bit-identical A and F.
+    const V3 anchor = add(ap, qrot(dp, vload(t->offset + 3 * i)));
+    const bool parent_space = prm.target_space == PDL_SPACE_PARENT;
+    const Q4 f = parent_space ? qmul(dp, q) : qload(t->anim_rot + 4 * i);
+    const Q4 rest = qload(t->rest + 4 * i);
+    const Q4 g = qmul(f, rest);
+    const float len = t->tail_length[i];
+
+    float a = t->err[2 * i], b = t->err[2 * i + 1];
+    float va = t->rate[2 * i], vb = t->rate[2 * i + 1];
+    if (prm.kinematic) {
+      a = b = va = vb = 0.f;
+    } else {
+      if (t->pulled[i] || parent_changed) {
+        // The mass is held; the bar from the new anchor to it gives the error.
+        const V3 d = sub(vload(t->mass + 3 * i), anchor);
+        if (length(d) > 1e-6f * len) {
+          swing_error(qrot(qconj(g), d), &a, &b);
           clamp_swing(float(prm.max_angle), &a, &b, &va, &vb);
         }
+      }
+      if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f)) {
         integrate(t, wd, i, h, &a, &b, &va, &vb);
         clamp_swing(float(prm.max_angle), &a, &b, &va, &vb);
+        ++t->integrated;
       }
-      t->err[2 * i] = a; t->err[2 * i + 1] = b;
-      t->rate[2 * i] = va; t->rate[2 * i + 1] = vb;
-
-      const bool zero = a == 0.f && b == 0.f;
-      // S = rest swing rest^-1, the swing in the joint's own frame; D = F S.
-      const Q4 sj = zero ? qidentity() : qmul(qmul(rest, swing_rotation(a, b)), qconj(rest));
-      const Q4 dev = zero ? f : qmul(f, sj);
-      qstore(t->anim_rot + 4 * i, w);
-      qstore(t->dev_rot + 4 * i, dev);
-      vstore(t->dev_pos + 3 * i, anchor);
-      t->deviated[i] = (parent_deviated || !zero) ? 1 : 0;
-      if (!last) continue;
-
-      // Output local rotation D_parent^-1 D_i. When the parent frame is the animated one (or the
-      // target rides on it) this is q S, and q itself, verbatim, when the error is zero: the
-      // animation plays bit for bit with no delay.
-      float* out = t->local_out + 4 * i;
-      if (parent_space || !parent_deviated) {
-        if (zero) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
-        else qstore(out, qmul(q, sj));
-      } else {
-        qstore(out, qmul(qconj(dp), dev));
-      }
-      const V3 tip = add(anchor, mul(qrot(g, swing_bar(a, b)), len));
-      const double* r = t->root_position;
-      float* jp = t->joint_pos + 3 * i;
-      float* tp = t->tail_pos + 3 * i;
-      jp[0] = float(r[0] + double(anchor.x)); jp[1] = float(r[1] + double(anchor.y));
-      jp[2] = float(r[2] + double(anchor.z));
-      tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
-      tp[2] = float(r[2] + double(tip.z));
     }
+    t->err[2 * i] = a; t->err[2 * i + 1] = b;
+    t->rate[2 * i] = va; t->rate[2 * i + 1] = vb;
+    const float mag = sqrt_f(a * a + b * b);
+    if (mag > t->peak) t->peak = mag;
+
+    const bool zero = a == 0.f && b == 0.f;
+    const Q4 sj = zero ? qidentity() : qmul(qmul(rest, swing_rotation(a, b)), qconj(rest));
+    const Q4 dev = zero ? f : qmul(f, sj);
+    const V3 tip = add(anchor, mul(qrot(g, swing_bar(a, b)), len));
+    qstore(t->dev_rot + 4 * i, dev);
+    vstore(t->dev_pos + 3 * i, anchor);
+    vstore(t->memory + 3 * i, tip);
+    t->changed[i] = (same4(&dev.x, t->pre_rot + 4 * i) && same3(&anchor.x, t->pre_pos + 3 * i)) ? 0 : 1;
+    t->deviated[i] = (parent_deviated || !zero) ? 1 : 0;
+    if (!outputs) continue;
+
+    // Output local rotation D_parent^-1 D_i. When the parent frame is the animated one (or the
+    // target rides on it) this is q S, and q itself, verbatim, when the error is zero: the
+    // animation plays bit for bit with no delay.
+    float* out = t->local_out + 4 * i;
+    if (parent_space || !parent_deviated) {
+      if (zero) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
+      else qstore(out, qmul(q, sj));
+    } else {
+      qstore(out, qmul(qconj(dp), dev));
+    }
+    const double* r = t->root_position;
+    float* jp = t->joint_pos + 3 * i;
+    float* tp = t->tail_pos + 3 * i;
+    jp[0] = float(r[0] + double(anchor.x)); jp[1] = float(r[1] + double(anchor.y));
+    jp[2] = float(r[2] + double(anchor.z));
+    tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
+    tp[2] = float(r[2] + double(tip.z));
+  }
+}
+
+// The positions that pushes aim at (iterations > 1): the mass point plus the push.
+void aim_goals(Tree* t) {
+  for (int32_t i = 0; i < 3 * t->count; ++i) t->goal[i] = t->mass[i] + t->hit[i];
+}
+
+// What the pushes have not reached yet: goal minus where the mass point is now.
+void residual_hits(Tree* t) {
+  for (int32_t i = 0; i < t->count; ++i) {
+    float* hit = t->hit + 3 * i;
+    if (is_zero3(hit)) continue;
+    for (int c = 0; c < 3; ++c) hit[c] = t->goal[3 * i + c] - t->memory[3 * i + c];
+  }
+}
+
+// The pose of the last forward pass becomes the pre-pose of the next iteration.
+void adopt_pose(Tree* t) {
+  memcpy(t->pre_rot, t->dev_rot, sizeof(float) * 4 * size_t(t->count));
+  memcpy(t->pre_pos, t->dev_pos, sizeof(float) * 3 * size_t(t->count));
+  memcpy(t->mass, t->memory, sizeof(float) * 3 * size_t(t->count));
+  memset(t->pulled, 0, size_t(t->count));
+}
+
+bool root_or_animation_moved(const Tree* t) {
+  for (int c = 0; c < 3; ++c)
+    if (t->root_position[c] != t->prev_root_position[c]) return true;
+  const Q4& r = t->root_rotation;
+  const Q4& pr = t->prev_root_rotation;
+  if (r.x != pr.x || r.y != pr.y || r.z != pr.z || r.w != pr.w) return true;
+  return memcmp(t->local_in, t->last_input, sizeof(float) * 4 * size_t(t->count)) != 0;
+}
+
+bool has_pushes(const Tree* t) {
+  for (int32_t i = 0; i < 3 * t->count; ++i)
+    if (t->push_left[i] != 0.f) return true;
+  return false;
+}
+
+// Settled below kSleepAngle everywhere, no push under way: snap to rest and sleep.
+bool try_sleep(Tree* t) {
+  if (has_pushes(t)) return false;
+  for (int32_t i = 0; i < t->count; ++i) {
+    const float lim = kSleepAngle * float(t->w0[i]);
+    const float* e = t->err + 2 * i;
+    const float* v = t->rate + 2 * i;
+    if (e[0] * e[0] + e[1] * e[1] > kSleepAngle * kSleepAngle) return false;
+    if (v[0] * v[0] + v[1] * v[1] > lim * lim) return false;
+  }
+  memset(t->err, 0, sizeof(float) * 2 * size_t(t->count));
+  memset(t->rate, 0, sizeof(float) * 2 * size_t(t->count));
+  t->awake = 0;
+  t->peak = 0.f;
+  return true;
+}
+
+// The inertia memory is relative to the root position of the last step: follow the root.
+void follow_root(Tree* t) {
+  if (t->has_inertia) {
+    const float d[3] = {float(t->prev_root_position[0] - t->root_position[0]),
+                        float(t->prev_root_position[1] - t->root_position[1]),
+                        float(t->prev_root_position[2] - t->root_position[2])};
+    for (int32_t i = 0; i < t->count; ++i)
+      for (int c = 0; c < 3; ++c) t->memory[3 * i + c] += d[c];
+  }
+  for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
+  t->prev_root_rotation = t->root_rotation;
+  memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
+}
+
+}  // namespace
+
+void tree_pose(Tree* t) {
+  pre_pose(t);
+  memset(t->pulled, 0, size_t(t->count));
+  memset(t->changed, 0, size_t(t->count));
+  forward_pass(t, pdl_WorldDef{}, 0.f, false, true);
+}
+
+void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps) {
+  t->integrated = 0;
+  if (!t->awake) {
+    if (has_pushes(t) || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
+    if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
+      follow_root(t);
+      tree_pose(t);
+      return;
+    }
+  }
+  follow_root(t);
+  const int32_t iterations = tree_iterations(t, wd);
+  for (int32_t s = 0; s < substeps; ++s) {
+    const bool last = s == substeps - 1;
+    pre_pose(t);
+    take_pushes(t, h);
+    memset(t->changed, 0, size_t(t->count));
+    bool pushed = false;
+    for (int32_t i = 0; i < 3 * t->count; ++i) pushed = pushed || t->hit[i] != 0.f;
+    if (pushed && iterations > 1) {
+      aim_goals(t);
+      for (int32_t k = 1; k < iterations; ++k) {
+        backward_pass(t, wd, t->hit);
+        forward_pass(t, wd, h, false, false);
+        residual_hits(t);
+        adopt_pose(t);
+        memset(t->changed, 0, size_t(t->count));
+      }
+    }
+    if (pushed) backward_pass(t, wd, t->hit);
+    forward_pass(t, wd, h, true, last);
+  }
+  if (wd.sleep && try_sleep(t)) tree_pose(t);
+}
+
+void tree_teleport(Tree* t, const double* position, Q4 rotation) {
+  // The pose at the new root transform, with the current errors, is the old one moved rigidly:
+  // posing there makes it the inertia memory, exactly (so nothing reacts).
+  for (int c = 0; c < 3; ++c) t->root_position[c] = t->prev_root_position[c] = position[c];
+  t->root_rotation = t->prev_root_rotation = rotation;
+  tree_pose(t);
+}
+
+namespace {
+
+// Gives joint j the error that keeps its bar's world direction (as of the last step) in the
+// target frame of `space`, or zero when kinematic; updates its deviated rotation. Returns
+// whether that rotation changed (then its 'parent'-space children must follow).
+bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double max_angle) {
+  const int32_t p = t->parent[j];
+  const Q4 q = qnormalize(qload(t->local_in + 4 * j));
+  const Q4 dp = p >= 0 ? qload(t->dev_rot + 4 * p) : t->root_rotation;
+  const Q4 f = space == PDL_SPACE_PARENT ? qmul(dp, q) : qload(t->anim_rot + 4 * j);
+  const Q4 rest = qload(t->rest + 4 * j);
+  float* e = t->err + 2 * j;
+  float* v = t->rate + 2 * j;
+  if (kinematic) {
+    e[0] = e[1] = v[0] = v[1] = 0.f;
+  } else {
+    const V3 bar = qrot(qmul(qload(t->dev_rot + 4 * j), rest), V3{0.f, 1.f, 0.f});
+    swing_error(qrot(qconj(qmul(f, rest)), bar), &e[0], &e[1]);
+    clamp_swing(float(max_angle), &e[0], &e[1], &v[0], &v[1]);
+  }
+  const bool zero = e[0] == 0.f && e[1] == 0.f;
+  const Q4 dev = zero ? f : qmul(f, qmul(qmul(rest, swing_rotation(e[0], e[1])), qconj(rest)));
+  const bool changed = !same4(&dev.x, t->dev_rot + 4 * j);
+  qstore(t->dev_rot + 4 * j, dev);
+  if (!zero) t->awake = 1;
+  return changed;
+}
+
+}  // namespace
+
+void tree_reexpress(Tree* t, int32_t i, const pdl_JointParams& next) {
+  const pdl_JointParams& prev = t->params[i];
+  if (next.target_space == prev.target_space && next.kinematic == prev.kinematic) return;
+  if (!next.kinematic && !prev.kinematic) {
+    // A root's 'world' and 'parent' frames are one and the same: then nothing changes.
+    const int32_t p = t->parent[i];
+    const Q4 f_parent = qmul(p >= 0 ? qload(t->dev_rot + 4 * p) : t->root_rotation,
+                             qnormalize(qload(t->local_in + 4 * i)));
+    if (same4(&f_parent.x, t->anim_rot + 4 * i)) return;
+  }
+  // Without a twist degree of freedom the new frame can keep the bar's direction but not its
+  // twist about the bar; so the 'parent'-space joints riding on it are re-expressed in turn,
+  // keeping every bar direction (children attached off the bar's axis may still shift).
+  memset(t->changed, 0, size_t(t->count));
+  t->changed[i] = reexpress_joint(t, i, next.target_space, next.kinematic != 0, next.max_angle) ? 1 : 0;
+  for (int32_t c = i + 1; c < t->count; ++c) {
+    const int32_t p = t->parent[c];
+    const pdl_JointParams& prm = t->params[c];
+    if (p < 0 || !t->changed[p] || prm.target_space != PDL_SPACE_PARENT || prm.kinematic) continue;
+    t->changed[c] = reexpress_joint(t, c, PDL_SPACE_PARENT, false, prm.max_angle) ? 1 : 0;
   }
 }
 

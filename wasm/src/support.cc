@@ -87,6 +87,10 @@ pdl_Status check_world_def(const pdl_WorldDef& d) {
   if ((s = check_range(d.max_step, 1e-4, 1.0, PDL_FIELD_MAX_STEP, -1))) return s;
   if ((s = check_enum(d.integrator, 2, PDL_FIELD_INTEGRATOR, -1))) return s;
   if ((s = check_enum(d.settling, 2, PDL_FIELD_SETTLING, -1))) return s;
+  if (d.iterations < 1 || d.iterations > 16)
+    return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_ITERATIONS, -1, -1, d.iterations, 1, 16);
+  if ((s = check_enum(d.aggregate, 4, PDL_FIELD_AGGREGATE, -1))) return s;
+  if ((s = check_enum(d.sleep, 2, PDL_FIELD_SLEEP, -1))) return s;
   return PDL_OK;
 }
 

@@ -33,14 +33,27 @@ void carve(Tree* t, Carver& c) {
   c.take(t->verlet_h, n);
   c.take(t->err, 2 * n);
   c.take(t->rate, 2 * n);
-  c.take(t->pending, 3 * n);
+  c.take(t->push_left, 3 * n);
+  c.take(t->push_time, n);
+  c.take(t->memory, 3 * n);
+  c.take(t->last_input, 4 * n);
   c.take(t->local_in, 4 * n);
   c.take(t->local_out, 4 * n);
   c.take(t->tail_pos, 3 * n);
   c.take(t->joint_pos, 3 * n);
   c.take(t->anim_rot, 4 * n);
+  c.take(t->pre_rot, 4 * n);
+  c.take(t->pre_pos, 3 * n);
   c.take(t->dev_rot, 4 * n);
   c.take(t->dev_pos, 3 * n);
+  c.take(t->mass, 3 * n);
+  c.take(t->spin, 3 * n);
+  c.take(t->pull, 3 * n);
+  c.take(t->pull_weight, n);
+  c.take(t->hit, 3 * n);
+  c.take(t->goal, 3 * n);
+  c.take(t->pulled, n);
+  c.take(t->changed, n);
   c.take(t->deviated, n);
 }
 
@@ -59,6 +72,9 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
   Carver cut{block};
   carve(t, cut);
   t->root_rotation = qidentity();
+  t->iterations = -1;
+  t->aggregate = -1;
+  t->awake = 1;
   for (int32_t j = 0; j < count; ++j) {
     const pdl_JointDef& d = joints[j];
     t->parent[j] = d.parent;
@@ -72,8 +88,11 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     qstore(t->rest + 4 * j, rotation_from_y(u));
     qstore(t->local_in + 4 * j, qidentity());
     qstore(t->local_out + 4 * j, qidentity());
+    qstore(t->last_input + 4 * j, qidentity());
     tree_set_params(t, world_def, j, d.params);
   }
+  tree_update_flags(t);
+  t->prev_root_rotation = qidentity();
   return t;
 }
 
@@ -90,6 +109,12 @@ void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_Joint
                                wd.settling == PDL_SETTLING_PAPER, wd.tolerance);
   t->phi_h[j] = 0.f;     // the transition is rebuilt at the next step
   t->verlet_h[j] = 0.f;
+}
+
+void tree_update_flags(Tree* t) {
+  t->has_inertia = 0;
+  for (int32_t i = 0; i < t->count; ++i)
+    if (t->params[i].inertia > 0.0 && t->params[i].kinematic == 0) t->has_inertia = 1;
 }
 
 float* tree_view(Tree* t, int32_t view) {

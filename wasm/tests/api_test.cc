@@ -34,7 +34,7 @@ TEST(Api, AbiVersionAndSizes) {
   EXPECT_EQ(pdl_SizeOf(2), int32_t(sizeof(pdl_JointDef)));
   EXPECT_EQ(sizeof(pdl_JointDef), 112u);  // the TypeScript layer writes this layout
   EXPECT_EQ(sizeof(pdl_JointParams), 56u);
-  EXPECT_EQ(sizeof(pdl_WorldDef), 24u);
+  EXPECT_EQ(sizeof(pdl_WorldDef), 40u);
   EXPECT_EQ(sizeof(pdl_ErrorInfo), 40u);
   EXPECT_EQ(pdl_SizeOf(9), -1);
 }
@@ -161,7 +161,7 @@ TEST(Api, StaleHandles) {
   EXPECT_EQ(pdl_Tree_Destroy(t), PDL_ERR_INVALID_HANDLE);
   expect_error(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, -1, double(t));
   const double d[3] = {1, 0, 0};
-  EXPECT_EQ(pdl_Tree_Perturb(t, 0, d), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_Tree_Perturb(t, 0, d, 0.0), PDL_ERR_INVALID_HANDLE);
   EXPECT_EQ(pdl_Tree_GetView(t, PDL_VIEW_ERRORS), nullptr);
   EXPECT_EQ(pdl_Tree_JointCount(t), -1);
   // The slot is reused with a new generation: the old id stays dead.

@@ -1,5 +1,5 @@
-// One recorded scenario, hashed: the same constant natively and in WASM (tests/core/golden.test.ts
-// runs the same scenario through the TypeScript API). Any change of the core's arithmetic shows.
+// Recorded scenarios, hashed: the same constants natively and in WASM (tests/core/golden.test.ts
+// runs the same scenarios through the TypeScript API). Any change of the core's arithmetic shows.
 // To re-record after an intended change: PENDULA_UPDATE_GOLDEN=1 ctest (and explain it).
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 
 namespace {
 
-const char* kGolden = PENDULA_GOLDEN_DIR "/single-pendulums.json";
+const char* kGolden = PENDULA_GOLDEN_DIR "/scenarios.json";
 
 // FNV-1a, 32 bits, over the bytes of floats (little-endian on x86-64 and WASM alike).
 struct Fnv {
@@ -77,6 +77,115 @@ uint32_t run_scenario() {
   return fnv.h;
 }
 
+void set_rotation(float* q, double x, double y, double z, double w) {
+  const double n = std::sqrt(x * x + y * y + z * z + w * w);
+  q[0] = float(x / n); q[1] = float(y / n); q[2] = float(z / n); q[3] = float(w / n);
+}
+
+void normalized(double* r, double x, double y, double z, double w) {
+  const double n = std::sqrt(x * x + y * y + z * z + w * w);
+  r[0] = x / n; r[1] = y / n; r[2] = z / n; r[3] = w / n;
+}
+
+// Trees: a branching figure (kinematic root, 'parent' arms, masses) and an inertial rope on a
+// moving root; timed pushes with and without duration, a teleport, run-time parameter changes;
+// one world as defaults, one with Verlet, 2 iterations, 'mass' aggregate and no sleep.
+uint32_t run_tree_scenario() {
+  pdl_WorldDef wa = pdltest::world_def();
+  pdl_WorldDef wb = pdltest::world_def(PDL_INTEGRATOR_VERLET, PDL_SETTLING_EXACT);
+  wb.iterations = 2;
+  wb.aggregate = PDL_AGGREGATE_MASS;
+  wb.sleep = 0;
+  pendula::World worlds[2] = {pendula::World(wa), pendula::World(wb)};
+  pdl_JointDef fig[7];
+  for (int i = 0; i < 7; ++i) {
+    pdl_DefaultJointDef(&fig[i]);
+    fig[i].params.mass = 1 + i;
+    fig[i].tail[1] = 0;
+  }
+  const double figure[7][7] = {  // parent, offset, tail
+      {-1, 0, 1, 0, 0, 0.3, 0},     {0, 0, 0.3, 0, 0, 0.3, 0},     {1, 0, 0.3, 0, 0, 0.2, 0},
+      {1, -0.2, 0.25, 0, -0.3, 0, 0}, {3, -0.3, 0, 0, -0.1, 0, 0}, {1, 0.2, 0.25, 0, 0.3, 0, 0},
+      {5, 0.3, 0, 0, 0.1, 0, 0}};
+  for (int i = 0; i < 7; ++i) {
+    fig[i].parent = int32_t(figure[i][0]);
+    for (int c = 0; c < 3; ++c) { fig[i].offset[c] = figure[i][1 + c]; fig[i].tail[c] = figure[i][4 + c]; }
+  }
+  fig[0].params.kinematic = 1;
+  fig[2].params.settling_time = 0.3; fig[2].params.damping_ratio = 0.8;
+  fig[3].params.target_space = PDL_SPACE_PARENT; fig[4].params.target_space = PDL_SPACE_PARENT;
+  fig[6].params.damping_ratio = 1.5;
+  pdl_JointDef rope[6];
+  for (int i = 0; i < 6; ++i) {
+    pdl_DefaultJointDef(&rope[i]);
+    rope[i].parent = i - 1;
+    rope[i].tail[1] = -0.2;
+    if (i > 0) rope[i].offset[1] = -0.2;
+    rope[i].params.inertia = i == 0 ? 0.0 : (i == 1 ? 0.5 : 1.0);
+    rope[i].params.damping_ratio = 0.3;
+    rope[i].params.settling_time = 0.8;
+  }
+  const double rope_base[3] = {2, 3, 0};
+  pendula::Tree trees[2][2];
+  for (int w = 0; w < 2; ++w) {
+    trees[w][0] = worlds[w].add_tree(fig, 7);
+    trees[w][1] = worlds[w].add_tree(rope, 6, rope_base);
+  }
+  Fnv fnv;
+  for (int f = 0; f < 600; ++f) {
+    const double dt = f % 7 == 6 ? 0.05 : 1.0 / 60;
+    const double u0 = double(f % 89) / 89 - 0.5;
+    const double tri = 0.01 * double(f % 120 < 60 ? f % 120 : 120 - f % 120);
+    for (int w = 0; w < 2; ++w) {
+      const pendula::Tree& a = trees[w][0];
+      const pendula::Tree& r = trees[w][1];
+      for (int i = 0; i < 7; ++i) {
+        const double u = double((f + 13 * i) % 89) / 89 - 0.5, v = double((3 * f + 7 * i) % 61) / 61 - 0.5;
+        set_rotation(a.local_rotations().data + 4 * i, 0.1 * u, 0.1 * v, 0.05 * u * v, 1);
+      }
+      double rot[4];
+      normalized(rot, 0, 0.05 * u0, 0, 1);
+      const double pos[3] = {0.001 * f, 0, 0};
+      EXPECT_EQ(a.set_root_transform(pos, rot), PDL_OK);
+      if (f == 300) {
+        const double tp[3] = {5, 3, 1};
+        normalized(rot, 0, 0.3, 0, 1);
+        EXPECT_EQ(r.teleport(tp, rot), PDL_OK);
+      }
+      if (f >= 300) {
+        const double rp[3] = {5 + tri, 3, 1};
+        normalized(rot, 0, 0.3, 0, 1);
+        EXPECT_EQ(r.set_root_transform(rp, rot), PDL_OK);
+      } else {
+        const double rp[3] = {2 + tri, 3, 0}, id[4] = {0, 0, 0, 1};
+        EXPECT_EQ(r.set_root_transform(rp, id), PDL_OK);
+      }
+      if (f % 40 == 5) {
+        const int k = f / 40;
+        EXPECT_EQ(a.perturb(k % 7, 0.05, 0.03, -0.02, k % 2 ? 0.1 : 0.0), PDL_OK);
+        EXPECT_EQ(r.perturb(k % 6, -0.04, 0, 0.03), PDL_OK);
+      }
+      if (f == 200) {
+        pdl_JointParams p = a.params(2);
+        p.settling_time = 0.6;
+        p.target_space = PDL_SPACE_PARENT;
+        EXPECT_EQ(a.set_params(2, p), PDL_OK);
+        p = r.params(3);
+        p.damping_ratio = 0.9;
+        EXPECT_EQ(r.set_params(3, p), PDL_OK);
+      }
+      EXPECT_EQ(worlds[w].step(dt), PDL_OK);
+    }
+    for (int w = 0; w < 2; ++w)
+      for (int k = 0; k < 2; ++k) {
+        const pendula::Tree& t = trees[w][k];
+        for (auto span : {t.output_rotations(), t.tail_positions(), t.joint_positions(), t.errors(), t.rates()})
+          fnv.add(span.data, span.size);
+      }
+  }
+  return fnv.h;
+}
+
 std::string read_file(const char* path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -84,22 +193,33 @@ std::string read_file(const char* path) {
   return s.str();
 }
 
-TEST(Golden, SinglePendulumsScenarioHash) {
-  char hex[16];
-  std::snprintf(hex, sizeof(hex), "%08x", run_scenario());
+std::string hex(uint32_t h) {
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "%08x", h);
+  return buf;
+}
+
+// Checks (or, with PENDULA_UPDATE_GOLDEN set, records) the hashes of both scenarios.
+TEST(Golden, ScenarioHashes) {
+  const std::string singles = hex(run_scenario()), trees = hex(run_tree_scenario());
   if (std::getenv("PENDULA_UPDATE_GOLDEN")) {
     std::ofstream out(kGolden);
-    out << "{\n  \"scenario\": \"single-pendulums-v1\",\n  \"frames\": 600,\n  \"fnv1a32\": \"" << hex
-        << "\"\n}\n";
+    out << "{\n  \"frames\": 600,\n  \"single-pendulums-v2\": \"" << singles << "\",\n  \"trees-v1\": \""
+        << trees << "\"\n}\n";
   }
   const std::string text = read_file(kGolden);
-  const std::string key = "\"fnv1a32\": \"";
-  const size_t at = text.find(key);
-  ASSERT_NE(at, std::string::npos) << "no hash in " << kGolden;
-  EXPECT_EQ(text.substr(at + key.size(), 8), std::string(hex));
+  for (const auto& [key, value] : {std::make_pair("single-pendulums-v2", singles), std::make_pair("trees-v1", trees)}) {
+    const std::string quoted = std::string("\"") + key + "\": \"";
+    const size_t at = text.find(quoted);
+    ASSERT_NE(at, std::string::npos) << "no " << key << " in " << kGolden;
+    EXPECT_EQ(text.substr(at + quoted.size(), 8), value) << key;
+  }
 }
 
 // Running it twice gives the same hash: no state leaks from one set of worlds to the next.
-TEST(Golden, ScenarioIsDeterministic) { EXPECT_EQ(run_scenario(), run_scenario()); }
+TEST(Golden, ScenariosAreDeterministic) {
+  EXPECT_EQ(run_scenario(), run_scenario());
+  EXPECT_EQ(run_tree_scenario(), run_tree_scenario());
+}
 
 }  // namespace

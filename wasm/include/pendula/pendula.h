@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 1
+#define PDL_ABI_VERSION 2
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -64,6 +64,10 @@ typedef enum pdl_Field {
   PDL_FIELD_ROOT_POSITION = 22,
   PDL_FIELD_ROOT_ROTATION = 23,
   PDL_FIELD_VIEW = 24,
+  PDL_FIELD_ITERATIONS = 25,
+  PDL_FIELD_AGGREGATE = 26,
+  PDL_FIELD_SLEEP = 27,
+  PDL_FIELD_DURATION = 28,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -93,12 +97,24 @@ typedef enum pdl_TargetSpace {
   PDL_SPACE_PARENT = 1  /* the animated local rotation rides on the parent's deviated frame */
 } pdl_TargetSpace;
 
-/* World settings. Fill with pdl_DefaultWorldDef() and change what you need. */
+/* How a parent combines the pulls of several perturbed children in son pursuit. */
+typedef enum pdl_Aggregate {
+  PDL_AGGREGATE_SUM = 0,     /* the paper's default: every pull counts in full */
+  PDL_AGGREGATE_AVERAGE = 1, /* the mean over the children that pulled this step */
+  PDL_AGGREGATE_MASS = 2,    /* the mean weighted by the children's mass */
+  PDL_AGGREGATE_WEIGHT = 3   /* the mean weighted by the children's weight (branch importance) */
+} pdl_Aggregate;
+
+/* World settings. Fill with pdl_DefaultWorldDef() and change what you need. 40 bytes. */
 typedef struct pdl_WorldDef {
   double tolerance;   /* settling band as a fraction of the peak error, in [1e-4, 0.5]. Default 0.05. */
   double max_step;    /* s, in [1e-4, 1]: dt is split into equal substeps of at most this. Default 1/30. */
   int32_t integrator; /* pdl_Integrator. Default PDL_INTEGRATOR_EXACT. */
   int32_t settling;   /* pdl_Settling. Default PDL_SETTLING_EXACT. */
+  int32_t iterations; /* son-pursuit passes per substep, in [1, 16]; 1 = the paper. Default 1. */
+  int32_t aggregate;  /* pdl_Aggregate. Default PDL_AGGREGATE_SUM. */
+  int32_t sleep;      /* 0 or 1: settled trees sleep (their output is the animation). Default 1. */
+  int32_t reserved_;  /* set by pdl_DefaultWorldDef */
 } pdl_WorldDef;
 
 /* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). */
@@ -149,6 +165,9 @@ pdl_Status pdl_World_Destroy(pdl_WorldId world); /* also destroys its trees */
 pdl_Status pdl_World_Step(pdl_WorldId world, double dt); /* dt in (0, 1] s */
 pdl_Status pdl_World_GetDef(pdl_WorldId world, pdl_WorldDef* out);
 int32_t pdl_World_TreeCount(pdl_WorldId world); /* -1 for an invalid id */
+/* Work of the last step: out[0] joints integrated (summed over substeps), out[1] trees awake,
+ * out[2] trees asleep, out[3] substeps. For tests and profiling. */
+pdl_Status pdl_World_GetStats(pdl_WorldId world, int32_t* out);
 
 /* A tree of count joints, parents first. root_position (3) and root_rotation (4) may be null
  * (origin, identity). Returns 0 on failure. */
@@ -159,8 +178,22 @@ int32_t pdl_Tree_JointCount(pdl_TreeId tree); /* -1 for an invalid id */
 
 /* The root transform of this frame: position (3, m) and rotation (4, unit quaternion). */
 pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId tree, const double* position, const double* rotation);
-/* Displaces the mass point of joint by displacement (3, m, world space) at the next step. */
-pdl_Status pdl_Tree_Perturb(pdl_TreeId tree, int32_t joint, const double* displacement);
+/* Displaces the mass point of joint by displacement (3, m, world space), from the next step on,
+ * spread evenly over duration seconds of steps (0: all at the next step). A push given while
+ * another is under way on the same joint adds its displacement and takes the longer time left. */
+pdl_Status pdl_Tree_Perturb(pdl_TreeId tree, int32_t joint, const double* displacement, double duration);
+/* Moves the root to a new transform, carrying the inertia memory along rigidly: no reaction.
+ * Errors, rates and pushes under way are kept. */
+pdl_Status pdl_Tree_Teleport(pdl_TreeId tree, const double* position, const double* rotation);
+/* Per-tree overrides of the world's son-pursuit settings: iterations in [1, 16] and a
+ * pdl_Aggregate, or -1 for the world's. */
+pdl_Status pdl_Tree_SetOptions(pdl_TreeId tree, int32_t iterations, int32_t aggregate);
+/* Seconds until every error of joint (-1: of the whole tree) stays within the band (tolerance
+ * times the tree's peak error since it last rested), from the closed-form response if nothing
+ * else happens: 0 when settled. Negative on failure (see pdl_LastError). */
+double pdl_Tree_SettleTime(pdl_TreeId tree, int32_t joint);
+/* 1 while the tree sleeps, 0 awake, -1 for an invalid id. */
+int32_t pdl_Tree_IsSleeping(pdl_TreeId tree);
 pdl_Status pdl_Tree_GetJointParams(pdl_TreeId tree, int32_t joint, pdl_JointParams* out);
 /* Takes effect at the next step; the error and its rate are kept. */
 pdl_Status pdl_Tree_SetJointParams(pdl_TreeId tree, int32_t joint, const pdl_JointParams* params);

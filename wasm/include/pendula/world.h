@@ -40,10 +40,15 @@ class Tree {
   FloatSpan errors() const { return view(PDL_VIEW_ERRORS, 2); }
   FloatSpan rates() const { return view(PDL_VIEW_RATES, 2); }
 
-  pdl_Status perturb(int32_t joint, double dx, double dy, double dz) const {
+  pdl_Status perturb(int32_t joint, double dx, double dy, double dz, double duration = 0.0) const {
     const double d[3] = {dx, dy, dz};
-    return pdl_Tree_Perturb(id_, joint, d);
+    return pdl_Tree_Perturb(id_, joint, d, duration);
   }
+  pdl_Status teleport(const double position[3], const double rotation[4]) const {
+    return pdl_Tree_Teleport(id_, position, rotation);
+  }
+  double settle_time(int32_t joint = -1) const { return pdl_Tree_SettleTime(id_, joint); }
+  bool sleeping() const { return pdl_Tree_IsSleeping(id_) == 1; }
   pdl_Status set_root_transform(const double position[3], const double rotation[4]) const {
     return pdl_Tree_SetRootTransform(id_, position, rotation);
   }
@@ -89,6 +94,8 @@ class World {
     return Tree(pdl_World_AddTree(id_, joints, count, root_position, root_rotation));
   }
   pdl_Status step(double dt) const { return pdl_World_Step(id_, dt); }
+  // Joints integrated by the last step (summed over substeps), trees awake, asleep, substeps.
+  void stats(int32_t out[4]) const { pdl_World_GetStats(id_, out); }
 
  private:
   pdl_WorldId id_ = 0;

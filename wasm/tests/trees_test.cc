@@ -1,0 +1,323 @@
+// Trees of pendulums: the paper's figure 4 situations, exact playback of a branching skeleton,
+// aggregation, inertia, teleport, scale and position invariance, sleeping, settle times.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "testing.h"
+
+namespace {
+
+struct P3 { double x, y, z; };
+P3 at(const pendula::FloatSpan& s, int i) { return P3{s[3 * i], s[3 * i + 1], s[3 * i + 2]}; }
+P3 sub(P3 a, P3 b) { return P3{a.x - b.x, a.y - b.y, a.z - b.z}; }
+P3 add(P3 a, P3 b) { return P3{a.x + b.x, a.y + b.y, a.z + b.z}; }
+P3 scale(P3 a, double k) { return P3{a.x * k, a.y * k, a.z * k}; }
+double dot(P3 a, P3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double norm(P3 a) { return std::sqrt(dot(a, a)); }
+P3 unit(P3 a) { return scale(a, 1 / norm(a)); }
+double angle(P3 a, P3 b) { return std::acos(std::min(1.0, std::max(-1.0, dot(unit(a), unit(b))))); }
+
+pdl_WorldDef awake_world() {
+  pdl_WorldDef d = pdltest::world_def();
+  d.sleep = 0;
+  return d;
+}
+
+// A chain hanging along -Y: joint i's anchor is joint i-1's mass point.
+std::vector<pdl_JointDef> chain(int n, double len, double zeta = 0.5, double ts = 0.5) {
+  std::vector<pdl_JointDef> j(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    pdl_DefaultJointDef(&j[size_t(i)]);
+    j[size_t(i)].parent = i - 1;
+    j[size_t(i)].tail[1] = -len;
+    if (i > 0) j[size_t(i)].offset[1] = -len;
+    j[size_t(i)].params.damping_ratio = zeta;
+    j[size_t(i)].params.settling_time = ts;
+  }
+  return j;
+}
+
+double err(const pendula::Tree& t, int i) { return std::hypot(double(t.errors()[2 * i]), double(t.errors()[2 * i + 1])); }
+
+// Figure 4(a): A moves; B's mass is held, its error gains the angle A1->B1 vs A2->B1.
+TEST(Trees, FatherPursuit) {
+  pendula::World world(awake_world());
+  auto j = chain(2, 1.0);
+  pendula::Tree t = world.add_tree(j.data(), 2);
+  const P3 a1{0, -1, 0}, b1{0, -2, 0};
+  t.perturb(0, 0.3, 0, 0);
+  world.step(1e-6);
+  const P3 a2 = at(t.tail_positions(), 0);
+  EXPECT_NEAR(norm(a2), 1.0, 1e-6);
+  EXPECT_NEAR(angle(a2, P3{0, -1, 0}), std::atan(0.3), 1e-5);
+  EXPECT_NEAR(norm(sub(at(t.joint_positions(), 1), a2)), 0.0, 1e-6);
+  EXPECT_NEAR(err(t, 1), angle(sub(b1, a1), sub(b1, a2)), 1e-5);
+  // B's bar now points from A2 at B1, where its mass was held (not at B3, the rigidly carried
+  // point of the paper's green bar), and keeps its length.
+  const P3 b2 = at(t.tail_positions(), 1);
+  EXPECT_NEAR(angle(sub(b2, a2), sub(b1, a2)), 0.0, 1e-5);
+  EXPECT_NEAR(norm(sub(b2, a2)), 1.0, 1e-6);
+}
+
+// Figure 4(b) with a kinematic parent: the anchor is fixed, B turns by angle(A1B1, A1B3).
+TEST(Trees, SonPursuitWithKinematicParent) {
+  pendula::World world(awake_world());
+  auto j = chain(2, 1.0);
+  j[0].params.kinematic = 1;
+  pendula::Tree t = world.add_tree(j.data(), 2);
+  const P3 a1{0, -1, 0}, b1{0, -2, 0}, d{0.4, 0.1, -0.2};
+  t.perturb(1, d.x, d.y, d.z);
+  world.step(1e-6);
+  EXPECT_EQ(err(t, 0), 0.0);
+  EXPECT_NEAR(err(t, 1), angle(sub(b1, a1), sub(add(b1, d), a1)), 1e-5);
+  EXPECT_NEAR(norm(sub(at(t.joint_positions(), 1), a1)), 0.0, 1e-7);
+}
+
+// Figure 4(b) with a free parent: the anchor is pulled by |A1B3| - L_B along A1B3, A turns onto
+// it, and B's bar then points from its new anchor to B3.
+TEST(Trees, SonPursuitWithFreeParent) {
+  pendula::World world(awake_world());
+  auto j = chain(2, 1.0);
+  pendula::Tree t = world.add_tree(j.data(), 2);
+  const P3 a1{0, -1, 0}, b1{0, -2, 0}, d{0.5, 0, 0};
+  const P3 b3 = add(b1, d);
+  const P3 drag = scale(unit(sub(b3, a1)), norm(sub(b3, a1)) - 1.0);
+  t.perturb(1, d.x, d.y, d.z);
+  world.step(1e-6);
+  const P3 a_bar = at(t.tail_positions(), 0);  // A's mass point = B's new anchor
+  EXPECT_NEAR(angle(a_bar, add(a1, drag)), 0.0, 1e-5);
+  const P3 b_bar = sub(at(t.tail_positions(), 1), at(t.joint_positions(), 1));
+  EXPECT_NEAR(angle(b_bar, sub(b3, a_bar)), 0.0, 1e-5);
+  EXPECT_GT(err(t, 0), 0.04);  // the parent really turned (atan(0.0528 / 1.1))
+}
+
+// A 20-joint branching skeleton, every joint animated every frame, nothing perturbed: the output
+// is the input bit for bit, in both target spaces, sleeping or not.
+TEST(Trees, BranchingSkeletonPlaysTheAnimationExactly) {
+  for (int space : {PDL_SPACE_WORLD, PDL_SPACE_PARENT}) {
+    for (int sleep : {0, 1}) {
+      pdl_WorldDef wd = pdltest::world_def();
+      wd.sleep = sleep;
+      pendula::World world(wd);
+      std::vector<pdl_JointDef> j(20);
+      for (int i = 0; i < 20; ++i) {
+        pdl_DefaultJointDef(&j[size_t(i)]);
+        j[size_t(i)].parent = i == 0 ? -1 : (i - 1) / 3;  // up to three children each
+        j[size_t(i)].offset[0] = 0.1 * (i % 3) - 0.1;
+        j[size_t(i)].offset[1] = 0.2;
+        j[size_t(i)].tail[0] = 0.05 * (i % 4);
+        j[size_t(i)].tail[1] = 0.2;
+        j[size_t(i)].tail[2] = -0.03 * (i % 2);
+        j[size_t(i)].params.target_space = space;
+      }
+      pendula::Tree t = world.add_tree(j.data(), 20);
+      std::vector<float> q(80);
+      for (int f = 0; f < 1000; ++f) {
+        for (int i = 0; i < 20; ++i) {
+          const double a = 0.01 * f * (1 + i % 5), s = std::sin(a), c = std::cos(a);
+          const double v[4] = {0.2 * s, 0.3 * c * s, 0.1 * s * s, 1.0};
+          const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+          for (int k = 0; k < 4; ++k) q[size_t(4 * i + k)] = float(v[k] / n);
+        }
+        std::memcpy(t.local_rotations().data, q.data(), q.size() * sizeof(float));
+        const double pos[3] = {0.003 * f, 0, 0}, rot[4] = {0, std::sin(0.001 * f), 0, std::cos(0.001 * f)};
+        t.set_root_transform(pos, rot);
+        ASSERT_EQ(world.step(1.0 / 60), PDL_OK);
+        ASSERT_EQ(std::memcmp(t.output_rotations().data, q.data(), q.size() * sizeof(float)), 0)
+            << "frame " << f << " space " << space << " sleep " << sleep;
+      }
+    }
+  }
+}
+
+// Two children pushed alike: 'average' pulls the parent half as far as 'sum'.
+TEST(Trees, AggregationModes) {
+  auto root_error = [](int aggregate, double m1, double m2, double z1, double z2) {
+    pdl_WorldDef wd = awake_world();
+    wd.aggregate = aggregate;
+    pendula::World world(wd);
+    pdl_JointDef j[3];
+    for (auto& d : j) pdl_DefaultJointDef(&d);
+    j[0].tail[1] = 1;
+    j[1].parent = 0; j[1].offset[1] = 1; j[1].tail[0] = 0.5; j[1].tail[1] = 0.5; j[1].params.mass = m1; j[1].params.weight = m1;
+    j[2].parent = 0; j[2].offset[1] = 1; j[2].tail[0] = -0.5; j[2].tail[1] = 0.5; j[2].params.mass = m2; j[2].params.weight = m2;
+    pendula::Tree t = world.add_tree(j, 3);
+    t.perturb(1, 0, 0, z1);
+    t.perturb(2, 0, 0, z2);
+    world.step(1e-6);
+    return std::make_pair(double(t.errors()[0]), double(t.errors()[1]));
+  };
+  const double sum = std::hypot(root_error(PDL_AGGREGATE_SUM, 1, 1, 0.2, 0.2).first, root_error(PDL_AGGREGATE_SUM, 1, 1, 0.2, 0.2).second);
+  const auto avg_e = root_error(PDL_AGGREGATE_AVERAGE, 1, 1, 0.2, 0.2);
+  const double avg = std::hypot(avg_e.first, avg_e.second);
+  EXPECT_GT(avg, 1e-3);
+  EXPECT_NEAR(avg / sum, 0.5, 0.02);
+  // Opposite pulls: equal masses cancel; a heavier child wins (its side: sign of the error).
+  const auto even = root_error(PDL_AGGREGATE_MASS, 1, 1, 0.2, -0.2);
+  EXPECT_LT(std::hypot(even.first, even.second), 1e-6);
+  const auto heavy1 = root_error(PDL_AGGREGATE_MASS, 3, 1, 0.2, -0.2);
+  const auto heavy2 = root_error(PDL_AGGREGATE_MASS, 1, 3, 0.2, -0.2);
+  EXPECT_GT(std::hypot(heavy1.first, heavy1.second), 1e-3);
+  EXPECT_NEAR(heavy1.second, -heavy2.second, 1e-6);
+  const auto weighted = root_error(PDL_AGGREGATE_WEIGHT, 3, 1, 0.2, -0.2);
+  EXPECT_NEAR(weighted.second, heavy1.second, 1e-7);
+}
+
+// inertia 1: a chain under a root moving at constant velocity trails behind and settles back;
+// inertia 0: the same motion is pure animation, so the output is the input.
+TEST(Trees, InertiaTrailsAMovingRoot) {
+  for (double inertia : {0.0, 0.5, 1.0}) {
+    pendula::World world(awake_world());
+    auto j = chain(4, 0.25, 0.4, 0.5);
+    for (auto& d : j) d.params.inertia = inertia;
+    pendula::Tree t = world.add_tree(j.data(), 4);
+    const double rot[4] = {0, 0, 0, 1};
+    double peak = 0, lag = 0;
+    for (int f = 0; f < 180; ++f) {
+      const double pos[3] = {std::min(f, 60) / 60.0, 0, 0};  // 1 m/s for 1 s, then still
+      t.set_root_transform(pos, rot);
+      world.step(1.0 / 60);
+      for (int i = 0; i < 4; ++i) peak = std::max(peak, err(t, i));
+      if (f == 30) lag = t.joint_positions()[0] - t.tail_positions()[9];
+      if (inertia == 0.0) ASSERT_EQ(err(t, 3), 0.0);
+    }
+    if (inertia == 0.0) { EXPECT_EQ(peak, 0.0); continue; }
+    EXPECT_GT(lag, 0.01) << inertia;  // the leaf is behind the root while moving
+    for (int i = 0; i < 4; ++i) EXPECT_LT(err(t, i), 0.05 * peak) << inertia << " joint " << i;
+  }
+}
+
+TEST(Trees, TeleportDoesNotReact) {
+  pendula::World world(awake_world());
+  auto j = chain(4, 0.25);
+  for (auto& d : j) d.params.inertia = 1.0;
+  pendula::Tree t = world.add_tree(j.data(), 4);
+  world.step(1.0 / 60);
+  const double pos[3] = {100, 2, -50}, h = std::sqrt(0.5), rot[4] = {0, h, 0, h};
+  ASSERT_EQ(t.teleport(pos, rot), PDL_OK);
+  for (int k = 0; k < 10; ++k) {
+    world.step(1.0 / 60);
+    for (int i = 0; i < 4; ++i) ASSERT_EQ(err(t, i), 0.0);
+  }
+  EXPECT_NEAR(t.joint_positions()[0], 100.0, 1e-4);
+  // The same jump as a plain root motion makes it swing.
+  const double back[3] = {0, 0, 0}, id[4] = {0, 0, 0, 1};
+  t.set_root_transform(back, id);
+  world.step(1.0 / 60);
+  EXPECT_GT(err(t, 1), 0.01);
+}
+
+// Scale by 4 (exact in float): identical errors. At 1 km from the origin: identical errors.
+TEST(Trees, ScaleAndPositionInvariance) {
+  auto run = [](double s, const double* root, std::vector<float>* errors, std::vector<float>* tails) {
+    pendula::World world(awake_world());
+    auto j = chain(5, 0.3 * s, 0.3);
+    pendula::Tree t = world.add_tree(j.data(), 5, root);
+    t.perturb(4, 0.2 * s, 0, 0.1 * s);
+    t.perturb(1, -0.05 * s, 0, 0);
+    for (int k = 0; k < 100; ++k) {
+      world.step(1.0 / 60);
+      errors->insert(errors->end(), t.errors().data, t.errors().data + 10);
+      tails->insert(tails->end(), t.tail_positions().data, t.tail_positions().data + 15);
+    }
+  };
+  std::vector<float> e1, t1, e4, t4, e3, t3, ef, tf;
+  const double origin[3] = {0, 0, 0}, far[3] = {1000, 0, -1000};
+  run(1, origin, &e1, &t1);
+  run(4, origin, &e4, &t4);
+  run(3, origin, &e3, &t3);
+  run(1, far, &ef, &tf);
+  EXPECT_EQ(e1, e4);
+  EXPECT_EQ(e1, ef);
+  for (size_t k = 0; k < e1.size(); ++k) ASSERT_NEAR(e3[k], e1[k], 1e-5) << k;
+  for (size_t k = 0; k < t1.size(); ++k) {
+    ASSERT_NEAR(t4[k], 4 * t1[k], 1e-6) << k;
+    ASSERT_NEAR(t3[k], 3 * t1[k], 3e-5) << k;
+    ASSERT_NEAR(tf[k], t1[k] + far[k % 3], 1e-3) << k;
+  }
+  EXPECT_GT(*std::max_element(e1.begin(), e1.end()), 0.1f);
+}
+
+// A kinematic joint is a fixed anchor: pulls stop there.
+TEST(Trees, KinematicJointAbsorbsPulls) {
+  pendula::World world(awake_world());
+  auto j = chain(5, 0.3);
+  j[2].params.kinematic = 1;
+  pendula::Tree t = world.add_tree(j.data(), 5);
+  t.perturb(4, 0.3, 0, 0);
+  for (int k = 0; k < 60; ++k) {
+    world.step(1.0 / 60);
+    for (int i = 0; i <= 2; ++i) ASSERT_EQ(err(t, i), 0.0) << "joint " << i;
+  }
+  EXPECT_GT(err(t, 3) + err(t, 4), 0.0);
+}
+
+// A settled tree sleeps: no integration, the output is the animation; a push wakes it.
+TEST(Trees, SleepingCostsNothing) {
+  pendula::World world;
+  auto j = chain(6, 0.3, 0.7);
+  pendula::Tree t = world.add_tree(j.data(), 6);
+  t.perturb(5, 0.2, 0, 0);
+  int32_t stats[4];
+  int frames = 0;
+  while (!t.sleeping() && frames < 600) { world.step(1.0 / 60); ++frames; }
+  ASSERT_TRUE(t.sleeping());
+  EXPECT_LT(frames, 240);  // within a few settling times
+  world.step(1.0 / 60);
+  world.stats(stats);
+  EXPECT_EQ(stats[0], 0);
+  EXPECT_EQ(stats[2], 1);
+  EXPECT_EQ(t.settle_time(), 0.0);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(t.output_rotations()[4 * i + 3], 1.f);
+  t.perturb(2, 0.1, 0, 0);
+  world.step(1.0 / 60);
+  world.stats(stats);
+  EXPECT_EQ(stats[1], 1);
+  EXPECT_GT(stats[0], 0);
+}
+
+// settleTime: from the closed form, right after a push it is the settling time left.
+TEST(Trees, SettleTimePredictsTheMeasuredSettling) {
+  for (double zeta : {0.3, 1.0, 1.5}) {
+    pendula::World world(awake_world());
+    pdl_JointDef j = pdltest::pendulum(0.5, zeta);
+    pendula::Tree t = world.add_tree(&j, 1);
+    t.perturb(0, 0.1, 0, 0);
+    EXPECT_TRUE(std::isinf(t.settle_time()));  // a push is pending
+    const double h = 1.0 / 600;
+    world.step(h);
+    const double predicted = t.settle_time();
+    EXPECT_NEAR(predicted, 0.5 - h, 0.01) << zeta;
+    double settled_at = -1;
+    for (int k = 1; k < 1200; ++k) {
+      world.step(h);
+      const double s = t.settle_time(0);
+      if (s == 0.0 && settled_at < 0) settled_at = (k + 1) * h;
+      if (settled_at >= 0) ASSERT_EQ(s, 0.0) << "settled, then not, at " << (k + 1) * h;
+    }
+    EXPECT_NEAR(settled_at, 0.5, 0.01) << zeta;
+  }
+}
+
+TEST(Trees, IterationsBringThePushCloser) {
+  double prev = 1e9;
+  for (int iterations : {1, 2, 4}) {
+    pendula::World world(awake_world());
+    auto j = chain(5, 0.3);
+    pendula::Tree t = world.add_tree(j.data(), 5);
+    ASSERT_EQ(pdl_Tree_SetOptions(t.id(), iterations, -1), PDL_OK);
+    const P3 aim = add(at(t.tail_positions(), 4), P3{0.4, 0.1, 0});
+    t.perturb(4, 0.4, 0.1, 0);
+    world.step(1e-6);
+    const double miss = norm(sub(at(t.tail_positions(), 4), aim));
+    EXPECT_LT(miss, prev) << iterations;
+    prev = miss;
+  }
+  EXPECT_EQ(pdl_Tree_SetOptions(0, 1, 0), PDL_ERR_INVALID_HANDLE);
+}
+
+}  // namespace
