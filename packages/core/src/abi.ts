@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 1;
+export const ABI_VERSION = 2;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -23,7 +23,7 @@ export const FIELD_NAMES = [
   '', 'world', 'tree', 'joint', 'joints', 'parent', 'offset', 'tail', 'settlingTime',
   'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'targetSpace', 'kinematic',
   'integrator', 'settling', 'tolerance', 'maxStep', 'dt', 'displacement', 'rootPosition',
-  'rootRotation', 'view',
+  'rootRotation', 'view', 'iterations', 'aggregate', 'sleep', 'duration',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -37,7 +37,9 @@ export enum View {
 }
 
 /** Byte layouts, checked against `pdl_SizeOf` at load. */
-export const WORLD_DEF = { size: 24, tolerance: 0, maxStep: 8, integrator: 16, settling: 20 } as const;
+export const WORLD_DEF = {
+  size: 40, tolerance: 0, maxStep: 8, integrator: 16, settling: 20, iterations: 24, aggregate: 28, sleep: 32,
+} as const;
 export const JOINT_PARAMS = {
   size: 56, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40,
   targetSpace: 48, kinematic: 52,
@@ -68,11 +70,16 @@ export interface Exports {
   pdl_World_Step(world: number, dt: number): Status;
   pdl_World_GetDef(world: number, out: Ptr): Status;
   pdl_World_TreeCount(world: number): number;
+  pdl_World_GetStats(world: number, out: Ptr): Status;
   pdl_World_AddTree(world: number, joints: Ptr, count: number, rootPosition: Ptr, rootRotation: Ptr): number;
   pdl_Tree_Destroy(tree: number): Status;
   pdl_Tree_JointCount(tree: number): number;
   pdl_Tree_SetRootTransform(tree: number, position: Ptr, rotation: Ptr): Status;
-  pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr): Status;
+  pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr, duration: number): Status;
+  pdl_Tree_Teleport(tree: number, position: Ptr, rotation: Ptr): Status;
+  pdl_Tree_SetOptions(tree: number, iterations: number, aggregate: number): Status;
+  pdl_Tree_SettleTime(tree: number, joint: number): number;
+  pdl_Tree_IsSleeping(tree: number): number;
   pdl_Tree_GetJointParams(tree: number, joint: number, out: Ptr): Status;
   pdl_Tree_SetJointParams(tree: number, joint: number, params: Ptr): Status;
   pdl_Tree_GetView(tree: number, view: number): Ptr;

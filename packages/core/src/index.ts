@@ -20,6 +20,9 @@ export { PendulaError, type PendulaErrorCode } from './errors.js';
 export {
   DEFAULT_JOINT_PARAMS,
   DEFAULT_WORLD_OPTIONS,
+  type Aggregate,
+  type PerturbOptions,
+  type StepStats,
   type Gains,
   type GainsOptions,
   type Integrator,

@@ -1,12 +1,12 @@
 import { WORLD_DEF, type Exports } from './abi.js';
 import { invalidArgument } from './errors.js';
 import { Heap } from './heap.js';
-import { checkOptions, settlingCode } from './validate.js';
+import { aggregateCode, checkOptions, iterationsValue, settlingCode } from './validate.js';
 import type { Gains, GainsOptions, WorldOptions } from './types.js';
 import { World } from './world.js';
 
 const GAINS_KEYS = ['settling', 'tolerance'] as const;
-const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep'] as const;
+const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'iterations', 'aggregate', 'sleep'] as const;
 
 /** A loaded Pendula core (from {@link loadPendula}): makes worlds and computes gains. */
 export class Pendula {
@@ -65,6 +65,12 @@ export class Pendula {
       i32[(def + WORLD_DEF.integrator) >> 2] = code;
     }
     if (options.settling !== undefined) i32[(def + WORLD_DEF.settling) >> 2] = settlingCode(options.settling, 'settling');
+    if (options.iterations !== undefined) i32[(def + WORLD_DEF.iterations) >> 2] = iterationsValue(options.iterations, 'iterations');
+    if (options.aggregate !== undefined) i32[(def + WORLD_DEF.aggregate) >> 2] = aggregateCode(options.aggregate, 'aggregate');
+    if (options.sleep !== undefined) {
+      if (typeof options.sleep !== 'boolean') throw invalidArgument('sleep', 'a boolean', options.sleep);
+      i32[(def + WORLD_DEF.sleep) >> 2] = options.sleep ? 1 : 0;
+    }
     const id = heap.exports.pdl_World_Create(def);
     if (!id) throw heap.lastError();
     return new World(heap, id);

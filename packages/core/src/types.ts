@@ -9,6 +9,12 @@ export type Integrator = 'exact' | 'verlet';
 export type SettlingMode = 'exact' | 'paper';
 /** The frame a joint's target direction is taken in. */
 export type TargetSpace = 'world' | 'parent';
+/**
+ * How a parent combines the pulls of several perturbed children (son pursuit): `'sum'` (the
+ * paper's choice: every pull counts in full), `'average'` (the mean over the children that
+ * pulled), `'mass'` and `'weight'` (means weighted by the children's `mass` or `weight`).
+ */
+export type Aggregate = 'sum' | 'average' | 'mass' | 'weight';
 
 /** Options of `pendula.createWorld()`. Fixed for the world's life. */
 export interface WorldOptions {
@@ -39,6 +45,40 @@ export interface WorldOptions {
    * @default 1/30
    */
   maxStep?: number;
+  /**
+   * Son-pursuit passes per substep, in [1, 16]: 1 is the paper (one backward FABRIK pass); more
+   * bring a pushed mass point closer to where the push aims. Trees may override it.
+   * @default 1
+   */
+  iterations?: number;
+  /** How parents combine their children's pulls; trees may override it. @default 'sum' */
+  aggregate?: Aggregate;
+  /**
+   * Settled trees sleep: their output is the animation and a step costs them no integration.
+   * Turn off to watch every step (tests). @default true
+   */
+  sleep?: boolean;
+}
+
+/** Options of `tree.perturb()`. */
+export interface PerturbOptions {
+  /**
+   * Seconds over which the displacement is spread evenly (a push instead of a jump), in [0, 60].
+   * @default 0
+   */
+  duration?: number;
+}
+
+/** Work done by the last `world.step()`, for tests and profiling. */
+export interface StepStats {
+  /** Joint integrations, summed over substeps (a sleeping tree adds none). */
+  integratedJoints: number;
+  /** Trees awake after the step. */
+  awakeTrees: number;
+  /** Trees asleep after the step. */
+  sleepingTrees: number;
+  /** Substeps the step was split into. */
+  substeps: number;
 }
 
 /** Parameters of one joint; every field may change at run time with `tree.setJointParams`. */
@@ -48,14 +88,15 @@ export interface JointParams {
   /** Damping ratio ζ in [1e-3, 1e3]: < 1 underdamped (overshoots), 1 critical. @default 0.5 */
   dampingRatio?: number;
   /**
-   * λ in [0, 1]: 0 is the paper's superimposed layer (only the deviation of the parent's motion
-   * counts); 1 keeps the mass point in place like a spring bone. Used by father pursuit, which
-   * arrives with pendulum trees. @default 0
+   * λ in [0, 1]: how much the mass point keeps its world position when its anchor moves. 0 is
+   * the paper's superimposed layer: only the deviation part of the parent's motion counts, so
+   * pure animation induces no error. 1 keeps it in place like a spring bone (hair lags when the
+   * character runs; a root reacts to the root transform's motion too). @default 0
    */
   inertia?: number;
-  /** Mass, kg, in [1e-6, 1e6] (for the 'mass' aggregate of trees). @default 1 */
+  /** Mass, kg, in [1e-6, 1e6]: weighs this joint's pull in the parent's 'mass' aggregate. @default 1 */
   mass?: number;
-  /** Branch importance in [0, 1e6] (for the 'weight' aggregate of trees). @default 1 */
+  /** Branch importance in [0, 1e6]: weighs this joint's pull in the 'weight' aggregate. @default 1 */
   weight?: number;
   /** Largest swing error, rad, in [0, π − 0.01]. @default π − 0.01 */
   maxAngle?: number;
@@ -64,7 +105,7 @@ export interface JointParams {
    * local rotation rides on the parent's deviated frame. The same for a root. @default 'world'
    */
   targetSpace?: TargetSpace;
-  /** Pinned to the animation: no error, ignores pushes. @default false */
+  /** Pinned to the animation: no error; a fixed anchor that absorbs its children's pulls. @default false */
   kinematic?: boolean;
 }
 
@@ -88,6 +129,10 @@ export interface TreeDef {
   rootPosition?: Vec3;
   /** World rotation of the root frame, unit quaternion [x, y, z, w]. @default [0, 0, 0, 1] */
   rootRotation?: Quat;
+  /** Son-pursuit passes for this tree, in [1, 16]. @default the world's */
+  iterations?: number;
+  /** How this tree's parents combine their children's pulls. @default the world's */
+  aggregate?: Aggregate;
 }
 
 /** Spring gains per unit mass (multiply k and c by the mass for forces). */
@@ -128,4 +173,7 @@ export const DEFAULT_WORLD_OPTIONS: Readonly<Required<WorldOptions>> = Object.fr
   settling: 'exact',
   tolerance: 0.05,
   maxStep: 1 / 30,
+  iterations: 1,
+  aggregate: 'sum',
+  sleep: true,
 });

@@ -25,6 +25,19 @@ export function settlingCode(value: unknown, path: string): number {
   return code;
 }
 
+export const AGGREGATES = ['sum', 'average', 'mass', 'weight'] as const;
+
+export function aggregateCode(value: unknown, path: string): number {
+  const code = AGGREGATES.indexOf(value as (typeof AGGREGATES)[number]);
+  if (code < 0) throw invalidArgument(path, "'sum', 'average', 'mass' or 'weight'", value);
+  return code;
+}
+
+export function iterationsValue(value: unknown, path: string): number {
+  if (typeof value !== 'number' || !Number.isInteger(value)) throw invalidArgument(path, 'an integer in [1, 16]', value);
+  return value;
+}
+
 /** Throws unless v is an array-like of n numbers (NaN is left for the core to name). */
 export function checkVector(v: unknown, n: number, path: string): asserts v is ArrayLike<number> {
   const ok = v !== null && typeof v === 'object' && (v as ArrayLike<unknown>).length === n;

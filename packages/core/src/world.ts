@@ -1,10 +1,16 @@
 import { JOINT_DEF, View, WORLD_DEF } from './abi.js';
 import { invalidArgument, PendulaError } from './errors.js';
 import type { Heap } from './heap.js';
-import type { Integrator, JointDef, JointParams, Quat, SettlingMode, TreeDef, Vec3, WorldOptions } from './types.js';
-import { checkJointIndex, checkOptions, checkVector, PARAM_KEYS, readJointParams, writeJointParams } from './validate.js';
+import type {
+  Aggregate, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3, WorldOptions,
+} from './types.js';
+import {
+  AGGREGATES, aggregateCode, checkJointIndex, checkOptions, checkVector, iterationsValue, PARAM_KEYS, readJointParams,
+  writeJointParams,
+} from './validate.js';
 
-const TREE_KEYS = ['joints', 'rootPosition', 'rootRotation'] as const;
+const TREE_KEYS = ['joints', 'rootPosition', 'rootRotation', 'iterations', 'aggregate'] as const;
+const PERTURB_KEYS = ['duration'] as const;
 const JOINT_KEYS = ['parent', 'offset', 'tail', ...PARAM_KEYS] as const;
 
 function disposedError(what: string): PendulaError {
@@ -34,6 +40,9 @@ export class World {
       settling: (['exact', 'paper'] as const)[i32[(def + WORLD_DEF.settling) >> 2]!] as SettlingMode,
       tolerance: f64[(def + WORLD_DEF.tolerance) >> 3]!,
       maxStep: f64[(def + WORLD_DEF.maxStep) >> 3]!,
+      iterations: i32[(def + WORLD_DEF.iterations) >> 2]!,
+      aggregate: AGGREGATES[i32[(def + WORLD_DEF.aggregate) >> 2]!] as Aggregate,
+      sleep: i32[(def + WORLD_DEF.sleep) >> 2] === 1,
     });
   }
 
@@ -79,6 +88,11 @@ export class World {
     }
     if (def.rootPosition !== undefined) checkVector(def.rootPosition, 3, 'rootPosition');
     if (def.rootRotation !== undefined) checkVector(def.rootRotation, 4, 'rootRotation');
+    const iterations = def.iterations === undefined ? -1 : iterationsValue(def.iterations, 'iterations');
+    const aggregate = def.aggregate === undefined ? -1 : aggregateCode(def.aggregate, 'aggregate');
+    if (iterations !== -1 && (iterations < 1 || iterations > 16)) {
+      throw new PendulaError('OUT_OF_RANGE', `iterations must be in [1, 16], got ${iterations}`, 'iterations', iterations);
+    }
 
     const bytes = Math.max(1, count) * JOINT_DEF.size;
     const block = heap.exports.pdl_Alloc(bytes + 64);  // joints, then root position and rotation
@@ -103,6 +117,7 @@ export class World {
         def.rootRotation !== undefined ? rot : 0,
       );
       if (!id) throw heap.lastError({ jointArray: true, jointCount: count });
+      heap.check(heap.exports.pdl_Tree_SetOptions(id, iterations, aggregate));  // validated above
       const tree = new Tree(this, id, count);
       this.trees.add(tree);
       return tree;
@@ -119,6 +134,22 @@ export class World {
     const id = this.alive();
     const status = this.heap.exports.pdl_World_Step(id, dt);
     if (status !== 0) throw this.heap.lastError();
+  }
+
+  /**
+   * The work of the last step (a sleeping tree integrates nothing). Pass `target` to reuse an
+   * object instead of allocating one.
+   */
+  stats(target: StepStats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0 }): StepStats {
+    const id = this.alive();
+    const heap = this.heap;
+    heap.check(heap.exports.pdl_World_GetStats(id, heap.scratch));
+    const i32 = heap.i32, at = heap.scratch >> 2;
+    target.integratedJoints = i32[at]!;
+    target.awakeTrees = i32[at + 1]!;
+    target.sleepingTrees = i32[at + 2]!;
+    target.substeps = i32[at + 3]!;
+    return target;
   }
 
   /** Frees the world and all its trees. Safe to call twice. */
@@ -212,17 +243,61 @@ export class Tree {
   }
 
   /**
-   * Displaces the mass point of `joint` by `displacement` (m, world space) at the next step: the
-   * pendulum turns about its anchor toward the displaced point, then springs back. Pushes given
-   * before one step add up. Allocates nothing.
+   * Displaces the mass point of `joint` by `displacement` (m, world space) from the next step on:
+   * the pendulum turns about its anchor toward the displaced point, pulls its ancestors (son
+   * pursuit) and moves its descendants (father pursuit), then springs back. With
+   * `{ duration }` the displacement is spread evenly over that many seconds (a push, not a
+   * jump). Pushes under way on a joint add up. Allocates nothing.
    */
-  perturb(joint: number, displacement: Vec3): void {
+  perturb(joint: number, displacement: Vec3, options?: PerturbOptions): void {
     const id = this.alive();
     checkJointIndex(joint, this.jointCount);
     if (displacement?.length !== 3) checkVector(displacement, 3, 'displacement');
+    let duration = 0;
+    if (options !== undefined) {
+      checkOptions(options, PERTURB_KEYS, 'options');
+      duration = options.duration ?? 0;
+      if (typeof duration !== 'number') throw invalidArgument('duration', 'a number of seconds', duration);
+    }
     const heap = this.world.heap;
     heap.writeF64(heap.scratch, displacement, 3);
-    heap.check(heap.exports.pdl_Tree_Perturb(id, joint, heap.scratch), { jointCount: this.jointCount });
+    heap.check(heap.exports.pdl_Tree_Perturb(id, joint, heap.scratch, duration), { jointCount: this.jointCount });
+  }
+
+  /**
+   * Moves the root to a new transform without any reaction (respawns, teleports, cuts): the
+   * inertia memory moves along rigidly; errors, rates and pushes under way are kept.
+   */
+  teleport(position: Vec3, rotation: Quat): void {
+    const id = this.alive();
+    checkVector(position, 3, 'position');
+    checkVector(rotation, 4, 'rotation');
+    const heap = this.world.heap;
+    const pos = heap.scratch, rot = pos + 24;
+    heap.writeF64(pos, position, 3);
+    heap.writeF64(rot, rotation, 4);
+    heap.check(heap.exports.pdl_Tree_Teleport(id, pos, rot));
+  }
+
+  /**
+   * Seconds until the error of `joint` (default: every joint) stays within the tolerance band
+   * (tolerance times the tree's peak error since it last rested) if nothing else happens, from
+   * the closed-form response: 0 when settled, Infinity while a push is still to be applied.
+   */
+  settleTime(joint?: number): number {
+    const id = this.alive();
+    if (joint !== undefined) checkJointIndex(joint, this.jointCount);
+    return this.world.heap.exports.pdl_Tree_SettleTime(id, joint ?? -1);
+  }
+
+  /** True when `settleTime(joint)` is 0: inside the band and staying there. */
+  isSettled(joint?: number): boolean {
+    return this.settleTime(joint) === 0;
+  }
+
+  /** True while the tree sleeps (settled: its output is the animation, a step costs it nothing). */
+  get sleeping(): boolean {
+    return this.world.heap.exports.pdl_Tree_IsSleeping(this.alive()) === 1;
   }
 
   /** The parameters of `joint`. */
