@@ -1,6 +1,6 @@
 // A single pendulum through the TypeScript API: exact playback, the geometry of a push, views.
 import { describe, expect, it } from 'vitest';
-import { DEFAULT_JOINT_PARAMS } from '@pendula/core';
+import { DEFAULT_JOINT_PARAMS, DEFAULT_WORLD_OPTIONS } from '@pendula/core';
 import { pendula } from './helpers.js';
 
 describe('a pendulum with no perturbation', () => {
@@ -74,7 +74,10 @@ describe('parameters', () => {
     const world = (await pendula()).createWorld();
     const tree = world.addTree({ joints: [{ parent: -1, tail: [0, -1, 0] }] });
     expect(tree.getJointParams(0)).toEqual(DEFAULT_JOINT_PARAMS);
-    expect(world.options).toEqual({ integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30 });
+    expect(world.options).toEqual(DEFAULT_WORLD_OPTIONS);
+    expect(DEFAULT_WORLD_OPTIONS).toEqual({
+      integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, iterations: 1, aggregate: 'sum', sleep: true,
+    });
     world.dispose();
   });
 
