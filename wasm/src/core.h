@@ -76,6 +76,7 @@ struct Tree {
   float* local_out;         // 4n, deviated local rotations
   float* tail_pos;          // 3n, m, world
   float* joint_pos;         // 3n, m, world
+  float* target_pos;        // 3n, m, world: the bar's end on its target direction
 
   // scratch of the step
   float* anim_rot;          // 4n, animated world rotation W_i

@@ -303,6 +303,10 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     jp[2] = float(r[2] + double(anchor.z));
     tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
     tp[2] = float(r[2] + double(tip.z));
+    const V3 aim = add(anchor, mul(qrot(g, V3{0.f, 1.f, 0.f}), len));
+    float* gp = t->target_pos + 3 * i;
+    gp[0] = float(r[0] + double(aim.x)); gp[1] = float(r[1] + double(aim.y));
+    gp[2] = float(r[2] + double(aim.z));
   }
 }
 

@@ -41,6 +41,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->local_out, 4 * n);
   c.take(t->tail_pos, 3 * n);
   c.take(t->joint_pos, 3 * n);
+  c.take(t->target_pos, 3 * n);
   c.take(t->anim_rot, 4 * n);
   c.take(t->pre_rot, 4 * n);
   c.take(t->pre_pos, 3 * n);
@@ -125,6 +126,7 @@ float* tree_view(Tree* t, int32_t view) {
     case PDL_VIEW_JOINT_POSITIONS: return t->joint_pos;
     case PDL_VIEW_ERRORS: return t->err;
     case PDL_VIEW_RATES: return t->rate;
+    case PDL_VIEW_TARGET_POSITIONS: return t->target_pos;
     default: return nullptr;
   }
 }

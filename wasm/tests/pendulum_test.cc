@@ -187,3 +187,22 @@ TEST(Pendulum, RuntimeParameterChangeKeepsTheState) {
 }
 
 }  // namespace
+
+namespace {
+
+// The target position is the bar's end on its target direction: the tail with no error, the
+// rest position while pushed away from it.
+TEST(Pendulum, TargetPositions) {
+  pendula::World world;
+  pdl_JointDef j = pdltest::pendulum(0.5, 0.5, 1.0);
+  pendula::Tree tree = world.add_tree(&j, 1);
+  const pendula::FloatSpan target = tree.view(PDL_VIEW_TARGET_POSITIONS, 3);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(target[c], tree.tail_positions()[c]);
+  tree.perturb(0, 0.5, 0, 0);
+  world.step(1.0 / 60);
+  EXPECT_GT(std::fabs(tree.tail_positions()[0]), 0.1f);
+  EXPECT_NEAR(target[0], 0.f, 1e-6f);
+  EXPECT_NEAR(target[1], -1.f, 1e-6f);
+}
+
+}  // namespace

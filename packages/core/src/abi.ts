@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 2;
+export const ABI_VERSION = 3;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -34,6 +34,7 @@ export enum View {
   JointPositions = 3,
   Errors = 4,
   Rates = 5,
+  TargetPositions = 6,
 }
 
 /** Byte layouts, checked against `pdl_SizeOf` at load. */

@@ -207,7 +207,7 @@ export class Tree {
     const buffer = heap.memoryBuffer;
     if (buffer !== this.buffer) {
       const n = this.jointCount;
-      const per = [4, 4, 3, 3, 2, 2];
+      const per = [4, 4, 3, 3, 2, 2, 3];
       this.views = per.map((k, v) => new Float32Array(buffer, heap.exports.pdl_Tree_GetView(id, v), k * n));
       this.buffer = buffer;
     }
@@ -229,6 +229,11 @@ export class Tree {
   get errors(): Float32Array { return this.view(View.Errors); }
   /** Out: rate of the swing error, rad/s, 2 per joint. */
   get rates(): Float32Array { return this.view(View.Rates); }
+  /**
+   * Out: where each mass point would be on its target direction (zero error), from the deviated
+   * anchor, m, 3 per joint: the paper's figure 3b draws these against `tailPositions`.
+   */
+  get targetPositions(): Float32Array { return this.view(View.TargetPositions); }
 
   /** Sets this frame's root transform: position (m) and unit rotation [x, y, z, w]. Allocates nothing. */
   setRootTransform(position: Vec3, rotation: Quat): void {

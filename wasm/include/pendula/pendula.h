@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 2
+#define PDL_ABI_VERSION 3
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -207,6 +207,8 @@ typedef enum pdl_View {
   PDL_VIEW_JOINT_POSITIONS = 3,  /* out, 3 per joint: world position of the joint (the anchor), m */
   PDL_VIEW_ERRORS = 4,           /* out, 2 per joint: swing error (a, b) in the target frame, rad */
   PDL_VIEW_RATES = 5,            /* out, 2 per joint: its rate, rad/s */
+  PDL_VIEW_TARGET_POSITIONS = 6, /* out, 3 per joint: where the mass point would be on its target
+                                    direction (zero error), from the deviated anchor, m, world */
   PDL_VIEW_COUNT_
 } pdl_View;
 float* pdl_Tree_GetView(pdl_TreeId tree, int32_t view); /* null for an invalid id or view */
