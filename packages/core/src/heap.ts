@@ -59,9 +59,12 @@ export class Heap {
     return errorFromCore(this.dataView, this.exports.pdl_LastError(), ctx);
   }
 
-  /** Throws the core's last failure unless status is Ok. */
-  check(status: Status, ctx?: ErrorContext): void {
-    if (status !== Status.Ok) throw this.lastError(ctx);
+  /**
+   * Throws the core's last failure unless status is Ok. Takes the error context as plain values,
+   * so that the calls that succeed (every frame) allocate nothing.
+   */
+  check(status: Status, jointCount = -1): void {
+    if (status !== Status.Ok) throw this.lastError(jointCount >= 0 ? { jointCount } : {});
   }
 
   /** Writes n numbers of v as doubles at byte address ptr (8-aligned). */

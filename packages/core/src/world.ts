@@ -266,7 +266,7 @@ export class Tree {
     }
     const heap = this.world.heap;
     heap.writeF64(heap.scratch, displacement, 3);
-    heap.check(heap.exports.pdl_Tree_Perturb(id, joint, heap.scratch, duration), { jointCount: this.jointCount });
+    heap.check(heap.exports.pdl_Tree_Perturb(id, joint, heap.scratch, duration), this.jointCount);
   }
 
   /**
@@ -326,7 +326,7 @@ export class Tree {
     const base = heap.scratch;
     heap.check(heap.exports.pdl_Tree_GetJointParams(id, joint, base));
     writeJointParams(heap.f64, heap.i32, base, params, '');
-    heap.check(heap.exports.pdl_Tree_SetJointParams(id, joint, base), { jointCount: this.jointCount });
+    heap.check(heap.exports.pdl_Tree_SetJointParams(id, joint, base), this.jointCount);
   }
 
   /** Frees the tree. Safe to call twice; its views must not be used after. */

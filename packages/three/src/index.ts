@@ -1,12 +1,19 @@
 /**
- * `@pendula/three`: the three.js adapter for `@pendula/core`.
+ * `@pendula/three`: make any three.js `SkinnedMesh` or `Skeleton` react to hits with Pendula's
+ * controllable pendulums, play its animation exactly otherwise, and draw what happens.
  *
- * This is a placeholder. The adapter (a rig over `Skeleton`/`SkinnedMesh`, hits from raycasts,
- * the cloth mesh and a debug helper) lands with its own issue; until then the package only
- * exports its version so that the workspace builds and publishes end to end.
- *
+ * ```ts
+ * import { loadPendula } from '@pendula/core';
+ * import { PendulumRig } from '@pendula/three';
+ * const world = (await loadPendula()).createWorld();
+ * const rig = new PendulumRig(world, skinnedMesh);
+ * // each frame: mixer.update(dt); rig.update(dt);
+ * ```
  * @packageDocumentation
  */
+export { PendulumRig, type PendulumRigOptions, type BoneParamsOption, type RigHit } from './rig.js';
+export { PendulumRigHelper, type PendulumRigHelperOptions } from './helper.js';
+export { createCapsuleBody, type CapsuleBodyOptions } from './capsule.js';
 
 /** Version of this package. */
 export const VERSION = '0.1.0';

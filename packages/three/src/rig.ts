@@ -1,0 +1,441 @@
+import { Bone, Matrix4, Quaternion, Skeleton, SkinnedMesh, Triangle, Vector3 } from 'three';
+import type { Intersection, Object3D, Raycaster } from 'three';
+import { PendulaError } from '@pendula/core';
+import type { Aggregate, JointDef, JointParams, PerturbOptions, Tree, World } from '@pendula/core';
+
+/** Per-bone parameters: a map from bone name, or a function of the bone and its depth (root 0). */
+export type BoneParamsOption =
+  | Readonly<Record<string, JointParams>>
+  | ((bone: Bone, depth: number) => JointParams | undefined);
+
+/** Options of {@link PendulumRig}. */
+export interface PendulumRigOptions {
+  /** Parameters of every bone's pendulum (see `JointParams` of `@pendula/core`). */
+  defaults?: JointParams;
+  /** Per-bone overrides, applied over `defaults` (and over the root's `kinematic`). */
+  bones?: BoneParamsOption;
+  /**
+   * Which child a bone with several children takes as its bar: a map from bone name to child
+   * name, or a function. @default the child with the largest subtree (the first on a tie)
+   */
+  primaryChild?: Readonly<Record<string, string>> | ((bone: Bone, children: readonly Bone[]) => Bone | undefined);
+  /**
+   * The virtual tail of a leaf bone: a fraction of its parent's bar, continuing the line from
+   * the parent to the leaf; or a function giving the tail in the bone's own frame and units.
+   * @default 0.5
+   */
+  leafTail?: number | ((bone: Bone) => ArrayLike<number>);
+  /** The root bone is pinned to the animation (root motion plays as authored). @default true */
+  rootKinematic?: boolean;
+  /** Son-pursuit passes of the rig's trees, in [1, 16]. @default the world's */
+  iterations?: number;
+  /** How the rig's parents combine their children's pulls. @default the world's */
+  aggregate?: Aggregate;
+}
+
+/** The last hit, for the helper's arrow (world space). */
+export interface RigHit {
+  readonly point: Vector3;
+  readonly direction: Vector3;
+  strength: number;
+}
+
+// Module-level temporaries: the per-frame paths allocate nothing.
+const _m = /*@__PURE__*/ new Matrix4();
+const _p = /*@__PURE__*/ new Vector3();
+const _q = /*@__PURE__*/ new Quaternion();
+const _s = /*@__PURE__*/ new Vector3();
+const _a = /*@__PURE__*/ new Vector3();
+const _b = /*@__PURE__*/ new Vector3();
+const _c = /*@__PURE__*/ new Vector3();
+const _bary = /*@__PURE__*/ new Vector3();
+const _dir = /*@__PURE__*/ new Vector3();
+const _position = [0, 0, 0];
+const _rotation = [0, 0, 0, 1];
+const _displacement = [0, 0, 0];
+
+function rigError(message: string, field?: string, value?: unknown): PendulaError {
+  return new PendulaError('INVALID_ARGUMENT', message, field, value);
+}
+
+function isBone(o: Object3D | null | undefined): o is Bone {
+  return !!o && (o as Bone).isBone === true;
+}
+
+/**
+ * A `SkinnedMesh`, `Skeleton` or root `Bone` driven by Pendula: one pendulum per bone, fed by the
+ * animation each frame, writing the deviated rotations back into the bones.
+ *
+ * ```ts
+ * const rig = new PendulumRig(world, skinnedMesh, { defaults: { settlingTime: 0.6 } });
+ * // each frame, after mixer.update(dt):
+ * rig.update(dt);     // capture(), world.step(dt), apply()
+ * ```
+ * With several rigs in one world, call `capture()` on all, `world.step(dt)` once, `apply()` on all.
+ *
+ * Bone rotations come from the animation every frame; bone translations are the ones at
+ * construction (pendulums keep their lengths), except the root's, which is read every frame
+ * (root motion). Build the rig in the rest pose, with the model at its final scale (a uniform
+ * scale on the model is supported; rebuild the rig if it changes).
+ */
+export class PendulumRig {
+  /** The world the rig's trees live in. */
+  readonly world: World;
+  /** The skinned mesh, when the target was one (hits need it). */
+  readonly mesh: SkinnedMesh | null;
+  /** Bones in joint order: parents first, tree after tree. */
+  readonly bones: readonly Bone[];
+  /** One tree per root bone. */
+  readonly trees: readonly Tree[];
+  /** The last hit (world space), or null. */
+  lastHit: RigHit | null = null;
+
+  private readonly roots: Bone[] = [];
+  private readonly firstJoint: Int32Array;  // per tree: index of its first bone in `bones`
+  private readonly jointOfBone = new Map<Bone, number>();
+  private readonly skinJoint: Int32Array;   // skeleton bone index -> rig joint, -1 if none
+  private readonly skinWeight: Float32Array; // scratch of hit(): weight per skeleton bone
+  private readonly parentWorld: (Object3D | null)[] = [];
+  // What apply() last wrote into each bone (NaN: nothing): a bone still holding it was not
+  // animated since, so capture() keeps its last animated rotation instead of feeding the
+  // deviation back in as animation.
+  private written: Float32Array = new Float32Array(0);
+
+  constructor(world: World, target: SkinnedMesh | Skeleton | Bone, options: PendulumRigOptions = {}) {
+    this.world = world;
+    let bones: Bone[];
+    let skeleton: Skeleton | null = null;
+    if ((target as SkinnedMesh).isSkinnedMesh) {
+      this.mesh = target as SkinnedMesh;
+      skeleton = this.mesh.skeleton;
+      bones = skeleton.bones.slice();
+    } else if (target instanceof Skeleton || Array.isArray((target as unknown as Skeleton).bones)) {
+      this.mesh = null;
+      skeleton = target as Skeleton;
+      bones = skeleton.bones.slice();
+    } else if (isBone(target as Object3D)) {
+      this.mesh = null;
+      bones = [];
+      (target as Bone).traverse((o) => { if (isBone(o)) bones.push(o); });
+    } else {
+      throw rigError('PendulumRig target must be a SkinnedMesh, a Skeleton or a Bone', 'target', target);
+    }
+    if (bones.length === 0) throw rigError('PendulumRig target has no bones', 'target', target);
+
+    // Trees: one per root (a bone whose parent is not one of the rig's bones), parents first.
+    const inRig = new Set(bones);
+    const children = new Map<Bone, Bone[]>();
+    for (const b of bones) children.set(b, b.children.filter((c): c is Bone => isBone(c) && inRig.has(c)));
+    const size = new Map<Bone, number>();
+    const subtree = (b: Bone): number => {
+      let n = 1;
+      for (const c of children.get(b)!) n += subtree(c);
+      size.set(b, n);
+      return n;
+    };
+    const ordered: Bone[] = [];
+    const first: number[] = [];
+    for (const b of bones) {
+      if (isBone(b.parent) && inRig.has(b.parent)) continue;
+      subtree(b);
+      this.roots.push(b);
+      first.push(ordered.length);
+      const stack = [b];
+      while (stack.length) {
+        const x = stack.pop()!;
+        ordered.push(x);
+        const cs = children.get(x)!;
+        for (let i = cs.length - 1; i >= 0; i--) stack.push(cs[i]!);
+      }
+    }
+    this.bones = ordered;
+    this.firstJoint = Int32Array.from(first);
+    ordered.forEach((b, i) => this.jointOfBone.set(b, i));
+
+    // The uniform scale that bone units carry into world units: the root's parent's world scale
+    // times the bones' own scales down the chain.
+    const scaleOf = new Map<Bone, number>();
+    const depthOf = new Map<Bone, number>();
+    const uniform = (s: Vector3, what: string): number => {
+      if (Math.abs(s.x - s.y) > 1e-4 * Math.abs(s.x) || Math.abs(s.x - s.z) > 1e-4 * Math.abs(s.x)) {
+        throw rigError(`PendulumRig needs a uniform scale, but ${what} has scale (${s.x}, ${s.y}, ${s.z})`, 'scale', s.toArray());
+      }
+      return s.x;
+    };
+    const trees: Tree[] = [];
+    for (let t = 0; t < this.roots.length; t++) {
+      const root = this.roots[t]!;
+      const parent = root.parent;
+      this.parentWorld.push(parent);
+      let base = 1;
+      if (parent) {
+        parent.updateWorldMatrix(true, false);
+        parent.matrixWorld.decompose(_p, _q, _s);
+        base = uniform(_s, `the parent '${parent.name || parent.type}' of root bone '${root.name}'`);
+      }
+      const end = t + 1 < first.length ? first[t + 1]! : ordered.length;
+      const joints: JointDef[] = [];
+      const barLength: number[] = [];
+      for (let i = first[t]!; i < end; i++) {
+        const b = ordered[i]!;
+        const pb = isBone(b.parent) && inRig.has(b.parent) ? b.parent : null;
+        const s = (pb ? scaleOf.get(pb)! : base) * uniform(b.scale, `bone '${b.name}'`);
+        scaleOf.set(b, s);
+        const parentScale = pb ? scaleOf.get(pb)! : base;
+        const depth = pb ? depthOf.get(pb)! + 1 : 0;
+        depthOf.set(b, depth);
+        const tail = this.tailOf(b, children.get(b)!, size, s, pb ? barLength[this.jointOfBone.get(pb)! - first[t]!]! : 0, options);
+        barLength.push(Math.hypot(tail[0]!, tail[1]!, tail[2]!));
+        const params: JointParams = { ...options.defaults };
+        if (!pb) params.kinematic = options.rootKinematic ?? true;
+        const own = typeof options.bones === 'function' ? options.bones(b, depth) : options.bones?.[b.name];
+        if (own) Object.assign(params, own);
+        joints.push({
+          ...params,
+          parent: pb ? this.jointOfBone.get(pb)! - first[t]! : -1,
+          offset: pb ? [b.position.x * parentScale, b.position.y * parentScale, b.position.z * parentScale] : [0, 0, 0],
+          tail,
+        });
+      }
+      const tree = world.addTree({
+        joints,
+        ...(options.iterations !== undefined ? { iterations: options.iterations } : {}),
+        ...(options.aggregate !== undefined ? { aggregate: options.aggregate } : {}),
+      });
+      trees.push(tree);
+    }
+    this.trees = trees;
+
+    const skinBones = skeleton ? skeleton.bones : [];
+    this.skinJoint = new Int32Array(skinBones.length).fill(-1);
+    skinBones.forEach((b, k) => { this.skinJoint[k] = this.jointOfBone.get(b) ?? -1; });
+    this.skinWeight = new Float32Array(skinBones.length);
+    this.written = new Float32Array(4 * ordered.length).fill(Number.NaN);
+    this.capture();
+  }
+
+  /** The bar of bone b, in world units in its own frame. */
+  private tailOf(
+    b: Bone, cs: readonly Bone[], size: Map<Bone, number>, scale: number, parentBar: number, options: PendulumRigOptions,
+  ): number[] {
+    let primary: Bone | undefined;
+    const choice = options.primaryChild;
+    if (typeof choice === 'function') primary = choice(b, cs);
+    else if (choice && choice[b.name] !== undefined) primary = cs.find((c) => c.name === choice[b.name]);
+    if (primary === undefined && cs.length) primary = cs.reduce((best, c) => (size.get(c)! > size.get(best)! ? c : best), cs[0]!);
+    if (primary && primary.position.lengthSq() > 0) {
+      return [primary.position.x * scale, primary.position.y * scale, primary.position.z * scale];
+    }
+    if (typeof options.leafTail === 'function') {
+      const t = options.leafTail(b);
+      return [t[0]! * scale, t[1]! * scale, t[2]! * scale];
+    }
+    // Continue the line from the parent to this bone, in this bone's frame.
+    const fraction = options.leafTail ?? 0.5;
+    const length = parentBar > 0 ? fraction * parentBar : 0.1 * Math.abs(scale);
+    _dir.copy(b.position);
+    if (_dir.lengthSq() === 0) _dir.set(0, 1, 0);
+    _dir.applyQuaternion(_q.copy(b.quaternion).invert()).normalize().multiplyScalar(length);
+    return [_dir.x, _dir.y, _dir.z];
+  }
+
+  /** Copies the animated local rotations and each root's transform into the world. */
+  capture(): void {
+    const bones = this.bones;
+    for (let t = 0; t < this.trees.length; t++) {
+      const tree = this.trees[t]!;
+      const root = this.roots[t]!;
+      const parent = this.parentWorld[t]!;
+      if (parent) {
+        parent.updateWorldMatrix(true, false);
+        _m.copy(parent.matrixWorld);
+        _m.decompose(_p, _q, _s);
+        _p.copy(root.position).applyMatrix4(_m);
+      } else {
+        _p.copy(root.position);
+        _q.identity();
+      }
+      _position[0] = _p.x; _position[1] = _p.y; _position[2] = _p.z;
+      _rotation[0] = _q.x; _rotation[1] = _q.y; _rotation[2] = _q.z; _rotation[3] = _q.w;
+      tree.setRootTransform(_position, _rotation);
+      const local = tree.localRotations;
+      const from = this.firstJoint[t]!;
+      const n = tree.jointCount;
+      const w = this.written;
+      for (let j = 0; j < n; j++) {
+        const q = bones[from + j]!.quaternion;
+        const k = 4 * (from + j);
+        if (q.x === w[k] && q.y === w[k + 1] && q.z === w[k + 2] && q.w === w[k + 3]) continue;
+        local[4 * j] = q.x; local[4 * j + 1] = q.y; local[4 * j + 2] = q.z; local[4 * j + 3] = q.w;
+        w[k] = Number.NaN;  // the bone holds the animation's rotation now
+      }
+    }
+  }
+
+  /**
+   * Writes the deviated local rotations into `bone.quaternion` and updates the bones' world
+   * matrices (parents first), which skinning and raycasts read.
+   */
+  apply(): void {
+    const bones = this.bones;
+    for (let t = 0; t < this.trees.length; t++) {
+      const tree = this.trees[t]!;
+      const out = tree.outputRotations, local = tree.localRotations;
+      const from = this.firstJoint[t]!;
+      const n = tree.jointCount;
+      for (let j = 0; j < n; j++) {
+        const k = 4 * j;
+        // An undeviated joint outputs its input verbatim: leave the animation's own (double)
+        // quaternion untouched, so that the bone plays the animation exactly.
+        const wk = 4 * (from + j);
+        if (out[k] === local[k] && out[k + 1] === local[k + 1] && out[k + 2] === local[k + 2] && out[k + 3] === local[k + 3]) {
+          if (this.written[wk] === this.written[wk]) {
+            // Deviated last frame, not now, and not animated since: restore the animated rotation.
+            bones[from + j]!.quaternion.fromArray(local, k);
+            this.written[wk] = Number.NaN;
+          }
+          continue;
+        }
+        bones[from + j]!.quaternion.fromArray(out, k);
+        this.written[wk] = out[k]!; this.written[wk + 1] = out[k + 1]!;
+        this.written[wk + 2] = out[k + 2]!; this.written[wk + 3] = out[k + 3]!;
+      }
+      for (let j = 0; j < n; j++) {
+        const b = bones[from + j]!;
+        b.updateMatrix();
+        const p = b.parent;
+        if (p) b.matrixWorld.multiplyMatrices(p.matrixWorld, b.matrix);
+        else b.matrixWorld.copy(b.matrix);
+        b.matrixWorldNeedsUpdate = false;
+      }
+    }
+  }
+
+  /** `capture()`, `world.step(dt)`, `apply()`: the whole frame of a rig alone in its world. */
+  update(dt: number): void {
+    this.capture();
+    this.world.step(dt);
+    this.apply();
+  }
+
+  /** The joint (index into `bones`) of a bone, or -1. */
+  jointOf(bone: Bone): number {
+    return this.jointOfBone.get(bone) ?? -1;
+  }
+
+  /** Pushes the mass point of `bone`'s pendulum by `displacement` (world units). */
+  hitBone(bone: Bone, displacement: Vector3 | ArrayLike<number>, options?: PerturbOptions): void {
+    const j = this.jointOfBone.get(bone);
+    if (j === undefined) throw rigError(`bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
+    const d = displacement as Vector3;
+    if (d.isVector3) { _displacement[0] = d.x; _displacement[1] = d.y; _displacement[2] = d.z; }
+    else { const a = displacement as ArrayLike<number>; _displacement[0] = a[0]!; _displacement[1] = a[1]!; _displacement[2] = a[2]!; }
+    this.perturbJoint(j, _displacement, options);
+  }
+
+  private perturbJoint(j: number, displacement: ArrayLike<number>, options?: PerturbOptions): void {
+    let t = this.firstJoint.length - 1;
+    while (this.firstJoint[t]! > j) t--;
+    this.trees[t]!.perturb(j - this.firstJoint[t]!, displacement, options);
+  }
+
+  /**
+   * The bones that skin a point of the mesh surface, with their weights (summing to 1): the skin
+   * weights of the hit face's three vertices, blended by the point's barycentric coordinates
+   * on the skinned (animated) triangle. Fills and returns `bones` and `weights` (reused arrays).
+   */
+  skinningAt(intersection: Intersection, bones: Bone[] = [], weights: number[] = []): { bones: Bone[]; weights: number[] } {
+    const mesh = this.mesh;
+    if (!mesh) throw rigError('this rig has no SkinnedMesh: use hitBone()', 'target');
+    const object = intersection.object as SkinnedMesh;
+    if (object !== mesh && object.skeleton !== mesh.skeleton) {
+      throw rigError('the intersection is not with a mesh skinned by this rig', 'intersection.object', object.name);
+    }
+    const face = intersection.face;
+    if (!face) throw rigError('the intersection has no face (raycast a mesh, not points or lines)', 'intersection.face');
+    const geometry = object.geometry;
+    const skinIndex = geometry.getAttribute('skinIndex');
+    const skinWeight = geometry.getAttribute('skinWeight');
+    if (!skinIndex || !skinWeight) throw rigError('the mesh has no skinIndex/skinWeight attributes', 'intersection.object');
+    const bary = (intersection as { barycoord?: Vector3 }).barycoord;
+    if (bary) {
+      _bary.copy(bary);
+    } else {
+      object.getVertexPosition(face.a, _a);
+      object.getVertexPosition(face.b, _b);
+      object.getVertexPosition(face.c, _c);
+      object.worldToLocal(_p.copy(intersection.point));
+      Triangle.getBarycoord(_p, _a, _b, _c, _bary);
+    }
+    const acc = this.skinWeight;
+    acc.fill(0);
+    const vertices = [face.a, face.b, face.c];
+    const w3 = [_bary.x, _bary.y, _bary.z];
+    let total = 0;
+    for (let v = 0; v < 3; v++) {
+      for (let k = 0; k < skinIndex.itemSize; k++) {
+        const w = skinWeight.getComponent(vertices[v]!, k) * Math.max(0, w3[v]!);
+        if (w <= 0) continue;
+        acc[skinIndex.getComponent(vertices[v]!, k)] += w;
+        total += w;
+      }
+    }
+    bones.length = 0;
+    weights.length = 0;
+    const skin = object.skeleton.bones;
+    for (let k = 0; k < acc.length; k++) {
+      if (acc[k]! <= 0 || this.skinJoint[k]! < 0) continue;
+      bones.push(skin[k]!);
+      weights.push(acc[k]! / total);
+    }
+    return { bones, weights };
+  }
+
+  /**
+   * A hit where a ray met the body: every bone that skins the point is pushed along `direction`
+   * by `strength` (world units) times its skin weight there. Returns the number of bones pushed.
+   */
+  hit(intersection: Intersection, direction: Vector3, strength: number, options?: PerturbOptions): number {
+    if (!(strength >= 0) || !Number.isFinite(strength)) throw rigError(`strength must be a finite number >= 0, got ${strength}`, 'strength', strength);
+    if (direction.lengthSq() === 0 || !Number.isFinite(direction.lengthSq())) {
+      throw rigError(`direction must be a finite non-zero vector, got (${direction.x}, ${direction.y}, ${direction.z})`, 'direction', direction.toArray());
+    }
+    const { bones, weights } = this.skinningAt(intersection, _hitBones, _hitWeights);
+    _dir.copy(direction).normalize();
+    for (let i = 0; i < bones.length; i++) {
+      const k = strength * weights[i]!;
+      _displacement[0] = _dir.x * k; _displacement[1] = _dir.y * k; _displacement[2] = _dir.z * k;
+      this.perturbJoint(this.jointOfBone.get(bones[i]!)!, _displacement, options);
+    }
+    if (this.lastHit) {
+      this.lastHit.point.copy(intersection.point);
+      this.lastHit.direction.copy(_dir);
+      this.lastHit.strength = strength;
+    } else {
+      this.lastHit = { point: intersection.point.clone(), direction: _dir.clone(), strength };
+    }
+    return bones.length;
+  }
+
+  /**
+   * Raycasts the rig's mesh on its animated surface: its bounding sphere is recomputed from the
+   * current pose first (three.js caches it from whatever pose it first saw, and misses a body
+   * that has moved out of it).
+   */
+  raycast(raycaster: Raycaster, target: Intersection[] = []): Intersection[] {
+    const mesh = this.mesh;
+    if (!mesh) throw rigError('this rig has no SkinnedMesh to raycast', 'target');
+    mesh.updateWorldMatrix(true, false);
+    mesh.computeBoundingSphere();
+    mesh.computeBoundingBox();
+    return raycaster.intersectObject(mesh, false, target);
+  }
+
+  /** Frees the rig's trees (the world stays). */
+  dispose(): void {
+    for (const tree of this.trees) tree.dispose();
+  }
+}
+
+const _hitBones: Bone[] = [];
+const _hitWeights: number[] = [];

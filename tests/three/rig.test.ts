@@ -1,0 +1,225 @@
+// PendulumRig on procedural skinned columns: structure, exact playback, hits from raycasts on the
+// animated surface, return to the animation, scale, no allocation per frame.
+import { describe, expect, it } from 'vitest';
+import { AnimationMixer, Group, Quaternion, Raycaster, Vector3 } from 'three';
+import { PendulaError, type World } from '@pendula/core';
+import { PendulumRig, PendulumRigHelper } from '@pendula/three';
+import { allocationsDuring } from '../allocations.js';
+import { pendula } from '../core/helpers.js';
+import { skinnedColumn, swayClip } from './fixtures.js';
+
+async function world(options = {}): Promise<World> {
+  return (await pendula()).createWorld(options);
+}
+
+const errorOf = (rig: PendulumRig, j: number): number => Math.hypot(rig.trees[0]!.errors[2 * j]!, rig.trees[0]!.errors[2 * j + 1]!);
+
+describe('PendulumRig structure', () => {
+  it('makes one joint per bone, bars toward the primary child, a half-length virtual tail at leaves, a kinematic root', async () => {
+    const w = await world();
+    const { mesh, bones } = skinnedColumn(4, 0.5);
+    const rig = new PendulumRig(w, mesh, { defaults: { dampingRatio: 0.4 }, bones: { bone2: { settlingTime: 0.9 } } });
+    expect(rig.bones).toEqual(bones);
+    expect(rig.trees).toHaveLength(1);
+    const tree = rig.trees[0]!;
+    expect(tree.jointCount).toBe(4);
+    expect(tree.getJointParams(0).kinematic).toBe(true);
+    expect(tree.getJointParams(1)).toMatchObject({ kinematic: false, dampingRatio: 0.4, settlingTime: 0.5 });
+    expect(tree.getJointParams(2).settlingTime).toBe(0.9);
+    // joint positions at 0, 0.5, 1, 1.5 m; the leaf's virtual tail is half its parent's bar.
+    expect(Array.from(tree.jointPositions)).toEqual([0, 0, 0, 0, 0.5, 0, 0, 1, 0, 0, 1.5, 0]);
+    expect(Array.from(tree.tailPositions.subarray(9))).toEqual([0, 1.75, 0]);
+    w.dispose();
+  });
+
+  it('takes per-bone parameters from a function of bone and depth', async () => {
+    const w = await world();
+    const { mesh } = skinnedColumn(5, 0.2);
+    const rig = new PendulumRig(w, mesh, { bones: (_b, depth) => ({ settlingTime: 0.2 + 0.1 * depth }) });
+    expect([1, 2, 3, 4].map((j) => rig.trees[0]!.getJointParams(j).settlingTime)).toEqual([0.3, 0.4, 0.5, 0.6].map((x) => expect.closeTo(x, 12)));
+    w.dispose();
+  });
+
+  it('rejects a non-uniform scale and a target without bones, with a PendulaError', async () => {
+    const w = await world();
+    const { mesh } = skinnedColumn(3, 0.5);
+    const g = new Group();
+    g.scale.set(1, 2, 1);
+    g.add(mesh);
+    expect(() => new PendulumRig(w, mesh)).toThrow(/uniform scale/);
+    expect(() => new PendulumRig(w, new Group() as never)).toThrow(PendulaError);
+    expect(w.treeCount).toBe(0);
+    w.dispose();
+  });
+});
+
+describe('playback and hits', () => {
+  it('with no hit, 1,000 frames leave every bone exactly as the animation puts it', async () => {
+    const w = await world();
+    const a = skinnedColumn(6, 0.3), b = skinnedColumn(6, 0.3);
+    const clip = swayClip(a.bones);
+    const mixA = new AnimationMixer(a.mesh), mixB = new AnimationMixer(b.mesh);
+    mixA.clipAction(clip).play();
+    mixB.clipAction(clip).play();
+    const rig = new PendulumRig(w, a.mesh, { defaults: { dampingRatio: 0.3 } });
+    for (let f = 0; f < 1000; f++) {
+      mixA.update(1 / 60);
+      mixB.update(1 / 60);
+      rig.update(1 / 60);
+      for (let i = 0; i < 6; i++) {
+        const qa = a.bones[i]!.quaternion, qb = b.bones[i]!.quaternion;
+        if (!(Object.is(qa.x, qb.x) && Object.is(qa.y, qb.y) && Object.is(qa.z, qb.z) && Object.is(qa.w, qb.w))) {
+          throw new Error(`frame ${f} bone ${i}: ${qa.toArray()} != ${qb.toArray()}`);
+        }
+      }
+    }
+    w.dispose();
+  });
+
+  it('a raycast hit finds the bones skinning the point on the animated surface and pushes them', async () => {
+    const w = await world({ sleep: false });
+    const { mesh, bones } = skinnedColumn(4, 0.5);
+    const rig = new PendulumRig(w, mesh, { defaults: { settlingTime: 0.5, dampingRatio: 0.5 } });
+    // Bend the column: its root turns 90 degrees about Z, so the body lies along -X.
+    bones[0]!.quaternion.setFromAxisAngle(new Vector3(0, 0, 1), Math.PI / 2);
+    rig.update(1 / 60);
+    const ray = new Raycaster(new Vector3(-1.15, 0, 5), new Vector3(0, 0, -1));
+    const hits = rig.raycast(ray);
+    expect(hits.length).toBeGreaterThan(0);                 // the bent body is hit ...
+    const upright = rig.raycast(new Raycaster(new Vector3(0, 1.15, 5), new Vector3(0, 0, -1)));
+    expect(upright).toHaveLength(0);                         // ... not where the bind pose was
+    // At 1.15 m along the body, between the centres of bone1 (0.75 m) and bone2 (1.25 m).
+    const { bones: under, weights } = rig.skinningAt(hits[0]!);
+    expect(under.map((b) => b.name)).toEqual(['bone1', 'bone2']);
+    expect(weights[0]).toBeCloseTo(0.2, 4);
+    expect(weights[1]).toBeCloseTo(0.8, 4);
+    const n = rig.hit(hits[0]!, new Vector3(0, 0, -1), 0.2);
+    expect(n).toBe(2);
+    rig.update(1 / 60);
+    expect(errorOf(rig, 2)).toBeGreaterThan(0.05);          // pushed
+    expect(errorOf(rig, 1)).toBeGreaterThan(1e-4);          // its father is pulled (son pursuit)
+    expect(errorOf(rig, 3)).toBeGreaterThan(1e-3);          // its son follows (father pursuit)
+    expect(errorOf(rig, 0)).toBe(0);                        // the kinematic root does not move
+    w.dispose();
+  });
+
+  it('blends bones by skin weight between segments', async () => {
+    const w = await world();
+    const { mesh } = skinnedColumn(4, 0.5);
+    const rig = new PendulumRig(w, mesh);
+    rig.update(1 / 60);
+    // At 0.95 m: 40% of the way from bone1's centre (0.75 m) to bone2's (1.25 m).
+    const hit = rig.raycast(new Raycaster(new Vector3(0, 0.95, 5), new Vector3(0, 0, -1)))[0]!;
+    const { bones, weights } = rig.skinningAt(hit);
+    expect(bones.map((b) => b.name)).toEqual(['bone1', 'bone2']);
+    expect(weights[0]).toBeCloseTo(0.6, 2);
+    expect(weights[1]).toBeCloseTo(0.4, 2);
+    w.dispose();
+  });
+
+  it('returns to the animation after a hit, and un-animated bones return exactly to their pose', async () => {
+    const w = await world();
+    const { mesh, bones } = skinnedColumn(5, 0.3);
+    const rest = bones.map((b) => b.quaternion.clone());
+    const rig = new PendulumRig(w, mesh, { defaults: { settlingTime: 0.4, dampingRatio: 0.6 } });
+    rig.hitBone(bones[3]!, new Vector3(0.2, 0, 0.1));
+    let peak = 0, settledAt = -1;
+    for (let f = 0; f < 600; f++) {
+      rig.update(1 / 60);
+      const worst = Math.max(...bones.map((b, i) => b.quaternion.angleTo(rest[i]!)));
+      peak = Math.max(peak, worst);
+      if (worst > 0.05 * peak) settledAt = -1;
+      else if (settledAt < 0) settledAt = (f + 1) / 60;
+    }
+    expect(peak).toBeGreaterThan(0.1);
+    expect(settledAt).toBeGreaterThan(0);
+    expect(settledAt).toBeLessThan(3 * 0.4 + 0.5);           // chains re-excite each other: longer than Ts
+    expect(rig.trees[0]!.sleeping).toBe(true);
+    for (let i = 0; i < 5; i++) expect(bones[i]!.quaternion.equals(rest[i]!)).toBe(true);
+    w.dispose();
+  });
+
+  it('reacts the same at any model scale: a model scaled by 0.01 or 100, hit 0.01 or 100 times as hard', async () => {
+    const reaction = async (s: number): Promise<number[]> => {
+      const w = await world({ sleep: false });
+      const { mesh, bones } = skinnedColumn(4, 0.5);
+      const g = new Group();
+      g.scale.setScalar(s);
+      g.rotation.set(0.3, 0.2, 0.1);
+      g.position.set(5 * s, 0, -2 * s);
+      g.add(mesh);
+      g.updateMatrixWorld(true);
+      const rig = new PendulumRig(w, mesh);
+      rig.hitBone(bones[2]!, new Vector3(0.15 * s, 0, 0.05 * s));
+      const out: number[] = [];
+      for (let f = 0; f < 60; f++) {
+        rig.update(1 / 60);
+        for (let j = 0; j < 4; j++) out.push(errorOf(rig, j));
+      }
+      w.dispose();
+      return out;
+    };
+    const one = await reaction(1), small = await reaction(0.01), big = await reaction(100);
+    expect(Math.max(...one)).toBeGreaterThan(0.1);
+    for (let k = 0; k < one.length; k++) {
+      expect(Math.abs(small[k]! - one[k]!)).toBeLessThan(1e-4);
+      expect(Math.abs(big[k]! - one[k]!)).toBeLessThan(1e-4);
+    }
+  });
+
+  it('rejects bad hits with a clear error', async () => {
+    const w = await world();
+    const { mesh, bones } = skinnedColumn(3, 0.5);
+    const rig = new PendulumRig(w, mesh);
+    const other = skinnedColumn(3, 0.5);
+    rig.update(1 / 60);
+    const hit = new PendulumRig(w, other.mesh).raycast(new Raycaster(new Vector3(0, 0.7, 5), new Vector3(0, 0, -1)))[0]!;
+    expect(() => rig.hit(hit, new Vector3(1, 0, 0), 0.1)).toThrow(/not with a mesh skinned by this rig/);
+    const own = rig.raycast(new Raycaster(new Vector3(0, 0.7, 5), new Vector3(0, 0, -1)))[0]!;
+    expect(() => rig.hit(own, new Vector3(0, 0, 0), 0.1)).toThrow(/direction must be a finite non-zero vector/);
+    expect(() => rig.hit(own, new Vector3(1, 0, 0), Number.NaN)).toThrow(/strength must be a finite number/);
+    expect(() => rig.hitBone(other.bones[1]!, [1, 0, 0])).toThrow(/is not part of this rig/);
+    expect(rig.trees[0]!.settleTime()).toBe(0);  // nothing was pushed
+    void bones;
+    w.dispose();
+  });
+});
+
+// The allocation tests run the built packages (dist/, made by `npm test` before vitest), the code
+// users run: vitest's module transform of the sources adds allocations of its own.
+describe('per-frame cost', () => {
+  const ours = /\/packages\/(core|three)\//;
+
+  it('allocates nothing per frame: 10,000 frames of capture, step, apply and helper', async () => {
+    const core = await import('../../packages/core/dist/index.js');
+    const three = await import('../../packages/three/dist/index.js');
+    const w = (await core.loadPendula()).createWorld({ sleep: false });
+    const { mesh, bones } = skinnedColumn(8, 0.2);
+    const mixer = new AnimationMixer(mesh);
+    mixer.clipAction(swayClip(bones)).play();
+    const rig = new three.PendulumRig(w as never, mesh);  // dist types name src types: cast
+    const helper = new three.PendulumRigHelper(rig);
+    let f = 0;
+    const frame = (): void => {
+      mixer.update(1 / 60);  // three's own: it allocates a little, not counted
+      if (++f % 1000 === 0) rig.hitBone(bones[5]!, [0.05, 0, 0]);  // keeps it moving
+      rig.update(1 / 60);
+      helper.update();
+    };
+    const found = await allocationsDuring(frame, 10000, ours);
+    expect(Math.hypot(rig.trees[0]!.errors[10]!, rig.trees[0]!.errors[11]!)).toBeGreaterThan(0);  // reacting
+    // Under 1 byte per frame: a single object per frame would be over 16.
+    expect(found.bytes, found.stacks.join('\n')).toBeLessThan(10000);
+    helper.dispose();
+    w.dispose();
+  });
+
+  it('the measurement sees an allocation when there is one', async () => {
+    const core = await import('../../packages/core/dist/index.js');
+    const w = (await core.loadPendula()).createWorld();
+    const tree = w.addTree({ joints: [{ parent: -1, tail: [0, 1, 0] }] });
+    const found = await allocationsDuring(() => { tree.getJointParams(0); }, 2000, ours);  // a fresh object per call
+    expect(found.bytes).toBeGreaterThan(2000 * 32);
+    w.dispose();
+  });
+});
