@@ -27,6 +27,16 @@ export interface PendulumRigOptions {
   leafTail?: number | ((bone: Bone) => ArrayLike<number>);
   /** The root bone is pinned to the animation (root motion plays as authored). @default true */
   rootKinematic?: boolean;
+  /**
+   * Bones whose bar is shorter than this fraction of the skeleton's size (the diagonal of its
+   * joints' bounding box) are pinned to the animation (kinematic): fingers, face bones and
+   * twist helpers are too short to show a swing, and father pursuit would flip them (a 1 cm
+   * bar whose anchor moves 5 cm turns by 80 degrees). A pinned bone keeps its animated local
+   * rotation (`kinematic` in `'parent'` space): it rides on its parent. 0 pins none; `bones`
+   * overrides win.
+   * @default 0.03
+   */
+  pinShorterThan?: number;
   /** Son-pursuit passes of the rig's trees, in [1, 16]. @default the world's */
   iterations?: number;
   /** How the rig's parents combine their children's pulls. @default the world's */
@@ -162,6 +172,15 @@ export class PendulumRig {
       }
       return s.x;
     };
+    // The skeleton's size, for pinShorterThan: the diagonal of its joints' world bounding box.
+    const lo = new Vector3(Infinity, Infinity, Infinity), hi = new Vector3(-Infinity, -Infinity, -Infinity);
+    for (const b of ordered) {
+      b.updateWorldMatrix(true, false);
+      _p.setFromMatrixPosition(b.matrixWorld);
+      lo.min(_p);
+      hi.max(_p);
+    }
+    const pinBelow = (options.pinShorterThan ?? 0.03) * hi.distanceTo(lo);
     const trees: Tree[] = [];
     for (let t = 0; t < this.roots.length; t++) {
       const root = this.roots[t]!;
@@ -185,9 +204,14 @@ export class PendulumRig {
         const depth = pb ? depthOf.get(pb)! + 1 : 0;
         depthOf.set(b, depth);
         const tail = this.tailOf(b, children.get(b)!, size, s, pb ? barLength[this.jointOfBone.get(pb)! - first[t]!]! : 0, options);
-        barLength.push(Math.hypot(tail[0]!, tail[1]!, tail[2]!));
+        const bar = Math.hypot(tail[0]!, tail[1]!, tail[2]!);
+        barLength.push(bar);
         const params: JointParams = { ...options.defaults };
         if (!pb) params.kinematic = options.rootKinematic ?? true;
+        else if (bar < pinBelow) {
+          params.kinematic = true;         // pinned to its animated local rotation:
+          params.targetSpace = 'parent';  // it rides on its (deviated) parent
+        }
         const own = typeof options.bones === 'function' ? options.bones(b, depth) : options.bones?.[b.name];
         if (own) Object.assign(params, own);
         joints.push({
