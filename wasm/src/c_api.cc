@@ -149,6 +149,7 @@ PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* 
   p->mass = 1.0;
   p->weight = 1.0;
   p->max_angle = kPi - 0.01;
+  p->wind = 1.0;
   p->target_space = PDL_SPACE_WORLD;
   p->kinematic = 0;
 }
@@ -233,6 +234,39 @@ PDL_EXPORT(pdl_World_GetStats) pdl_Status pdl_World_GetStats(pdl_WorldId id, int
   return ok();
 }
 
+PDL_EXPORT(pdl_World_SetWind)
+pdl_Status pdl_World_SetWind(pdl_WorldId id, const pdl_WindDef* def, uint32_t seed) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (!def) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_WIND_DIRECTION);
+  pdl_Status s;
+  if ((s = check_vector(def->direction, 3, PDL_FIELD_WIND_DIRECTION, -1, 1e6))) return s;
+  if ((s = check_range(def->strength, 0.0, 1e3, PDL_FIELD_WIND_STRENGTH, -1))) return s;
+  if ((s = check_range(def->gustiness, 0.0, 1.0, PDL_FIELD_GUSTINESS, -1))) return s;
+  if ((s = check_range(def->gust_frequency, 0.0, 100.0, PDL_FIELD_GUST_FREQUENCY, -1))) return s;
+  const double* d = def->direction;
+  const double len = sqrt_d(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (def->strength > 0.0 && !(len > 1e-9))
+    return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_WIND_DIRECTION, -1, -1, len, 1e-9, 1e6);
+  Wind& wind = w->wind;
+  for (int c = 0; c < 3; ++c) wind.dir[c] = def->strength > 0.0 ? float(d[c] / len) : 0.f;
+  wind.strength = def->strength;
+  wind.gustiness = def->gustiness;
+  wind.gust_frequency = def->gust_frequency;
+  wind.seed = seed;
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_GetWindAcceleration)
+pdl_Status pdl_World_GetWindAcceleration(pdl_WorldId id, double* out) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_NONE);
+  const V3 a = wind_at(w->wind, w->time);
+  out[0] = a.x; out[1] = a.y; out[2] = a.z;
+  return ok();
+}
+
 PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) {
   World* w = get_world(id);
   if (!w) return PDL_ERR_INVALID_HANDLE;
@@ -243,7 +277,7 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   int32_t integrated = 0, awake = 0;
   for (int32_t k = 0; k < w->tree_count; ++k) {
     Tree* t = static_cast<Tree*>(g_trees.find(w->trees[k]));
-    tree_step(t, w->def, h, n);
+    tree_step(t, w->def, h, n, w->wind, w->time);
     integrated += t->integrated;
     awake += t->awake;
   }
@@ -251,6 +285,7 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   w->stats[1] = awake;
   w->stats[2] = w->tree_count - awake;
   w->stats[3] = n;
+  w->time += double(h) * double(n);
   return ok();
 }
 

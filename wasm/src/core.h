@@ -24,6 +24,7 @@ pdl_Status ok();
 const pdl_ErrorInfo* last_error();
 
 // ---- validation of defs, shared by creation and run-time changes ----
+pdl_Status check_range(double v, double min, double max, pdl_Field field, int32_t joint);
 pdl_Status check_world_def(const pdl_WorldDef& def);
 pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
 pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit);
@@ -90,13 +91,26 @@ struct Tree {
   float* pull_weight;       // n, son pursuit: sum of the children's aggregate weights
   float* hit;               // 3n, this substep's own push, m
   float* goal;              // 3n, where this substep's push puts the mass point (iterations > 1)
-  uint8_t* pulled;          // n, a push or a child's pull reached the joint this substep
+  uint8_t* pulled;          // n, this substep: 1 a push or a child's pull reached the joint (a
+                            //     jump), 2 inertia holds its mass off the pre-pose (a drift)
   uint8_t* changed;         // n, the forward pass moved the joint's frame (D or A)
   uint8_t* deviated;        // n, D_i differs from W_i (some error on the way from the root)
 };
 
+// The world's wind, ready for the step.
+struct Wind {
+  float dir[3];             // unit direction
+  double strength;          // m/s^2; 0: no wind
+  double gustiness, gust_frequency;
+  uint32_t seed;
+};
+// The acceleration at time t (s), m/s^2.
+V3 wind_at(const Wind& w, double t);
+
 struct World {
   pdl_WorldDef def;
+  Wind wind;
+  double time;              // s, advanced by every step
   uint32_t* trees;          // ids of the trees, in creation order
   int32_t tree_count;
   int32_t tree_capacity;
@@ -114,7 +128,8 @@ pdl_Status tree_validate(const pdl_JointDef* joints, int32_t count);
 void tree_set_params(Tree* tree, const pdl_WorldDef& world_def, int32_t joint,
                      const pdl_JointParams& params);
 void tree_update_flags(Tree* tree);  // has_inertia, after parameters change
-void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps);
+// Advances the tree by `substeps` substeps of h, from world time t0, under the wind.
+void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps, const Wind& wind, double t0);
 void tree_pose(Tree* tree);  // outputs of the current state and animation, without advancing
 void tree_teleport(Tree* tree, const double* position, Q4 rotation);
 void tree_reexpress(Tree* tree, int32_t joint, const pdl_JointParams& next);

@@ -99,15 +99,27 @@ double natural_frequency(double ts, double zeta, bool paper, double tol) {
 
 TransitionD exact_transition_d(double w0, double zeta, double h) {
   // The unit-frequency response over the dimensionless time w0 h; S scales by 1 / w0.
-  const EC_ES r = response(zeta, w0 * h);
+  const double tau = w0 * h;
+  const EC_ES r = response(zeta, tau);
   const double es = r.es / w0;
   const double a = zeta * w0;
-  return TransitionD{r.ec + a * es, es, -(w0 * w0) * es, r.ec - a * es};
+  const double p00 = r.ec + a * es;
+  // 1 - p00 = tau^2/2 - zeta tau^3/3 - (1 - 4 zeta^2) tau^4/24 + O(tau^5), the Taylor series of
+  // the unit step response (its 2nd, 3rd and 4th derivatives at 0 are -1, 2 zeta, 1 - 4 zeta^2).
+  const double t2 = tau * tau;
+  const double one_minus = tau < 1e-3 ? t2 * (0.5 - tau * (zeta / 3.0 + tau * (1.0 - 4.0 * zeta * zeta) / 24.0))
+                                      : 1.0 - p00;
+  return TransitionD{p00, es, -(w0 * w0) * es, r.ec - a * es, one_minus};
 }
 
 Transition exact_transition(double w0, double zeta, double h) {
   const TransitionD d = exact_transition_d(w0, zeta, h);
-  return Transition{float(d.p00), float(d.p01), float(d.p10), float(d.p11)};
+  // D = A^-1 (P - I) (1, 0) = ((2 zeta w0 (1 - p00) - p10) / w0^2, p00 - 1);
+  // F = A^-1 (P - I) (0, 1) = ((1 - p00) / w0^2, p01)  (using 1 - p11 - 2 zeta w0 p01 = 1 - p00).
+  const double k = 1.0 / (w0 * w0);
+  return Transition{float(d.p00), float(d.p01), float(d.p10), float(d.p11),
+                    float((2.0 * zeta * w0 * d.one_minus_p00 - d.p10) * k), float(-d.one_minus_p00),
+                    float(d.one_minus_p00 * k), float(d.p01)};
 }
 
 double response_bound(double w0, double zeta, double x, double v) {
@@ -139,12 +151,12 @@ int verlet_substeps(double w0, double h) {
   return int(c < n ? c + 1.0 : c);
 }
 
-void verlet_step(float w0, float zeta, float h, int substeps, float* x, float* v) {
+void verlet_step(float w0, float zeta, float h, int substeps, float force, float* x, float* v) {
   const float hs = h / float(substeps);
   const float k = w0 * w0, c = 2.f * zeta * w0;
   float xs = *x, vs = *v;
   for (int i = 0; i < substeps; ++i) {
-    const float acc = -(k * xs + c * vs);
+    const float acc = force - (k * xs + c * vs);
     const float x1 = xs + hs * vs + (hs * hs) * acc;  // = 2 x - x_prev + h^2 a
     vs = (x1 - xs) / hs;
     xs = x1;

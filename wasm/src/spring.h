@@ -17,9 +17,14 @@ double unit_settling_time(double zeta, double tol);
 // exact: w0 = T1(zeta, tol) / ts. paper (eq. 1): w0 = -ln(tol) / (zeta ts).
 double natural_frequency(double ts, double zeta, bool paper, double tol);
 
-// Closed-form transition of the oscillator over h: [x, v](t + h) = P(h) [x, v](t). 16 bytes.
-struct Transition { float p00, p01, p10, p11; };
-struct TransitionD { double p00, p01, p10, p11; };  // the same in double, for queries
+// Closed-form transition of the oscillator over h, with two constant inputs held over the step:
+// a drift r of the error (dx/dt = v + r) and a forcing f of its rate (dv/dt = f - w0^2 x - 2 zeta w0 v):
+//   [x, v](t + h) = P(h) [x, v](t) + D(h) r + F(h) f,
+// where, with A the system matrix, D = (integral of P) (1, 0) = A^-1 (P - I) (1, 0) and
+// F = A^-1 (P - I) (0, 1). Both are computed in double from 1 - p00, which is taken from its
+// series at small w0 h (it is 1e-11 at h = 1 us), so that small steps keep their inputs. 32 bytes.
+struct Transition { float p00, p01, p10, p11, d0, d1, f0, f1; };
+struct TransitionD { double p00, p01, p10, p11, one_minus_p00; };  // in double, for queries
 TransitionD exact_transition_d(double w0, double zeta, double h);
 Transition exact_transition(double w0, double zeta, double h);
 
@@ -32,7 +37,8 @@ double response_bound(double w0, double zeta, double x, double v);
 // damper needs): x1 = 2 x - x_prev + h^2 a, v = (x - x_prev) / h, substepped so that
 // w0 * h <= 0.5 (its stability needs w0 h < 2 undamped; 0.5 keeps the damping honest).
 int verlet_substeps(double w0, double h);
-void verlet_step(float w0, float zeta, float h, int substeps, float* x, float* v);
+// force: a constant acceleration of the error over the step (wind), rad/s^2.
+void verlet_step(float w0, float zeta, float h, int substeps, float force, float* x, float* v);
 
 }  // namespace pdl
 

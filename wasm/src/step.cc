@@ -48,26 +48,35 @@ inline float flush(float x) { return (x < kFlush && x > -kFlush) ? 0.f : x; }
 // below what shows (0.1 mm at the end of a 1 m bar), so snapping to zero is invisible.
 constexpr float kSleepAngle = 1e-4f;
 
-inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float* a, float* b,
-                      float* va, float* vb) {
+// fa, fb: a constant forcing of each error component over the step (wind), rad/s^2.
+// ra, rb: a constant drift of each error over the step, rad/s: father pursuit spread over the
+// step in which the anchor moved, instead of a jump at its start (see forward_pass).
+inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float fa, float fb,
+                      float ra, float rb, float* a, float* b, float* va, float* vb) {
   const pdl_JointParams& p = t->params[i];
   if (wd.integrator == PDL_INTEGRATOR_EXACT) {
     if (t->phi_h[i] != h) {
       t->phi[i] = exact_transition(t->w0[i], p.damping_ratio, h);
       t->phi_h[i] = h;
     }
+    // [e, v] <- P [e, v] + D r + F f: exact for inputs constant over the step (spring.h).
     const Transition m = t->phi[i];
-    const float a1 = m.p00 * *a + m.p01 * *va, va1 = m.p10 * *a + m.p11 * *va;
-    const float b1 = m.p00 * *b + m.p01 * *vb, vb1 = m.p10 * *b + m.p11 * *vb;
+    const float a1 = m.p00 * *a + m.p01 * *va + m.d0 * ra + m.f0 * fa;
+    const float va1 = m.p10 * *a + m.p11 * *va + m.d1 * ra + m.f1 * fa;
+    const float b1 = m.p00 * *b + m.p01 * *vb + m.d0 * rb + m.f0 * fb;
+    const float vb1 = m.p10 * *b + m.p11 * *vb + m.d1 * rb + m.f1 * fb;
     *a = a1; *va = va1; *b = b1; *vb = vb1;
   } else {
     if (t->verlet_h[i] != h) {
       t->verlet_n[i] = verlet_substeps(t->w0[i], h);
       t->verlet_h[i] = h;
     }
+    // The paper's scheme takes the pursuit as a jump at the start of the step.
+    *a += ra * h;
+    *b += rb * h;
     const float w0 = float(t->w0[i]), zeta = float(p.damping_ratio);
-    verlet_step(w0, zeta, h, t->verlet_n[i], a, va);
-    verlet_step(w0, zeta, h, t->verlet_n[i], b, vb);
+    verlet_step(w0, zeta, h, t->verlet_n[i], fa, a, va);
+    verlet_step(w0, zeta, h, t->verlet_n[i], fb, b, vb);
   }
   *a = flush(*a); *b = flush(*b); *va = flush(*va); *vb = flush(*vb);
 }
@@ -147,7 +156,7 @@ void pre_pose(Tree* t) {
       // forward pass turns the bar from the new anchor toward it.
       const V3 mem = vload(t->memory + 3 * i);
       held = add(b1, mul(sub(mem, b1), float(prm.inertia)));
-      moved = same3(&held.x, &b1.x) ? 0 : 1;
+      moved = same3(&held.x, &b1.x) ? 0 : 2;  // held by inertia: a drift, not a jump
     }
     vstore(t->mass + 3 * i, held);
     t->pulled[i] = moved;
@@ -227,7 +236,8 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits) {
 }
 
 // 3. Father pursuit, integrating when `advance`; the last pass also writes the outputs.
-void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs) {
+void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind) {
+  const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
   const int32_t n = t->count;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
@@ -256,16 +266,37 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     if (prm.kinematic) {
       a = b = va = vb = 0.f;
     } else {
+      float ra = 0.f, rb = 0.f;  // father pursuit as a drift over the step
       if (t->pulled[i] || parent_changed) {
         // The mass is held; the bar from the new anchor to it gives the error.
         const V3 d = sub(vload(t->mass + 3 * i), anchor);
         if (length(d) > 1e-6f * len) {
-          swing_error(qrot(qconj(g), d), &a, &b);
-          clamp_swing(float(prm.max_angle), &a, &b, &va, &vb);
+          float na, nb;
+          swing_error(qrot(qconj(g), d), &na, &nb);
+          if (t->pulled[i] != 1 && advance && h > 0.f) {
+            // Only the anchor (or the root, with inertia) moved: it moved during this step, so
+            // its effect is spread over it as a constant drift rather than a jump at its start.
+            // This makes chains converge to the continuous motion at second order in h: a rope
+            // differs by millimetres between 30 and 144 Hz instead of centimetres.
+            ra = (na - a) / h;
+            rb = (nb - b) / h;
+          } else {
+            a = na;
+            b = nb;
+            clamp_swing(float(prm.max_angle), &a, &b, &va, &vb);
+          }
         }
       }
-      if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f)) {
-        integrate(t, wd, i, h, &a, &b, &va, &vb);
+      // Wind: the acceleration's components along the bar's two swing directions (the target
+      // frame's X and Z), over the bar's length, force the two angles.
+      float fa = 0.f, fb = 0.f;
+      if (windy && prm.wind > 0.0) {
+        const float k = float(prm.wind) / len;
+        fa = k * dot(wind, qrot(g, V3{1.f, 0.f, 0.f}));
+        fb = k * dot(wind, qrot(g, V3{0.f, 0.f, 1.f}));
+      }
+      if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f)) {
+        integrate(t, wd, i, h, fa, fb, ra, rb, &a, &b, &va, &vb);
         clamp_swing(float(prm.max_angle), &a, &b, &va, &vb);
         ++t->integrated;
       }
@@ -384,13 +415,13 @@ void tree_pose(Tree* t) {
   pre_pose(t);
   memset(t->pulled, 0, size_t(t->count));
   memset(t->changed, 0, size_t(t->count));
-  forward_pass(t, pdl_WorldDef{}, 0.f, false, true);
+  forward_pass(t, pdl_WorldDef{}, 0.f, false, true, V3{0.f, 0.f, 0.f});
 }
 
-void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps) {
+void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const Wind& wind, double t0) {
   t->integrated = 0;
   if (!t->awake) {
-    if (has_pushes(t) || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
+    if (has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
       follow_root(t);
       tree_pose(t);
@@ -406,20 +437,21 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps) {
     memset(t->changed, 0, size_t(t->count));
     bool pushed = false;
     for (int32_t i = 0; i < 3 * t->count; ++i) pushed = pushed || t->hit[i] != 0.f;
+    const V3 air = wind_at(wind, t0 + (double(s) + 0.5) * double(h));  // held over the substep
     if (pushed && iterations > 1) {
       aim_goals(t);
       for (int32_t k = 1; k < iterations; ++k) {
         backward_pass(t, wd, t->hit);
-        forward_pass(t, wd, h, false, false);
+        forward_pass(t, wd, h, false, false, air);
         residual_hits(t);
         adopt_pose(t);
         memset(t->changed, 0, size_t(t->count));
       }
     }
     if (pushed) backward_pass(t, wd, t->hit);
-    forward_pass(t, wd, h, true, last);
+    forward_pass(t, wd, h, true, last, air);
   }
-  if (wd.sleep && try_sleep(t)) tree_pose(t);
+  if (wd.sleep && wind.strength == 0.0 && try_sleep(t)) tree_pose(t);
 }
 
 void tree_teleport(Tree* t, const double* position, Q4 rotation) {

@@ -63,12 +63,16 @@ const pdl_ErrorInfo* last_error() { return &g_error; }
 // ---- validation ----
 namespace {
 
+}  // namespace
+
 // A finite value in [min, max]: NaN and +-Inf are invalid arguments, the rest out of range.
 pdl_Status check_range(double v, double min, double max, pdl_Field field, int32_t joint) {
   if (!is_finite(v)) return fail(PDL_ERR_INVALID_ARGUMENT, field, joint, -1, v, min, max);
   if (v < min || v > max) return fail(PDL_ERR_OUT_OF_RANGE, field, joint, -1, v, min, max);
   return PDL_OK;
 }
+
+namespace {
 
 pdl_Status check_enum(int32_t v, int32_t count, pdl_Field field, int32_t joint) {
   if (v < 0 || v >= count) return fail(PDL_ERR_INVALID_ARGUMENT, field, joint, -1, v, 0, count - 1);
@@ -102,6 +106,7 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t j) {
   if ((s = check_range(p.mass, 1e-6, 1e6, PDL_FIELD_MASS, j))) return s;
   if ((s = check_range(p.weight, 0.0, 1e6, PDL_FIELD_WEIGHT, j))) return s;
   if ((s = check_range(p.max_angle, 0.0, kMaxAngleLimit, PDL_FIELD_MAX_ANGLE, j))) return s;
+  if ((s = check_range(p.wind, 0.0, 1e3, PDL_FIELD_WIND, j))) return s;
   if ((s = check_enum(p.target_space, 2, PDL_FIELD_TARGET_SPACE, j))) return s;
   if ((s = check_enum(p.kinematic, 2, PDL_FIELD_KINEMATIC, j))) return s;
   return PDL_OK;

@@ -32,8 +32,8 @@ TEST(Api, AbiVersionAndSizes) {
   EXPECT_EQ(pdl_AbiVersion(), PDL_ABI_VERSION);
   EXPECT_EQ(pdl_SizeOf(0), int32_t(sizeof(pdl_WorldDef)));
   EXPECT_EQ(pdl_SizeOf(2), int32_t(sizeof(pdl_JointDef)));
-  EXPECT_EQ(sizeof(pdl_JointDef), 112u);  // the TypeScript layer writes this layout
-  EXPECT_EQ(sizeof(pdl_JointParams), 56u);
+  EXPECT_EQ(sizeof(pdl_JointDef), 120u);  // the TypeScript layer writes this layout
+  EXPECT_EQ(sizeof(pdl_JointParams), 64u);
   EXPECT_EQ(sizeof(pdl_WorldDef), 40u);
   EXPECT_EQ(sizeof(pdl_ErrorInfo), 40u);
   EXPECT_EQ(pdl_SizeOf(9), -1);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "spring.h"
 #include "testing.h"
 
 namespace {
@@ -203,6 +204,40 @@ TEST(Pendulum, TargetPositions) {
   EXPECT_GT(std::fabs(tree.tail_positions()[0]), 0.1f);
   EXPECT_NEAR(target[0], 0.f, 1e-6f);
   EXPECT_NEAR(target[1], -1.f, 1e-6f);
+}
+
+}  // namespace
+
+namespace {
+
+// Wind on a single pendulum is a constant forcing integrated exactly: the same state at t = 1 s
+// whatever the frame rate, relaxing to the steady angle a / (L w0^2).
+TEST(Pendulum, WindIsExactAtAnyFrameRate) {
+  double ref = 0;
+  for (int hz : {1000, 7, 30, 144}) {
+    pendula::World world;
+    pdl_JointDef j = pdltest::pendulum(0.6, 0.3, 0.5);
+    pendula::Tree tree = world.add_tree(&j, 1);
+    const pdl_WindDef wind = {{1, 0, 0}, 2.0, 0.0, 0.0};
+    ASSERT_EQ(pdl_World_SetWind(world.id(), &wind, 1), PDL_OK);
+    for (int k = 0; k < hz; ++k) world.step(1.0 / hz);
+    if (hz == 1000) { ref = tree.errors()[0]; continue; }
+    EXPECT_NEAR(tree.errors()[0], ref, 2e-6) << hz;
+  }
+  pendula::World world;
+  pdl_JointDef j = pdltest::pendulum(0.6, 0.7, 0.5);
+  pendula::Tree tree = world.add_tree(&j, 1);
+  const pdl_WindDef wind = {{0, 0, 3}, 2.0, 0.0, 0.0};
+  ASSERT_EQ(pdl_World_SetWind(world.id(), &wind, 1), PDL_OK);
+  for (int k = 0; k < 300; ++k) world.step(1.0 / 60);
+  const double w0 = pdl::unit_settling_time(0.7, 0.05) / 0.6;
+  // Toward world +Z: the b angle; the hanging bar's target frame (+Y turned by pi about X onto
+  // -Y) has its Z along world -Z, hence the sign.
+  EXPECT_NEAR(tree.errors()[1], -2.0 / (0.5 * w0 * w0), 1e-5);
+  EXPECT_GT(tree.tail_positions()[2], 0.01f);
+  EXPECT_EQ(tree.errors()[0], 0.f);
+  const pdl_WindDef bad = {{0, 0, 0}, 1.0, 0.0, 0.0};
+  EXPECT_EQ(pdl_World_SetWind(world.id(), &bad, 1), PDL_ERR_OUT_OF_RANGE);
 }
 
 }  // namespace

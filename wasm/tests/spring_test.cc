@@ -90,7 +90,7 @@ TEST(Spring, VerletTracksTheExactSolution) {
   EXPECT_EQ(pdl::verlet_substeps(w0, 1.0 / 10), 2);
   EXPECT_EQ(pdl::verlet_substeps(100.0, 1.0 / 30), 7);
   float x = 1, v = 0;
-  for (int i = 0; i < 1000; ++i) pdl::verlet_step(float(w0), float(zeta), 1e-3f, 1, &x, &v);
+  for (int i = 0; i < 1000; ++i) pdl::verlet_step(float(w0), float(zeta), 1e-3f, 1, 0.f, &x, &v);
   const pdl::Transition p = pdl::exact_transition(w0, zeta, 1.0);
   EXPECT_NEAR(x, p.p00, 5e-3);
 }

@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 3;
+export const ABI_VERSION = 4;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -23,7 +23,8 @@ export const FIELD_NAMES = [
   '', 'world', 'tree', 'joint', 'joints', 'parent', 'offset', 'tail', 'settlingTime',
   'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'targetSpace', 'kinematic',
   'integrator', 'settling', 'tolerance', 'maxStep', 'dt', 'displacement', 'rootPosition',
-  'rootRotation', 'view', 'iterations', 'aggregate', 'sleep', 'duration',
+  'rootRotation', 'view', 'iterations', 'aggregate', 'sleep', 'duration', 'wind', 'wind.direction',
+  'wind.strength', 'wind.gustiness', 'wind.gustFrequency',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -42,10 +43,11 @@ export const WORLD_DEF = {
   size: 40, tolerance: 0, maxStep: 8, integrator: 16, settling: 20, iterations: 24, aggregate: 28, sleep: 32,
 } as const;
 export const JOINT_PARAMS = {
-  size: 56, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40,
-  targetSpace: 48, kinematic: 52,
+  size: 64, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
+  targetSpace: 56, kinematic: 60,
 } as const;
-export const JOINT_DEF = { size: 112, offset: 0, tail: 24, params: 48, parent: 104 } as const;
+export const JOINT_DEF = { size: 120, offset: 0, tail: 24, params: 48, parent: 112 } as const;
+export const WIND_DEF = { size: 48, direction: 0, strength: 24, gustiness: 32, gustFrequency: 40 } as const;
 export const ERROR_INFO = {
   size: 40, status: 0, field: 4, joint: 8, component: 12, value: 16, min: 24, max: 32,
 } as const;
@@ -72,6 +74,8 @@ export interface Exports {
   pdl_World_GetDef(world: number, out: Ptr): Status;
   pdl_World_TreeCount(world: number): number;
   pdl_World_GetStats(world: number, out: Ptr): Status;
+  pdl_World_SetWind(world: number, wind: Ptr, seed: number): Status;
+  pdl_World_GetWindAcceleration(world: number, out: Ptr): Status;
   pdl_World_AddTree(world: number, joints: Ptr, count: number, rootPosition: Ptr, rootRotation: Ptr): number;
   pdl_Tree_Destroy(tree: number): Status;
   pdl_Tree_JointCount(tree: number): number;

@@ -33,5 +33,6 @@ export {
   type TargetSpace,
   type TreeDef,
   type Vec3,
+  type WindOptions,
   type WorldOptions,
 } from './types.js';

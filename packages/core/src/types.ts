@@ -60,6 +60,24 @@ export interface WorldOptions {
   sleep?: boolean;
 }
 
+/**
+ * The world's wind: an acceleration `direction · strength · (1 + gustiness · n(t · gustFrequency))`
+ * on every mass point (times each joint's `wind` response), with n a smooth seeded noise in
+ * [-1, 1]. Integrated exactly as a forcing held over each substep.
+ */
+export interface WindOptions {
+  /** Where it blows, any non-zero vector. @default [1, 0, 0] */
+  direction?: Vec3;
+  /** m/s², in [0, 1e3]; 0 stops the wind. */
+  strength: number;
+  /** In [0, 1]: 0 steady, 1 gusts between calm and twice the strength. @default 0.5 */
+  gustiness?: number;
+  /** Hz, in [0, 100]: how fast gusts come and go. @default 0.5 */
+  gustFrequency?: number;
+  /** Picks the gusts (same seed, same gusts). @default 1 */
+  seed?: number;
+}
+
 /** Options of `tree.perturb()`. */
 export interface PerturbOptions {
   /**
@@ -100,6 +118,8 @@ export interface JointParams {
   weight?: number;
   /** Largest swing error, rad, in [0, π − 0.01]. @default π − 0.01 */
   maxAngle?: number;
+  /** Response to the world's wind, in [0, 1e3]: 0 ignores it, 1 takes its full acceleration. @default 1 */
+  wind?: number;
   /**
    * `'world'` (the paper): the target is the animated world direction. `'parent'`: the animated
    * local rotation rides on the parent's deviated frame. The same for a root. @default 'world'
@@ -163,6 +183,7 @@ export const DEFAULT_JOINT_PARAMS: Readonly<Required<JointParams>> = Object.free
   mass: 1,
   weight: 1,
   maxAngle: Math.PI - 0.01,
+  wind: 1,
   targetSpace: 'world',
   kinematic: false,
 });

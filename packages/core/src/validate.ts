@@ -58,10 +58,10 @@ export function checkJointIndex(joint: unknown, count: number): asserts joint is
 }
 
 export const PARAM_KEYS = [
-  'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'targetSpace', 'kinematic',
+  'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'targetSpace', 'kinematic',
 ] as const;
 
-const NUMERIC = ['settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle'] as const;
+const NUMERIC = ['settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind'] as const;
 
 /**
  * Writes the given fields of p over a pdl_JointParams at byte address base (prefilled with the
@@ -94,6 +94,7 @@ export function readJointParams(f64: Float64Array, i32: Int32Array, base: number
     mass: f64[(base + JOINT_PARAMS.mass) >> 3]!,
     weight: f64[(base + JOINT_PARAMS.weight) >> 3]!,
     maxAngle: f64[(base + JOINT_PARAMS.maxAngle) >> 3]!,
+    wind: f64[(base + JOINT_PARAMS.wind) >> 3]!,
     targetSpace: i32[(base + JOINT_PARAMS.targetSpace) >> 2] === 1 ? 'parent' : 'world',
     kinematic: i32[(base + JOINT_PARAMS.kinematic) >> 2] === 1,
   };

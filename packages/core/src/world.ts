@@ -1,8 +1,9 @@
-import { JOINT_DEF, View, WORLD_DEF } from './abi.js';
+import { JOINT_DEF, View, WIND_DEF, WORLD_DEF } from './abi.js';
 import { invalidArgument, PendulaError } from './errors.js';
 import type { Heap } from './heap.js';
 import type {
-  Aggregate, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3, WorldOptions,
+  Aggregate, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3, WindOptions,
+  WorldOptions,
 } from './types.js';
 import {
   AGGREGATES, aggregateCode, checkJointIndex, checkOptions, checkVector, iterationsValue, PARAM_KEYS, readJointParams,
@@ -11,6 +12,7 @@ import {
 
 const TREE_KEYS = ['joints', 'rootPosition', 'rootRotation', 'iterations', 'aggregate'] as const;
 const PERTURB_KEYS = ['duration'] as const;
+const WIND_KEYS = ['direction', 'strength', 'gustiness', 'gustFrequency', 'seed'] as const;
 const JOINT_KEYS = ['parent', 'offset', 'tail', ...PARAM_KEYS] as const;
 
 function disposedError(what: string): PendulaError {
@@ -134,6 +136,45 @@ export class World {
     const id = this.alive();
     const status = this.heap.exports.pdl_World_Step(id, dt);
     if (status !== 0) throw this.heap.lastError();
+  }
+
+  /**
+   * Sets the wind (or stops it with `null` or strength 0); wakes every tree. Takes effect at the
+   * next step; a tree in wind does not sleep.
+   * ```ts
+   * world.setWind({ direction: [1, 0, 0.3], strength: 3, gustiness: 0.6, gustFrequency: 0.4 });
+   * ```
+   */
+  setWind(wind: WindOptions | null): void {
+    const id = this.alive();
+    const heap = this.heap;
+    const def = heap.scratch;
+    const w = wind ?? { strength: 0 };
+    checkOptions(w, WIND_KEYS, 'wind');
+    const direction = w.direction ?? [1, 0, 0];
+    checkVector(direction, 3, 'wind.direction');
+    const numbers = { strength: w.strength, gustiness: w.gustiness ?? 0.5, gustFrequency: w.gustFrequency ?? 0.5 };
+    for (const [key, v] of Object.entries(numbers)) if (typeof v !== 'number') throw invalidArgument(`wind.${key}`, 'a number', v);
+    const seed = w.seed ?? 1;
+    if (typeof seed !== 'number' || !Number.isInteger(seed) || seed < 0 || seed > 0xffffffff) {
+      throw invalidArgument('wind.seed', 'an integer in [0, 2^32)', seed);
+    }
+    heap.writeF64(def + WIND_DEF.direction, direction, 3);
+    const f64 = heap.f64;
+    f64[(def + WIND_DEF.strength) >> 3] = numbers.strength;
+    f64[(def + WIND_DEF.gustiness) >> 3] = numbers.gustiness;
+    f64[(def + WIND_DEF.gustFrequency) >> 3] = numbers.gustFrequency;
+    heap.check(heap.exports.pdl_World_SetWind(id, def, seed >>> 0));
+  }
+
+  /** The wind's acceleration now (m/s², world space), written into `target`. */
+  windAcceleration(target: number[] | Float64Array = [0, 0, 0]): number[] | Float64Array {
+    const id = this.alive();
+    const heap = this.heap;
+    heap.check(heap.exports.pdl_World_GetWindAcceleration(id, heap.scratch));
+    const f64 = heap.f64, at = heap.scratch >> 3;
+    target[0] = f64[at]!; target[1] = f64[at + 1]!; target[2] = f64[at + 2]!;
+    return target;
   }
 
   /**

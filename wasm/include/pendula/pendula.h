@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 3
+#define PDL_ABI_VERSION 4
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -68,6 +68,11 @@ typedef enum pdl_Field {
   PDL_FIELD_AGGREGATE = 26,
   PDL_FIELD_SLEEP = 27,
   PDL_FIELD_DURATION = 28,
+  PDL_FIELD_WIND = 29,           /* a joint's wind response */
+  PDL_FIELD_WIND_DIRECTION = 30,
+  PDL_FIELD_WIND_STRENGTH = 31,
+  PDL_FIELD_GUSTINESS = 32,
+  PDL_FIELD_GUST_FREQUENCY = 33,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -117,7 +122,7 @@ typedef struct pdl_WorldDef {
   int32_t reserved_;  /* set by pdl_DefaultWorldDef */
 } pdl_WorldDef;
 
-/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). */
+/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 64 bytes. */
 typedef struct pdl_JointParams {
   double settling_time; /* Ts, s, in [1e-3, 1e3]. Default 0.5. */
   double damping_ratio; /* zeta, in [1e-3, 1e3]; < 1 underdamped, 1 critical. Default 0.5. */
@@ -125,11 +130,12 @@ typedef struct pdl_JointParams {
   double mass;          /* kg, in [1e-6, 1e6]. Default 1. */
   double weight;        /* branch importance for the 'weight' aggregate, in [0, 1e6]. Default 1. */
   double max_angle;     /* rad, in [0, pi - 0.01]: the swing error is clamped to it. Default pi - 0.01. */
+  double wind;          /* response to the world's wind, in [0, 1e3]: 0 none, 1 the full acceleration. Default 1. */
   int32_t target_space; /* pdl_TargetSpace. Default PDL_SPACE_WORLD. */
   int32_t kinematic;    /* 0 or 1: pinned to the animation. Default 0. */
 } pdl_JointParams;
 
-/* One joint of a new tree. Fill with pdl_DefaultJointDef(). */
+/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 120 bytes. */
 typedef struct pdl_JointDef {
   double offset[3];     /* m, position in the parent's frame (a root: in the root transform's frame) */
   double tail[3];       /* m, the pendulum bar in the joint's own frame; length >= 1e-6 */
@@ -165,6 +171,21 @@ pdl_Status pdl_World_Destroy(pdl_WorldId world); /* also destroys its trees */
 pdl_Status pdl_World_Step(pdl_WorldId world, double dt); /* dt in (0, 1] s */
 pdl_Status pdl_World_GetDef(pdl_WorldId world, pdl_WorldDef* out);
 int32_t pdl_World_TreeCount(pdl_WorldId world); /* -1 for an invalid id */
+/* Wind: an acceleration field acting on every mass point (times the joint's `wind` response),
+ * integrated in the exact integrator as a forcing term held over each substep. The acceleration
+ * is direction * strength * (1 + gustiness * n(t * gust_frequency)), with n a smooth seeded noise
+ * in [-1, 1]. 48 bytes. */
+typedef struct pdl_WindDef {
+  double direction[3];   /* any non-zero vector (normalised), or all zero with strength 0 */
+  double strength;       /* m/s^2, in [0, 1e3]. 0: no wind. */
+  double gustiness;      /* in [0, 1]: 0 steady, 1 gusts from 0 to twice the strength */
+  double gust_frequency; /* Hz, in [0, 100]: how fast gusts come and go */
+} pdl_WindDef;
+/* Sets (or, with strength 0, stops) the world's wind; wakes its trees. seed picks the gusts. */
+pdl_Status pdl_World_SetWind(pdl_WorldId world, const pdl_WindDef* wind, uint32_t seed);
+/* The wind acceleration at the world's current time (3, m/s^2), for drawing and tests. */
+pdl_Status pdl_World_GetWindAcceleration(pdl_WorldId world, double* out);
+
 /* Work of the last step: out[0] joints integrated (summed over substeps), out[1] trees awake,
  * out[2] trees asleep, out[3] substeps. For tests and profiling. */
 pdl_Status pdl_World_GetStats(pdl_WorldId world, int32_t* out);
