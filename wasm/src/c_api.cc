@@ -1,64 +1,11 @@
 // c_api.cc: the whole WebAssembly boundary (pendula.h). Ids map to objects through generation-
 // checked slot tables; every entry point validates all of its input before it changes anything.
 #include "core.h"
+#include "slots.h"
 
-#if defined(__EMSCRIPTEN__)
-#define PDL_EXPORT(name) __attribute__((export_name(#name)))
-#else
-#define PDL_EXPORT(name)
-#endif
 
 namespace pdl {
 namespace {
-
-// Ids: low 16 bits index + 1, high 16 bits generation, bumped on release so stale ids miss.
-struct Slot { void* ptr; uint16_t generation; int32_t next_free; };  // 16 bytes
-
-struct SlotTable {
-  Slot* slots = nullptr;
-  int32_t count = 0, capacity = 0, free_head = -1;
-
-  uint32_t insert(void* ptr) {
-    int32_t index = free_head;
-    if (index >= 0) {
-      free_head = slots[index].next_free;
-    } else {
-      if (count == capacity) {
-        const int32_t cap = capacity ? capacity * 2 : 16;
-        if (cap > 0xffff) return 0;
-        Slot* grown = static_cast<Slot*>(mem_alloc(sizeof(Slot) * size_t(cap)));
-        if (!grown) return 0;
-        if (slots) memcpy(grown, slots, sizeof(Slot) * size_t(count));
-        mem_free(slots);
-        slots = grown;
-        capacity = cap;
-      }
-      index = count++;
-      slots[index].generation = 1;
-    }
-    slots[index].ptr = ptr;
-    slots[index].next_free = -1;
-    return (uint32_t(slots[index].generation) << 16) | uint32_t(index + 1);
-  }
-
-  void* find(uint32_t id) const {
-    const int32_t index = int32_t(id & 0xffff) - 1;
-    if (index < 0 || index >= count) return nullptr;
-    const Slot& s = slots[index];
-    if (!s.ptr || s.generation != uint16_t(id >> 16)) return nullptr;
-    return s.ptr;
-  }
-
-  void release(uint32_t id) {
-    const int32_t index = int32_t(id & 0xffff) - 1;
-    Slot& s = slots[index];
-    s.ptr = nullptr;
-    s.generation = uint16_t(s.generation + 1);
-    if (s.generation == 0) s.generation = 1;  // keep ids of reused slots distinct from 0
-    s.next_free = free_head;
-    free_head = index;
-  }
-};
 
 SlotTable g_worlds, g_trees;
 
@@ -117,6 +64,8 @@ PDL_EXPORT(pdl_SizeOf) int32_t pdl_SizeOf(int32_t which) {
     case 1: return int32_t(sizeof(pdl_JointParams));
     case 2: return int32_t(sizeof(pdl_JointDef));
     case 3: return int32_t(sizeof(pdl_ErrorInfo));
+    case 4: return int32_t(sizeof(pdl_ClothDef));
+    case 5: return int32_t(sizeof(pdl_WindDef));
     default: return -1;
   }
 }
@@ -207,6 +156,7 @@ PDL_EXPORT(pdl_World_Destroy) pdl_Status pdl_World_Destroy(pdl_WorldId id) {
     tree_destroy(static_cast<Tree*>(g_trees.find(w->trees[k])));
     g_trees.release(w->trees[k]);
   }
+  cloth_destroy_world(id);
   mem_free(w->trees);
   mem_free(w);
   g_worlds.release(id);

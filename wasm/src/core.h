@@ -9,6 +9,12 @@
 #include "pmath.h"
 #include "spring.h"
 
+#if defined(__EMSCRIPTEN__)
+#define PDL_EXPORT(name) __attribute__((export_name(#name)))
+#else
+#define PDL_EXPORT(name)
+#endif
+
 namespace pdl {
 
 // ---- memory: every allocation of the core goes through here, so the heap in use is known ----
@@ -116,6 +122,9 @@ struct World {
   int32_t tree_capacity;
   int32_t stats[4];         // of the last step, see pdl_World_GetStats
 };
+
+// Destroys the cloths of a world that is being destroyed (cloth.cc).
+void cloth_destroy_world(uint32_t world);
 
 // Look-ups: null for a null, stale or destroyed id (and the last error says so).
 World* get_world(pdl_WorldId id);

@@ -36,6 +36,8 @@ TEST(Api, AbiVersionAndSizes) {
   EXPECT_EQ(sizeof(pdl_JointParams), 64u);
   EXPECT_EQ(sizeof(pdl_WorldDef), 40u);
   EXPECT_EQ(sizeof(pdl_ErrorInfo), 40u);
+  EXPECT_EQ(sizeof(pdl_ClothDef), 152u);
+  EXPECT_EQ(sizeof(pdl_WindDef), 48u);
   EXPECT_EQ(pdl_SizeOf(9), -1);
 }
 

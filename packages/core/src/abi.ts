@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 4;
+export const ABI_VERSION = 5;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -24,7 +24,8 @@ export const FIELD_NAMES = [
   'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'targetSpace', 'kinematic',
   'integrator', 'settling', 'tolerance', 'maxStep', 'dt', 'displacement', 'rootPosition',
   'rootRotation', 'view', 'iterations', 'aggregate', 'sleep', 'duration', 'wind', 'wind.direction',
-  'wind.strength', 'wind.gustiness', 'wind.gustFrequency',
+  'wind.strength', 'wind.gustiness', 'wind.gustFrequency', 'cloth', 'columns', 'rows', 'perSide', 'width',
+  'height', 'blend', 'sag', 'pin', 'position', 'rotation', 'horizontals',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -47,6 +48,10 @@ export const JOINT_PARAMS = {
   targetSpace: 56, kinematic: 60,
 } as const;
 export const JOINT_DEF = { size: 120, offset: 0, tail: 24, params: 48, parent: 112 } as const;
+export const CLOTH_DEF = {
+  size: 152, position: 0, rotation: 24, width: 56, height: 64, settlingTime: 72, dampingRatio: 88, blend: 104,
+  sag: 112, inertia: 120, columns: 128, rows: 132, perSide: 136, pin: 140, rigidHorizontals: 144,
+} as const;
 export const WIND_DEF = { size: 48, direction: 0, strength: 24, gustiness: 32, gustFrequency: 40 } as const;
 export const ERROR_INFO = {
   size: 40, status: 0, field: 4, joint: 8, component: 12, value: 16, min: 24, max: 32,
@@ -75,6 +80,14 @@ export interface Exports {
   pdl_World_TreeCount(world: number): number;
   pdl_World_GetStats(world: number, out: Ptr): Status;
   pdl_World_SetWind(world: number, wind: Ptr, seed: number): Status;
+  pdl_DefaultClothDef(def: Ptr): void;
+  pdl_World_AddCloth(world: number, def: Ptr, treeIds: Ptr): number;
+  pdl_Cloth_Destroy(cloth: number): Status;
+  pdl_Cloth_SetTransform(cloth: number, position: Ptr, rotation: Ptr): Status;
+  pdl_Cloth_Update(cloth: number): Status;
+  pdl_Cloth_GetInfo(cloth: number, out: Ptr): Status;
+  pdl_Cloth_Stretch(cloth: number): number;
+  pdl_Cloth_GetView(cloth: number, view: number): Ptr;
   pdl_World_GetWindAcceleration(world: number, out: Ptr): Status;
   pdl_World_AddTree(world: number, joints: Ptr, count: number, rootPosition: Ptr, rootRotation: Ptr): number;
   pdl_Tree_Destroy(tree: number): Status;

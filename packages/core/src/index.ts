@@ -16,6 +16,7 @@
 export { loadPendula, type LoadOptions, type WasmSource } from './loader.js';
 export { Pendula } from './pendula.js';
 export { World, Tree } from './world.js';
+export { Cloth, type ClothOptions } from './cloth.js';
 export { PendulaError, type PendulaErrorCode } from './errors.js';
 export {
   DEFAULT_JOINT_PARAMS,

@@ -1,4 +1,5 @@
-import { JOINT_DEF, View, WIND_DEF, WORLD_DEF } from './abi.js';
+import { CLOTH_DEF, JOINT_DEF, View, WIND_DEF, WORLD_DEF } from './abi.js';
+import { Cloth, writeClothDef, type ClothOptions } from './cloth.js';
 import { invalidArgument, PendulaError } from './errors.js';
 import type { Heap } from './heap.js';
 import type {
@@ -136,6 +137,37 @@ export class World {
     const id = this.alive();
     const status = this.heap.exports.pdl_World_Step(id, dt);
     if (status !== 0) throw this.heap.lastError();
+  }
+
+  /**
+   * Adds a cloth sheet (the paper's section 4.2): `columns` vertical pendulum chains with
+   * horizontal chains on every node, one tree each. About 1,500 pendulums by default.
+   */
+  addCloth(options: ClothOptions = {}): Cloth {
+    const worldId = this.alive();
+    const heap = this.heap;
+    const columns = options.columns ?? 16;
+    const block = heap.exports.pdl_Alloc(160 + 4 * Math.max(2, Math.min(256, Number(columns) | 0)));
+    if (!block) throw new PendulaError('OUT_OF_MEMORY', 'out of memory for a cloth');
+    try {
+      heap.exports.pdl_DefaultClothDef(block);
+      writeClothDef(heap.f64, heap.i32, block, options);
+      const ids = block + 160;
+      const id = heap.exports.pdl_World_AddCloth(worldId, block, ids);
+      if (!id) throw heap.lastError();
+      const i32 = heap.i32;
+      const n = i32[(block + CLOTH_DEF.columns) >> 2]!;  // as validated
+      const trees: Tree[] = [];
+      for (let c = 0; c < n; c++) {
+        const tid = i32[(ids >> 2) + c]!;
+        const tree = new Tree(this, tid, heap.exports.pdl_Tree_JointCount(tid));
+        this.trees.add(tree);
+        trees.push(tree);
+      }
+      return new Cloth(this, id, trees);
+    } finally {
+      heap.exports.pdl_Free(block);
+    }
   }
 
   /**

@@ -22,10 +22,11 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 4
+#define PDL_ABI_VERSION 5
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
+typedef uint32_t pdl_ClothId;
 
 typedef enum pdl_Status {
   PDL_OK = 0,
@@ -73,6 +74,18 @@ typedef enum pdl_Field {
   PDL_FIELD_WIND_STRENGTH = 31,
   PDL_FIELD_GUSTINESS = 32,
   PDL_FIELD_GUST_FREQUENCY = 33,
+  PDL_FIELD_CLOTH = 34,
+  PDL_FIELD_COLUMNS = 35,
+  PDL_FIELD_ROWS = 36,
+  PDL_FIELD_PER_SIDE = 37,
+  PDL_FIELD_WIDTH = 38,
+  PDL_FIELD_HEIGHT = 39,
+  PDL_FIELD_BLEND = 40,
+  PDL_FIELD_SAG = 41,
+  PDL_FIELD_PIN = 42,
+  PDL_FIELD_POSITION = 43,
+  PDL_FIELD_ROTATION = 44,
+  PDL_FIELD_RIGID_HORIZONTALS = 45,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -146,7 +159,7 @@ typedef struct pdl_JointDef {
 
 /* Version of this ABI (PDL_ABI_VERSION) and sizes of the def structs, checked by the loader. */
 int32_t pdl_AbiVersion(void);
-int32_t pdl_SizeOf(int32_t which); /* 0 WorldDef, 1 JointParams, 2 JointDef, 3 ErrorInfo */
+int32_t pdl_SizeOf(int32_t which); /* 0 WorldDef, 1 JointParams, 2 JointDef, 3 ErrorInfo, 4 ClothDef, 5 WindDef */
 
 /* The last failure; its status is PDL_OK after a successful call that clears it. */
 const pdl_ErrorInfo* pdl_LastError(void);
@@ -185,6 +198,51 @@ typedef struct pdl_WindDef {
 pdl_Status pdl_World_SetWind(pdl_WorldId world, const pdl_WindDef* wind, uint32_t seed);
 /* The wind acceleration at the world's current time (3, m/s^2), for drawing and tests. */
 pdl_Status pdl_World_GetWindAcceleration(pdl_WorldId world, double* out);
+
+/* A cloth sheet made of pendulum trees (the paper's section 4.2): `columns` vertical chains of
+ * `rows` pendulums hang from the top edge; every vertical node carries a horizontal chain of
+ * `per_side` pendulums toward each neighbouring vertical, splitting the spacing in per_side + 1;
+ * each cloth vertex between two verticals is the weighted average of the mass points of the two
+ * horizontal chains that reach it, weighted by closeness to their vertical father (weight
+ * (1 - d)^blend, d the distance as a fraction of the spacing).
+ * Each vertical chain with its horizontals is one tree, so a poked chain is simulated alone and
+ * a settled one sleeps. Fill with pdl_DefaultClothDef(). 152 bytes. */
+typedef enum pdl_Pin {
+  PDL_PIN_EDGE = 0,    /* the whole top edge is pinned, straight */
+  PDL_PIN_CORNERS = 1  /* pinned at the two top corners: the top edge hangs in a sag between them */
+} pdl_Pin;
+typedef struct pdl_ClothDef {
+  double position[3];      /* m, world: the middle of the top edge. Default origin. */
+  double rotation[4];      /* unit quaternion; turn it about +Y only (gravity stays -Y). Default identity. */
+  double width, height;    /* m, in [1e-3, 1e3]. Default 2 x 1.5. */
+  double settling_time[2]; /* s, at the top and at the bottom row (graded linearly). Default 0.9, 0.6. */
+  double damping_ratio[2]; /* at the top and at the bottom row. Default 0.6, 0.45 (less whip down the chains). */
+  double blend;            /* in [0.25, 4]: exponent of the blend weights. Default 1. */
+  double sag;              /* in [0, 1]: depth of the sag of the top edge (corners), fraction of the width. Default 0.08. */
+  double inertia;          /* in [0, 1]: of every pendulum (1: the sheet trails a moving rod). Default 0. */
+  int32_t columns;         /* vertical chains, in [2, 256]. Default 16. */
+  int32_t rows;            /* pendulums per vertical chain, in [1, 256]. Default 20. */
+  int32_t per_side;        /* horizontal pendulums toward each neighbour, in [1, 8]. Default 2. */
+  int32_t pin;             /* pdl_Pin. Default PDL_PIN_EDGE. */
+  int32_t rigid_horizontals; /* 1: the horizontals ride their vertical rigidly (kinematic, 'parent'
+                              * space); 0: they swing as pendulums (father pursuit whips them). Default 1. */
+  int32_t reserved_;       /* set by pdl_DefaultClothDef */
+} pdl_ClothDef;
+void pdl_DefaultClothDef(pdl_ClothDef* def);
+/* Builds the sheet's trees in the world; tree_ids receives the `columns` tree ids (may be null).
+ * Returns 0 on failure. */
+pdl_ClothId pdl_World_AddCloth(pdl_WorldId world, const pdl_ClothDef* def, pdl_TreeId* tree_ids);
+pdl_Status pdl_Cloth_Destroy(pdl_ClothId cloth); /* also destroys its trees */
+/* Moves the rod the sheet hangs from: every tree's root transform. */
+pdl_Status pdl_Cloth_SetTransform(pdl_ClothId cloth, const double* position, const double* rotation);
+/* Recomputes vertices, normals and the stretch from the trees (after pdl_World_Step). */
+pdl_Status pdl_Cloth_Update(pdl_ClothId cloth);
+/* out[0] vertex columns, out[1] vertex rows, out[2] pendulums, out[3] active (awake) chains. */
+pdl_Status pdl_Cloth_GetInfo(pdl_ClothId cloth, int32_t* out);
+/* The largest relative edge stretch of the last update (0.02 = 2%), or -1 for an invalid id. */
+double pdl_Cloth_Stretch(pdl_ClothId cloth);
+/* 0: vertices (3 per vertex, m, world), 1: normals (3 per vertex), row-major from the top-left. */
+float* pdl_Cloth_GetView(pdl_ClothId cloth, int32_t view);
 
 /* Work of the last step: out[0] joints integrated (summed over substeps), out[1] trees awake,
  * out[2] trees asleep, out[3] substeps. For tests and profiling. */

@@ -1,0 +1,230 @@
+import { CLOTH_DEF } from './abi.js';
+import { invalidArgument, PendulaError } from './errors.js';
+import type { Quat, Vec3 } from './types.js';
+import { checkOptions, checkVector } from './validate.js';
+import type { Tree, World } from './world.js';
+
+/** Options of `world.addCloth()`: the paper's cloth (section 4.2). */
+export interface ClothOptions {
+  /** Vertical chains, in [2, 256]. @default 16 */
+  columns?: number;
+  /** Pendulums per vertical chain, in [1, 256]. @default 20 */
+  rows?: number;
+  /**
+   * Horizontal pendulums on every vertical node toward each neighbour, in [1, 8]; they split the
+   * spacing between verticals into perSide + 1 vertex intervals. @default 2
+   */
+  perSide?: number;
+  /** Width and height of the sheet at rest, m, in [1e-3, 1e3]. @default 2 and 1.5 */
+  width?: number;
+  height?: number;
+  /** Middle of the top edge, m, world. @default [0, 0, 0] */
+  position?: Vec3;
+  /** Turn about +Y only (gravity stays -Y). @default [0, 0, 0, 1] */
+  rotation?: Quat;
+  /** Settling time, s: one value, or [top row, bottom row] graded linearly. @default [0.9, 0.6] */
+  settlingTime?: number | readonly [number, number];
+  /** Damping ratio: one value, or [top, bottom]. @default [0.6, 0.45] */
+  dampingRatio?: number | readonly [number, number];
+  /**
+   * Exponent of the blend weights, in [0.25, 4]: each vertex averages the two horizontal chains
+   * that reach it with weights (1 - d)^blend, d its distance to their vertical as a fraction of
+   * the spacing. Higher: each vertical dominates its own neighbourhood. @default 1
+   */
+  blend?: number;
+  /** `'edge'`: the whole top edge pinned; `'corners'`: pinned at the corners, the top sags. @default 'edge' */
+  pin?: 'edge' | 'corners';
+  /** Depth of the top edge's sag with `pin: 'corners'`, fraction of the width, in [0, 1]. @default 0.08 */
+  sag?: number;
+  /** Inertia of every pendulum, in [0, 1]: 1 makes the sheet trail a moving rod. @default 0 */
+  inertia?: number;
+  /**
+   * `'rigid'`: the horizontal pendulums ride their vertical (kinematic in its frame), so a poked
+   * chain carries its strip of cloth along; `'pendulum'`: they swing too, and father pursuit
+   * whips them (a 4 cm arm whose anchor moves 8 cm turns by 60 degrees): livelier, more stretch.
+   * @default 'rigid'
+   */
+  horizontals?: 'rigid' | 'pendulum';
+}
+
+const CLOTH_KEYS = [
+  'columns', 'rows', 'perSide', 'width', 'height', 'position', 'rotation', 'settlingTime', 'dampingRatio', 'blend',
+  'pin', 'sag', 'inertia', 'horizontals',
+] as const;
+
+const _info = new Int32Array(4);
+
+/**
+ * A cloth sheet of pendulum trees in a world (`world.addCloth()`): one tree per vertical chain
+ * with its horizontals, so that only poked chains are simulated and settled ones sleep. After
+ * `world.step(dt)`, call `update()`, then read `vertices` and `normals` (row-major from the top
+ * left, `vertexColumns` by `vertexRows`).
+ */
+export class Cloth {
+  readonly world: World;
+  /** The vertical chains, left to right. */
+  readonly trees: readonly Tree[];
+  readonly vertexColumns: number;
+  readonly vertexRows: number;
+  /** Pendulums in the sheet. */
+  readonly pendulumCount: number;
+  private id: number;
+  private buffer: ArrayBuffer | null = null;
+  private views: Float32Array[] = [];
+
+  /** @internal Use `world.addCloth()`. */
+  constructor(world: World, id: number, trees: Tree[]) {
+    this.world = world;
+    this.id = id;
+    this.trees = trees;
+    this.info();
+    this.vertexColumns = _info[0]!;
+    this.vertexRows = _info[1]!;
+    this.pendulumCount = _info[2]!;
+  }
+
+  private alive(): number {
+    if (this.id === 0) throw new PendulaError('DISPOSED', 'this cloth was disposed; create a new one', 'cloth');
+    this.world.alive();
+    return this.id;
+  }
+
+  private info(): void {
+    const heap = this.world.heap;
+    heap.check(heap.exports.pdl_Cloth_GetInfo(this.alive(), heap.scratch));
+    _info.set(heap.i32.subarray(heap.scratch >> 2, (heap.scratch >> 2) + 4));
+  }
+
+  private view(which: 0 | 1): Float32Array {
+    const id = this.alive();
+    const heap = this.world.heap;
+    const buffer = heap.memoryBuffer;
+    if (buffer !== this.buffer) {
+      const n = 3 * this.vertexColumns * this.vertexRows;
+      this.views = [0, 1].map((v) => new Float32Array(buffer, heap.exports.pdl_Cloth_GetView(id, v), n));
+      this.buffer = buffer;
+    }
+    return this.views[which]!;
+  }
+
+  /** Vertex positions, m, world, 3 per vertex, as of the last `update()`. */
+  get vertices(): Float32Array { return this.view(0); }
+  /** Unit vertex normals, 3 per vertex. */
+  get normals(): Float32Array { return this.view(1); }
+
+  /** Chains awake (simulated) after the last step; 0 when the sheet is settled. */
+  get activeCount(): number {
+    this.info();
+    return _info[3]!;
+  }
+
+  /** The largest relative edge stretch at the last `update()` (0.02 = 2%). */
+  get stretch(): number {
+    return this.world.heap.exports.pdl_Cloth_Stretch(this.alive());
+  }
+
+  /** Recomputes vertices, normals and stretch from the trees. Allocates nothing. */
+  update(): void {
+    const heap = this.world.heap;
+    heap.check(heap.exports.pdl_Cloth_Update(this.alive()));
+  }
+
+  /** Moves the rod the sheet hangs from (with `inertia` > 0 the sheet trails it). */
+  setTransform(position: Vec3, rotation: Quat): void {
+    const id = this.alive();
+    checkVector(position, 3, 'position');
+    checkVector(rotation, 4, 'rotation');
+    const heap = this.world.heap;
+    heap.writeF64(heap.scratch, position, 3);
+    heap.writeF64(heap.scratch + 24, rotation, 4);
+    heap.check(heap.exports.pdl_Cloth_SetTransform(id, heap.scratch, heap.scratch + 24));
+  }
+
+  /**
+   * Pokes the sheet: every vertical chain with a node within `radius` (m) of `point` (world) is
+   * pushed at its nearest node by `displacement` (m, world) times a smooth falloff
+   * (1 - (d / radius)^2)^2. Returns the number of chains poked. Allocates nothing.
+   */
+  poke(point: Vec3, displacement: Vec3, radius: number, duration = 0): number {
+    this.alive();
+    if (point?.length !== 3) checkVector(point, 3, 'point');
+    if (displacement?.length !== 3) checkVector(displacement, 3, 'displacement');
+    if (typeof radius !== 'number' || !(radius > 0) || !Number.isFinite(radius)) {
+      throw new PendulaError('OUT_OF_RANGE', `radius must be a finite number > 0 m, got ${radius}`, 'radius', radius);
+    }
+    let poked = 0;
+    const px = point[0]!, py = point[1]!, pz = point[2]!;
+    for (let c = 0; c < this.trees.length; c++) {
+      const tree = this.trees[c]!;
+      const tails = tree.tailPositions;
+      const rows = this.vertexRows - 1;
+      let best = -1, bestD = radius;
+      for (let r = 0; r < rows; r++) {
+        const d = Math.hypot(tails[3 * r]! - px, tails[3 * r + 1]! - py, tails[3 * r + 2]! - pz);
+        if (d < bestD) { bestD = d; best = r; }
+      }
+      if (best < 0) continue;
+      const q = bestD / radius, k = (1 - q * q) * (1 - q * q);
+      _push[0] = displacement[0]! * k; _push[1] = displacement[1]! * k; _push[2] = displacement[2]! * k;
+      _options.duration = duration;
+      tree.perturb(best, _push, _options);
+      poked++;
+    }
+    return poked;
+  }
+
+  /** Frees the sheet and its trees. Safe to call twice. */
+  dispose(): void {
+    if (this.id === 0) return;
+    if (!this.world.disposed && !this.world.heap.dead) this.world.heap.exports.pdl_Cloth_Destroy(this.id);
+    for (const t of this.trees) this.world.removeTree(t), t.forget();
+    this.id = 0;
+  }
+}
+
+const _push = [0, 0, 0];
+const _options = { duration: 0 };
+
+/** Writes ClothOptions over a pdl_ClothDef (prefilled with the defaults) at byte address def. */
+export function writeClothDef(f64: Float64Array, i32: Int32Array, def: number, o: ClothOptions): void {
+  checkOptions(o, CLOTH_KEYS, 'cloth');
+  const num = (key: string, v: unknown, at: number): void => {
+    if (v === undefined) return;
+    if (typeof v !== 'number') throw invalidArgument(key, 'a number', v);
+    f64[(def + at) >> 3] = v;
+  };
+  const int = (key: string, v: unknown, at: number): void => {
+    if (v === undefined) return;
+    if (typeof v !== 'number' || !Number.isInteger(v)) throw invalidArgument(key, 'an integer', v);
+    i32[(def + at) >> 2] = v;
+  };
+  const pair = (key: string, v: number | readonly [number, number] | undefined, at: number): void => {
+    if (v === undefined) return;
+    if (typeof v === 'number') { num(key, v, at); num(key, v, at + 8); return; }
+    checkVector(v, 2, key);
+    num(`${key}[0]`, v[0], at);
+    num(`${key}[1]`, v[1], at + 8);
+  };
+  if (o.position !== undefined) { checkVector(o.position, 3, 'position'); for (let c = 0; c < 3; c++) f64[((def + CLOTH_DEF.position) >> 3) + c] = o.position[c]!; }
+  if (o.rotation !== undefined) { checkVector(o.rotation, 4, 'rotation'); for (let c = 0; c < 4; c++) f64[((def + CLOTH_DEF.rotation) >> 3) + c] = o.rotation[c]!; }
+  num('width', o.width, CLOTH_DEF.width);
+  num('height', o.height, CLOTH_DEF.height);
+  pair('settlingTime', o.settlingTime, CLOTH_DEF.settlingTime);
+  pair('dampingRatio', o.dampingRatio, CLOTH_DEF.dampingRatio);
+  num('blend', o.blend, CLOTH_DEF.blend);
+  num('sag', o.sag, CLOTH_DEF.sag);
+  num('inertia', o.inertia, CLOTH_DEF.inertia);
+  int('columns', o.columns, CLOTH_DEF.columns);
+  int('rows', o.rows, CLOTH_DEF.rows);
+  int('perSide', o.perSide, CLOTH_DEF.perSide);
+  if (o.horizontals !== undefined) {
+    const code = ['pendulum', 'rigid'].indexOf(o.horizontals);
+    if (code < 0) throw invalidArgument('horizontals', "'rigid' or 'pendulum'", o.horizontals);
+    i32[(def + CLOTH_DEF.rigidHorizontals) >> 2] = code;
+  }
+  if (o.pin !== undefined) {
+    const code = ['edge', 'corners'].indexOf(o.pin);
+    if (code < 0) throw invalidArgument('pin', "'edge' or 'corners'", o.pin);
+    i32[(def + CLOTH_DEF.pin) >> 2] = code;
+  }
+}
