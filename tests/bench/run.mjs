@@ -81,7 +81,25 @@ function row(name, joints, frame, note = '') {
   world.dispose();
 }
 
-// 3. BCN_Epileptic (54 joints) through PendulumRig, playing its clip, hit now and then.
+// 3. The paper's cloth: 1,520 pendulums, a poke every second (so chains are always in motion),
+// the core step and the vertex blend; and the same sheet at rest (sleeping chains cost nothing).
+{
+  const world = pendula.createWorld();
+  const cloth = world.addCloth();
+  let f = 0;
+  row('core: cloth-1520, poked', cloth.pendulumCount, () => {
+    if (f++ % 60 === 0) cloth.poke([0, -0.75, 0], [0, 0, 0.1], 0.4);
+    world.step(1 / 60);
+    cloth.update();
+  }, `step + blend; ~6 chains active`);
+  world.dispose();
+  const still = pendula.createWorld();
+  const rest = still.addCloth();
+  row('core: cloth-1520, at rest', rest.pendulumCount, () => { still.step(1 / 60); rest.update(); }, 'all chains asleep');
+  still.dispose();
+}
+
+// 4. BCN_Epileptic (54 joints) through PendulumRig, playing its clip, hit now and then.
 {
   const bytes = readFileSync(new URL('../../assets/bcn/BCN_Epileptic.glb', import.meta.url));
   const gltf = await new Promise((resolve, reject) =>

@@ -423,6 +423,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
   if (!t->awake) {
     if (has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
+      if (!root_or_animation_moved(t)) return;  // and it is already there: no work at all
       follow_root(t);
       tree_pose(t);
       return;
