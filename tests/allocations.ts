@@ -10,7 +10,11 @@ interface ProfileNode {
 }
 
 export interface Allocations {
-  /** Sampled bytes allocated with a frame of `ours` on the stack. */
+  /**
+   * Sampled bytes allocated below the measured loop: by `fn` and everything it calls, ours or
+   * not (V8 inlines small functions into their callers, so attributing by package would miss
+   * some), except frames matching `exclude`.
+   */
   bytes: number;
   /** The heaviest such stacks, innermost last, for the failure message. */
   stacks: string[];
@@ -21,7 +25,7 @@ export interface Allocations {
  * on average). The warm-up runs at the same call site with the profiler session attached, so
  * that the measured calls run the code V8 has optimised (interpreted code boxes every double).
  */
-export async function allocationsDuring(fn: () => void, n: number, ours: RegExp, warmup = 5000): Promise<Allocations> {
+export async function allocationsDuring(fn: () => void, n: number, exclude: RegExp | null = null, warmup = 5000): Promise<Allocations> {
   const session = new Session();
   session.connect();
   await session.post('HeapProfiler.enable');
@@ -36,10 +40,11 @@ export async function allocationsDuring(fn: () => void, n: number, ours: RegExp,
   const found: [number, string][] = [];
   const walk = (node: ProfileNode, path: string[], inside: boolean): void => {
     const frame = `${node.callFrame.functionName || '(anonymous)'} ${node.callFrame.url.replace(/^.*\/(packages|node_modules|tests)\//, '$1/')}:${node.callFrame.lineNumber + 1}`;
+    if (inside && exclude?.test(node.callFrame.url)) return;
     const here = [...path, frame];
-    const mine = inside || ours.test(node.callFrame.url);
-    if (mine && node.selfSize > 0) found.push([node.selfSize, here.slice(-5).join(' > ')]);
-    for (const c of node.children) walk(c, here, mine);
+    const below = inside || node.callFrame.functionName === 'run';  // the loop in this file
+    if (below && node.selfSize > 0) found.push([node.selfSize, here.slice(-5).join(' > ')]);
+    for (const c of node.children) walk(c, here, below);
   };
   walk(profile.head, [], false);
   found.sort((a, b) => b[0] - a[0]);

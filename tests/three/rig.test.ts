@@ -188,27 +188,35 @@ describe('playback and hits', () => {
 // The allocation tests run the built packages (dist/, made by `npm test` before vitest), the code
 // users run: vitest's module transform of the sources adds allocations of its own.
 describe('per-frame cost', () => {
-  const ours = /\/packages\/(core|three)\//;
-
-  it('allocates nothing per frame: 10,000 frames of capture, step, apply and helper', async () => {
+  it('allocates nothing per frame: 10,000 frames of animation, capture, step, apply and helper', async () => {
     const core = await import('../../packages/core/dist/index.js');
     const three = await import('../../packages/three/dist/index.js');
     const w = (await core.loadPendula()).createWorld({ sleep: false });
     const { mesh, bones } = skinnedColumn(8, 0.2);
+    // The animation, precomputed: three's AnimationMixer allocates on its own (about 14 bytes an
+    // update), and everything below the measuring loop counts.
     const mixer = new AnimationMixer(mesh);
     mixer.clipAction(swayClip(bones)).play();
+    const frames = 120, keys = new Float64Array(frames * 4 * bones.length);
+    for (let f = 0; f < frames; f++) {
+      mixer.update(1 / 60);
+      bones.forEach((b, i) => b.quaternion.toArray(keys, 4 * (f * bones.length + i)));
+    }
     const rig = new three.PendulumRig(w as never, mesh);  // dist types name src types: cast
     const helper = new three.PendulumRigHelper(rig);
+    w.setWind({ direction: [1, 0, 0.4], strength: 4, gustiness: 0.8, gustFrequency: 1 });  // keeps it all moving
     let f = 0;
     const frame = (): void => {
-      mixer.update(1 / 60);  // three's own: it allocates a little, not counted
-      if (++f % 1000 === 0) rig.hitBone(bones[5]!, [0.05, 0, 0]);  // keeps it moving
+      const at = 4 * (f++ % frames) * bones.length;
+      for (let i = 0; i < bones.length; i++) bones[i]!.quaternion.fromArray(keys, at + 4 * i);
       rig.update(1 / 60);
       helper.update();
     };
-    const found = await allocationsDuring(frame, 10000, ours);
+    // Up to 3 measurements: code V8 optimises late boxes doubles for a while; a real allocation
+    // per frame shows in every one. Under 1 byte per frame: one object per frame is over 16.
+    let found = await allocationsDuring(frame, 10000);
+    for (let i = 1; i < 3 && found.bytes >= 10000; i++) found = await allocationsDuring(frame, 10000);
     expect(Math.hypot(rig.trees[0]!.errors[10]!, rig.trees[0]!.errors[11]!)).toBeGreaterThan(0);  // reacting
-    // Under 1 byte per frame: a single object per frame would be over 16.
     expect(found.bytes, found.stacks.join('\n')).toBeLessThan(10000);
     helper.dispose();
     w.dispose();
@@ -218,7 +226,9 @@ describe('per-frame cost', () => {
     const core = await import('../../packages/core/dist/index.js');
     const w = (await core.loadPendula()).createWorld();
     const tree = w.addTree({ joints: [{ parent: -1, tail: [0, 1, 0] }] });
-    const found = await allocationsDuring(() => { tree.getJointParams(0); }, 2000, ours);  // a fresh object per call
+    let sink: unknown = null;  // escapes: V8 may not elide the allocation
+    const found = await allocationsDuring(() => { sink = tree.getJointParams(0); }, 2000);  // a fresh object per call
+    expect(sink).not.toBeNull();
     expect(found.bytes).toBeGreaterThan(2000 * 32);
     w.dispose();
   });

@@ -333,9 +333,10 @@ export class Tree {
     if (displacement?.length !== 3) checkVector(displacement, 3, 'displacement');
     let duration = 0;
     if (options !== undefined) {
-      checkOptions(options, PERTURB_KEYS, 'options');
-      duration = options.duration ?? 0;
-      if (typeof duration !== 'number') throw invalidArgument('duration', 'a number of seconds', duration);
+      const d = options.duration;
+      if (d === undefined) checkOptions(options, PERTURB_KEYS, 'options');  // a typo? (not per frame)
+      else if (typeof d !== 'number') throw invalidArgument('duration', 'a number of seconds', d);
+      else duration = d;
     }
     const heap = this.world.heap;
     heap.writeF64(heap.scratch, displacement, 3);

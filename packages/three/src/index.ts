@@ -14,6 +14,9 @@
 export { PendulumRig, type PendulumRigOptions, type BoneParamsOption, type RigHit } from './rig.js';
 export { PendulumRigHelper, type PendulumRigHelperOptions } from './helper.js';
 export { createCapsuleBody, type CapsuleBodyOptions } from './capsule.js';
+export { PendulumCloth, type PendulumClothOptions } from './cloth.js';
 
 /** Version of this package. */
 export const VERSION = '0.1.0';
+export { createOctopus, Octopus, type OctopusOptions } from './octopus.js';
+export { createRope, Rope, RopeLine, type RopeOptions } from './rope.js';

@@ -1,12 +1,17 @@
-import { Bone, Matrix4, Quaternion, Skeleton, SkinnedMesh, Triangle, Vector3 } from 'three';
+import { Matrix4, Quaternion, Skeleton, SkinnedMesh, Triangle, Vector3 } from 'three';
+import type { Bone } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
 import type { Aggregate, JointDef, JointParams, PerturbOptions, Tree, World } from '@pendula/core';
 
-/** Per-bone parameters: a map from bone name, or a function of the bone and its depth (root 0). */
+/**
+ * Per-bone parameters: a map from bone name, or a function of the bone and its depth (root 0).
+ * "Bones" are the skeleton's bones and any plain node between two of them (glTF exporters turn
+ * joints that skin nothing into `Object3D`s): each is a pendulum.
+ */
 export type BoneParamsOption =
   | Readonly<Record<string, JointParams>>
-  | ((bone: Bone, depth: number) => JointParams | undefined);
+  | ((bone: Object3D, depth: number) => JointParams | undefined);
 
 /** Options of {@link PendulumRig}. */
 export interface PendulumRigOptions {
@@ -18,13 +23,13 @@ export interface PendulumRigOptions {
    * Which child a bone with several children takes as its bar: a map from bone name to child
    * name, or a function. @default the child with the largest subtree (the first on a tie)
    */
-  primaryChild?: Readonly<Record<string, string>> | ((bone: Bone, children: readonly Bone[]) => Bone | undefined);
+  primaryChild?: Readonly<Record<string, string>> | ((bone: Object3D, children: readonly Object3D[]) => Object3D | undefined);
   /**
    * The virtual tail of a leaf bone: a fraction of its parent's bar, continuing the line from
    * the parent to the leaf; or a function giving the tail in the bone's own frame and units.
    * @default 0.5
    */
-  leafTail?: number | ((bone: Bone) => ArrayLike<number>);
+  leafTail?: number | ((bone: Object3D) => ArrayLike<number>);
   /** The root bone is pinned to the animation (root motion plays as authored). @default true */
   rootKinematic?: boolean;
   /**
@@ -73,6 +78,26 @@ function isBone(o: Object3D | null | undefined): o is Bone {
 }
 
 /**
+ * The skeleton's bones and the plain nodes on the paths between them (a glTF joint that skins
+ * nothing is an Object3D, and would otherwise cut the skeleton into separate trees).
+ */
+function withLinks(bones: readonly Object3D[]): Object3D[] {
+  const set = new Set<Object3D>(bones);
+  const out = bones.slice();
+  for (const b of bones) {
+    const path: Object3D[] = [];
+    for (let p = b.parent; p; p = p.parent) {
+      if (set.has(p)) {
+        for (const x of path) { set.add(x); out.push(x); }
+        break;
+      }
+      path.push(p);
+    }
+  }
+  return out;
+}
+
+/**
  * A `SkinnedMesh`, `Skeleton` or root `Bone` driven by Pendula: one pendulum per bone, fed by the
  * animation each frame, writing the deviated rotations back into the bones.
  *
@@ -93,16 +118,18 @@ export class PendulumRig {
   readonly world: World;
   /** The skinned mesh, when the target was one (hits need it). */
   readonly mesh: SkinnedMesh | null;
-  /** Bones in joint order: parents first, tree after tree. */
-  readonly bones: readonly Bone[];
+  /** Bones (and the plain nodes between them) in joint order: parents first, tree after tree. */
+  readonly bones: readonly Object3D[];
+  /** Every SkinnedMesh bound to the rig's skeleton under the target's root (for raycasts). */
+  readonly meshes: readonly SkinnedMesh[];
   /** One tree per root bone. */
   readonly trees: readonly Tree[];
   /** The last hit (world space), or null. */
   lastHit: RigHit | null = null;
 
-  private readonly roots: Bone[] = [];
+  private readonly roots: Object3D[] = [];
   private readonly firstJoint: Int32Array;  // per tree: index of its first bone in `bones`
-  private readonly jointOfBone = new Map<Bone, number>();
+  private readonly jointOfBone = new Map<Object3D, number>();
   private readonly skinJoint: Int32Array;   // skeleton bone index -> rig joint, -1 if none
   private readonly skinWeight: Float32Array; // scratch of hit(): weight per skeleton bone
   private readonly parentWorld: (Object3D | null)[] = [];
@@ -113,40 +140,48 @@ export class PendulumRig {
 
   constructor(world: World, target: SkinnedMesh | Skeleton | Bone, options: PendulumRigOptions = {}) {
     this.world = world;
-    let bones: Bone[];
+    let bones: Object3D[];
     let skeleton: Skeleton | null = null;
     if ((target as SkinnedMesh).isSkinnedMesh) {
       this.mesh = target as SkinnedMesh;
       skeleton = this.mesh.skeleton;
-      bones = skeleton.bones.slice();
+      bones = withLinks(skeleton.bones);
     } else if (target instanceof Skeleton || Array.isArray((target as unknown as Skeleton).bones)) {
       this.mesh = null;
       skeleton = target as Skeleton;
-      bones = skeleton.bones.slice();
+      bones = withLinks(skeleton.bones);
     } else if (isBone(target as Object3D)) {
       this.mesh = null;
-      bones = [];
-      (target as Bone).traverse((o) => { if (isBone(o)) bones.push(o); });
+      const found: Object3D[] = [];
+      (target as Bone).traverse((o) => { if (isBone(o)) found.push(o); });
+      bones = withLinks(found);
     } else {
       throw rigError('PendulumRig target must be a SkinnedMesh, a Skeleton or a Bone', 'target', target);
     }
     if (bones.length === 0) throw rigError('PendulumRig target has no bones', 'target', target);
+    const meshes: SkinnedMesh[] = [];
+    if (this.mesh) {
+      let top: Object3D = this.mesh;
+      while (top.parent) top = top.parent;
+      top.traverse((o) => { if ((o as SkinnedMesh).isSkinnedMesh && (o as SkinnedMesh).skeleton === skeleton) meshes.push(o as SkinnedMesh); });
+    }
+    this.meshes = meshes;
 
     // Trees: one per root (a bone whose parent is not one of the rig's bones), parents first.
     const inRig = new Set(bones);
-    const children = new Map<Bone, Bone[]>();
-    for (const b of bones) children.set(b, b.children.filter((c): c is Bone => isBone(c) && inRig.has(c)));
-    const size = new Map<Bone, number>();
-    const subtree = (b: Bone): number => {
+    const children = new Map<Object3D, Object3D[]>();
+    for (const b of bones) children.set(b, b.children.filter((c) => inRig.has(c)));
+    const size = new Map<Object3D, number>();
+    const subtree = (b: Object3D): number => {
       let n = 1;
       for (const c of children.get(b)!) n += subtree(c);
       size.set(b, n);
       return n;
     };
-    const ordered: Bone[] = [];
+    const ordered: Object3D[] = [];
     const first: number[] = [];
     for (const b of bones) {
-      if (isBone(b.parent) && inRig.has(b.parent)) continue;
+      if (b.parent && inRig.has(b.parent)) continue;
       subtree(b);
       this.roots.push(b);
       first.push(ordered.length);
@@ -164,8 +199,8 @@ export class PendulumRig {
 
     // The uniform scale that bone units carry into world units: the root's parent's world scale
     // times the bones' own scales down the chain.
-    const scaleOf = new Map<Bone, number>();
-    const depthOf = new Map<Bone, number>();
+    const scaleOf = new Map<Object3D, number>();
+    const depthOf = new Map<Object3D, number>();
     const uniform = (s: Vector3, what: string): number => {
       if (Math.abs(s.x - s.y) > 1e-4 * Math.abs(s.x) || Math.abs(s.x - s.z) > 1e-4 * Math.abs(s.x)) {
         throw rigError(`PendulumRig needs a uniform scale, but ${what} has scale (${s.x}, ${s.y}, ${s.z})`, 'scale', s.toArray());
@@ -197,7 +232,7 @@ export class PendulumRig {
       const barLength: number[] = [];
       for (let i = first[t]!; i < end; i++) {
         const b = ordered[i]!;
-        const pb = isBone(b.parent) && inRig.has(b.parent) ? b.parent : null;
+        const pb = b.parent && inRig.has(b.parent) ? b.parent : null;
         const s = (pb ? scaleOf.get(pb)! : base) * uniform(b.scale, `bone '${b.name}'`);
         scaleOf.set(b, s);
         const parentScale = pb ? scaleOf.get(pb)! : base;
@@ -240,9 +275,9 @@ export class PendulumRig {
 
   /** The bar of bone b, in world units in its own frame. */
   private tailOf(
-    b: Bone, cs: readonly Bone[], size: Map<Bone, number>, scale: number, parentBar: number, options: PendulumRigOptions,
+    b: Object3D, cs: readonly Object3D[], size: Map<Object3D, number>, scale: number, parentBar: number, options: PendulumRigOptions,
   ): number[] {
-    let primary: Bone | undefined;
+    let primary: Object3D | undefined;
     const choice = options.primaryChild;
     if (typeof choice === 'function') primary = choice(b, cs);
     else if (choice && choice[b.name] !== undefined) primary = cs.find((c) => c.name === choice[b.name]);
@@ -343,12 +378,12 @@ export class PendulumRig {
   }
 
   /** The joint (index into `bones`) of a bone, or -1. */
-  jointOf(bone: Bone): number {
+  jointOf(bone: Object3D): number {
     return this.jointOfBone.get(bone) ?? -1;
   }
 
   /** Pushes the mass point of `bone`'s pendulum by `displacement` (world units). */
-  hitBone(bone: Bone, displacement: Vector3 | ArrayLike<number>, options?: PerturbOptions): void {
+  hitBone(bone: Object3D, displacement: Vector3 | ArrayLike<number>, options?: PerturbOptions): void {
     const j = this.jointOfBone.get(bone);
     if (j === undefined) throw rigError(`bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
     const d = displacement as Vector3;
@@ -442,17 +477,20 @@ export class PendulumRig {
   }
 
   /**
-   * Raycasts the rig's mesh on its animated surface: its bounding sphere is recomputed from the
-   * current pose first (three.js caches it from whatever pose it first saw, and misses a body
-   * that has moved out of it).
+   * Raycasts every mesh skinned by the rig's skeleton (`meshes`) on its animated surface, nearest
+   * first: their bounding sphere and box are recomputed from the current pose first (three.js
+   * caches them from whatever pose it first saw, and misses a body that has moved out of them).
    */
   raycast(raycaster: Raycaster, target: Intersection[] = []): Intersection[] {
-    const mesh = this.mesh;
-    if (!mesh) throw rigError('this rig has no SkinnedMesh to raycast', 'target');
-    mesh.updateWorldMatrix(true, false);
-    mesh.computeBoundingSphere();
-    mesh.computeBoundingBox();
-    return raycaster.intersectObject(mesh, false, target);
+    if (!this.mesh) throw rigError('this rig has no SkinnedMesh to raycast', 'target');
+    target.length = 0;
+    for (const mesh of this.meshes) {
+      mesh.updateWorldMatrix(true, false);
+      mesh.computeBoundingSphere();
+      mesh.computeBoundingBox();
+      raycaster.intersectObject(mesh, false, target);
+    }
+    return target.sort((a, b) => a.distance - b.distance);
   }
 
   /** Frees the rig's trees (the world stays). */

@@ -1,0 +1,100 @@
+// The paper's cloth (section 4.2) as PendulumCloth: structure, pokes, stretch, sleep, cost.
+import { describe, expect, it } from 'vitest';
+import { Vector3 } from 'three';
+import { PendulaError } from '@pendula/core';
+import { PendulumCloth } from '@pendula/three';
+import { pendula } from '../core/helpers.js';
+
+async function sheet(options = {}): Promise<PendulumCloth> {
+  return new PendulumCloth((await pendula()).createWorld(), options);
+}
+
+const bounds = (v: ArrayLike<number>): { w: number; h: number } => {
+  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+  for (let i = 0; i < v.length; i += 3) { x0 = Math.min(x0, v[i]!); x1 = Math.max(x1, v[i]!); y0 = Math.min(y0, v[i + 1]!); y1 = Math.max(y1, v[i + 1]!); }
+  return { w: x1 - x0, h: y1 - y0 };
+};
+
+describe('PendulumCloth', () => {
+  it('is about 1,500 pendulums hanging as a flat sheet of the given size', async () => {
+    const cloth = await sheet({ width: 2, height: 1.5, position: [0, 2, 0] });
+    expect(cloth.pendulumCount).toBe(16 * 20 + 2 * 2 * 15 * 20);  // 1,520
+    expect(cloth.cloth.vertexColumns).toBe(46);
+    expect(cloth.cloth.vertexRows).toBe(21);
+    const v = cloth.geometry.getAttribute('position').array;
+    expect(Array.from(v.slice(0, 3))).toEqual([-1, 2, 0]);                // top left
+    const last = v.length - 3;
+    expect(v[last]).toBeCloseTo(1, 5);
+    expect(v[last + 1]).toBeCloseTo(0.5, 5);                                // bottom right
+    expect(cloth.stretch).toBeLessThan(1e-5);
+    expect(cloth.geometry.getIndex()!.count).toBe(45 * 20 * 6);
+    cloth.world.dispose();
+  });
+
+  it('a poke moves only the chains near it, keeps its dimensions, never tears, and settles back to rest', async () => {
+    const cloth = await sheet({ width: 2, height: 1.5 });
+    const rest = Float32Array.from(cloth.geometry.getAttribute('position').array);
+    const poked = cloth.poke(new Vector3(0, -0.75, 0), new Vector3(0, 0, 0.1), 0.4);
+    expect(poked).toBeGreaterThanOrEqual(4);
+    expect(poked).toBeLessThanOrEqual(7);
+    let worstStretch = 0, worstSize = 0, settledAt = -1, activeAfterPoke = 0, peak = 0;
+    for (let f = 0; f < 60 * 12; f++) {
+      cloth.update(1 / 60);
+      if (f === 0) activeAfterPoke = cloth.activeCount;
+      worstStretch = Math.max(worstStretch, cloth.stretch);
+      const b = bounds(cloth.geometry.getAttribute('position').array);
+      worstSize = Math.max(worstSize, Math.abs(b.w - 2) / 2, Math.abs(b.h - 1.5) / 1.5);
+      const v = cloth.geometry.getAttribute('position').array;
+      let dev = 0;
+      for (let i = 0; i < v.length; i++) dev = Math.max(dev, Math.abs(v[i]! - rest[i]!));
+      peak = Math.max(peak, dev);
+      if (settledAt < 0 && cloth.activeCount === 0) settledAt = (f + 1) / 60;
+    }
+    console.log(`cloth poke: ${poked} chains, max edge stretch ${(100 * worstStretch).toFixed(1)}%, size change ${(100 * worstSize).toFixed(2)}%, asleep at ${settledAt.toFixed(2)} s (settling times 0.9 s at the top, 0.6 s at the bottom)`);
+    console.log(`peak displacement ${peak.toFixed(3)} m`);
+    expect(activeAfterPoke).toBe(poked);        // only the poked chains are simulated
+    expect(peak).toBeGreaterThan(0.05);           // it really moved
+    expect(worstSize).toBeLessThan(0.05);         // width and height kept within 5%
+    expect(worstStretch).toBeLessThan(0.1);       // local edge stretch, measured and documented in README
+    for (const x of cloth.geometry.getAttribute('position').array) expect(Number.isFinite(x)).toBe(true);
+    expect(settledAt).toBeGreaterThan(0);         // every chain sleeps again
+    expect(cloth.activeCount).toBe(0);
+    const back = cloth.geometry.getAttribute('position').array;
+    for (let i = 0; i < back.length; i++) expect(Math.abs(back[i]! - rest[i]!)).toBeLessThan(1e-5);
+    cloth.world.dispose();
+  });
+
+  it("swinging horizontals ('pendulum') stretch more than rigid ones, for the same poke", async () => {
+    const worst = async (horizontals: 'rigid' | 'pendulum'): Promise<number> => {
+      const cloth = await sheet({ horizontals });
+      cloth.poke([0, -0.75, 0], [0, 0, 0.1], 0.4);
+      let w = 0;
+      for (let f = 0; f < 120; f++) { cloth.update(1 / 60); w = Math.max(w, cloth.stretch); }
+      cloth.world.dispose();
+      return w;
+    };
+    expect(await worst('pendulum')).toBeGreaterThan(2 * (await worst('rigid')));
+  });
+
+  it('pins at the corners with a sagging top edge', async () => {
+    const cloth = await sheet({ pin: 'corners', sag: 0.1, width: 2 });
+    const v = cloth.geometry.getAttribute('position').array;
+    const mid = 3 * Math.floor(cloth.cloth.vertexColumns / 2);
+    expect(v[1]).toBeCloseTo(0, 6);
+    expect(v[mid + 1]).toBeCloseTo(-0.2, 3);  // sag 10% of 2 m at the middle of the top
+    cloth.world.dispose();
+  });
+
+  it('rejects bad options with the field and value, and adds nothing', async () => {
+    const world = (await pendula()).createWorld();
+    const bad = (o: unknown): PendulaError => { try { new PendulumCloth(world, o as never); } catch (e) { return e as PendulaError; } throw new Error('no error'); };
+    expect(bad({ columns: 1 }).message).toBe('columns must be in [2, 256], got 1');
+    expect(bad({ width: 0 }).message).toBe('width must be in [0.001, 1000], got 0');
+    expect(bad({ pin: 'top' }).message).toBe("pin must be 'edge' or 'corners', got 'top'");
+    expect(bad({ settlingTime: [0.5, -1] }).message).toBe('settlingTime must be in [0.001, 1000] s, got -1');
+    expect(bad({ colums: 3 }).message).toMatch(/unknown field 'colums'/);
+    expect(bad({ horizontals: 'soft' }).message).toBe("horizontals must be 'rigid' or 'pendulum', got 'soft'");
+    expect(world.treeCount).toBe(0);
+    world.dispose();
+  });
+});
