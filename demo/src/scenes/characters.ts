@@ -22,7 +22,6 @@ const NINJA_CLIPS_URL = new URL('../../../assets/ninja/clips.json', import.meta.
 const DEFAULTS: JointParams = { settlingTime: 0.6, dampingRatio: 0.35 };
 const FACE = /Eye|Lid|Brow|Cheek|Mouth|Lip|Jaw/; // BCN face bones: pinned, they ride on the head
 const NINJA_SCALE = 0.19; // the ninja is ~9.6 units tall: ~1.8 m
-const NINJA_HIPS = 'Joint2'; // the ninja's root bone
 const SPACING = 0.75; // m from the centre to each character
 const BAR_COLOR = 0x33dd66; // the response (green)
 const TARGET_COLOR = 0x7da2e8; // the animation's target directions (grey-blue)
@@ -160,11 +159,9 @@ for (const r of ranges) {
   clipSelect.add(new Option(r.name, r.name));
 }
 clipSelect.value = ranges.find((r) => r.name.startsWith('Idle'))?.name ?? ranges[0]!.name;
-// The ninja's head and arms hang from nodes that skin nothing (plain Object3Ds, not Bones), so the
-// rig makes them trees of their own, whose roots it pins like the hips: let those swing.
-const ninja = addCharacter(ninjaGltf, SPACING, NINJA_SCALE, ninjaClips.get(clipSelect.value)!, {
-  bones: (b, depth) => (depth === 0 && b.name !== NINJA_HIPS ? { kinematic: false } : undefined),
-});
+// The ninja's head and arms hang from nodes that skin nothing (plain Object3Ds): the rig keeps
+// them in the chain, so the whole body is one tree.
+const ninja = addCharacter(ninjaGltf, SPACING, NINJA_SCALE, ninjaClips.get(clipSelect.value)!, {});
 const characters = [bcn, ninja];
 
 clipSelect.addEventListener('change', () => {
