@@ -7,7 +7,7 @@ import { performance } from 'node:perf_hooks';
 import { AnimationMixer } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { loadPendula } from '../../packages/core/dist/index.js';
-import { PendulumRig } from '../../packages/three/dist/index.js';
+import { createOctopus, PendulumRig } from '../../packages/three/dist/index.js';
 
 const MIN_SECONDS = Number(process.env.BENCH_SECONDS ?? 1);
 
@@ -31,21 +31,6 @@ function random(seed) {
   return () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 4294967296);
 }
 
-/** An octopus-like tree: a body joint and `arms` chains of `length` joints. */
-function octopus(arms = 8, length = 18) {
-  const joints = [{ parent: -1, tail: [0, 0.3, 0], kinematic: true }];
-  for (let a = 0; a < arms; a++) {
-    const ang = (2 * Math.PI * a) / arms, dir = [Math.cos(ang) * 0.08, -0.02, Math.sin(ang) * 0.08];
-    for (let i = 0; i < length; i++) {
-      joints.push({
-        parent: i === 0 ? 0 : joints.length - 1, offset: i === 0 ? [dir[0], 0, dir[2]] : dir, tail: dir,
-        settlingTime: 0.8, dampingRatio: 0.25,
-      });
-    }
-  }
-  return joints;
-}
-
 const pendula = await loadPendula();
 const rows = [];
 function row(name, joints, frame, note = '') {
@@ -54,16 +39,17 @@ function row(name, joints, frame, note = '') {
   console.log(`${name.padEnd(28)} ${String(joints).padStart(7)} joints  ${median.toFixed(2).padStart(9)} us  p95 ${p95.toFixed(2).padStart(9)} us  ${((median * 1000) / joints).toFixed(1).padStart(7)} ns/joint  ${note}`);
 }
 
-// 1. Octopus, 145 joints, random pulls on tentacle roots (the paper's procedural animation).
+// 1. The octopus of the paper (body + 8 tentacles of 18: 145 joints), seeded random pulls of a
+// tentacle's root toward the centre (the scenes module of @pendula/three, as tests and demo use).
 {
   const world = pendula.createWorld({ sleep: false });
-  const tree = world.addTree({ joints: octopus() });
-  const rnd = random(1);
+  const octopus = createOctopus({ world, seed: 1, pullEvery: [0.3, 0.8] });
   let f = 0;
-  row('core: octopus-145', tree.jointCount, () => {
-    if (f++ % 20 === 0) tree.perturb(1 + 18 * Math.floor(rnd() * 8), [(rnd() - 0.5) * 0.05, 0, (rnd() - 0.5) * 0.05]);
+  row('core: octopus-145 step', octopus.rig.trees[0].jointCount, () => {
+    if (f++ % 20 === 0) octopus.pull(Math.floor(f / 20) % 8);
     world.step(1 / 60);
-  }, 'step, sleep off');
+  }, 'the core step, a pull every 20 frames');
+  row('three: octopus-145 update', octopus.rig.trees[0].jointCount, () => octopus.update(1 / 60), 'pulls + capture + step + apply');
   world.dispose();
 }
 
