@@ -34,3 +34,14 @@ if(PENDULA_TESTS)
   include(GoogleTest)
   gtest_discover_tests(pendula_tests)
 endif()
+
+# libFuzzer target over the C ABI, with AddressSanitizer and UndefinedBehaviorSanitizer (clang):
+#   cmake -S wasm -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DPENDULA_FUZZ=ON -DPENDULA_TESTS=OFF
+option(PENDULA_FUZZ "Build the libFuzzer target (clang)" OFF)
+if(PENDULA_FUZZ)
+  set(PENDULA_SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -g -O1)
+  add_executable(pendula_fuzz fuzz/fuzz_api.cc ${PENDULA_SOURCES})
+  target_include_directories(pendula_fuzz PRIVATE include src)
+  target_compile_options(pendula_fuzz PRIVATE ${PENDULA_SAN} -ffp-contract=off -fno-exceptions -fno-rtti)
+  target_link_options(pendula_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()

@@ -322,8 +322,11 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     // animation plays bit for bit with no delay.
     float* out = t->local_out + 4 * i;
     if (parent_space || !parent_deviated) {
-      if (zero) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
-      else qstore(out, qmul(q, sj));
+      // Verbatim, unless the input is not a rotation at all (NaN, infinite, zero): then the
+      // identity it was taken for, so that no NaN ever reaches a bone.
+      const bool finite = is_finite(in[0] + in[1] + in[2] + in[3]) && (in[0] != 0.f || in[1] != 0.f || in[2] != 0.f || in[3] != 0.f);
+      if (zero && finite) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
+      else qstore(out, zero ? q : qmul(q, sj));
     } else {
       qstore(out, qmul(qconj(dp), dev));
     }

@@ -241,3 +241,23 @@ TEST(Pendulum, WindIsExactAtAnyFrameRate) {
 }
 
 }  // namespace
+
+namespace {
+
+// Garbage in the animation views (NaN, infinities, zero quaternions) never reaches an output.
+TEST(Pendulum, NonFiniteInputRotationsOutputIdentity) {
+  pendula::World world;
+  pdl_JointDef j = pdltest::pendulum(0.5, 0.5);
+  pendula::Tree tree = world.add_tree(&j, 1);
+  const float bad[][4] = {{NAN, 0, 0, 1}, {0, -INFINITY, 0, 1}, {0, 0, 0, 0}};
+  for (const auto& q : bad) {
+    std::memcpy(tree.local_rotations().data, q, sizeof(q));
+    ASSERT_EQ(world.step(1.0 / 60), PDL_OK);
+    const float* out = tree.output_rotations().data;
+    EXPECT_EQ(out[0], 0.f);
+    EXPECT_EQ(out[3], 1.f);
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(tree.tail_positions()[c]));
+  }
+}
+
+}  // namespace

@@ -1,0 +1,195 @@
+// fuzz_api.cc: libFuzzer target over the whole C ABI. The input is a program: each byte picks an
+// operation (create, destroy, add tree or cloth, perturb, set params, root transforms, wind,
+// step...) whose arguments come from the following bytes, valid or not (NaN, infinities, huge and
+// stale ids included). Every call must return a status instead of crashing (ASan and UBSan watch
+// memory and undefined behaviour), and after every step every live tree's outputs must be finite
+// and its errors within maxAngle: otherwise the target traps.
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "pendula/pendula.h"
+
+namespace {
+
+struct Input {
+  const uint8_t* data;
+  size_t size, at = 0;
+  uint8_t byte() { return at < size ? data[at++] : 0; }
+  int32_t small(int32_t n) { return n > 0 ? int32_t(byte() % uint32_t(n)) : 0; }
+  // Mostly interesting values, sometimes raw bits.
+  double number() {
+    static const double table[] = {0.0, -0.0, 1.0, -1.0, 0.5, 1e-7, 1e-3, 0.05, 0.3, 3.2, 1e3, 1e6, 2e6,
+                                   1e300, NAN, INFINITY, -INFINITY, 1.0 / 60, 0.7, 2.0};
+    const uint8_t k = byte();
+    if (k < 200) return table[k % (sizeof(table) / sizeof(table[0]))] * (k & 0x40 ? -1.0 : 1.0);
+    uint32_t bits = 0;
+    for (int i = 0; i < 4; ++i) bits = (bits << 8) | byte();
+    float f;
+    memcpy(&f, &bits, 4);
+    return double(f);
+  }
+};
+
+constexpr int kWorlds = 3, kTrees = 12, kCloths = 3;
+pdl_WorldId worlds[kWorlds];
+pdl_TreeId trees[kTrees];
+pdl_ClothId cloths[kCloths];
+
+void check_tree(pdl_TreeId t) {
+  const int32_t n = pdl_Tree_JointCount(t);
+  if (n < 0) return;  // destroyed (by its world, say): fine
+  const float* views[] = {pdl_Tree_GetView(t, PDL_VIEW_OUTPUT_ROTATIONS), pdl_Tree_GetView(t, PDL_VIEW_TAIL_POSITIONS),
+                          pdl_Tree_GetView(t, PDL_VIEW_JOINT_POSITIONS), pdl_Tree_GetView(t, PDL_VIEW_ERRORS),
+                          pdl_Tree_GetView(t, PDL_VIEW_RATES), pdl_Tree_GetView(t, PDL_VIEW_TARGET_POSITIONS)};
+  const int per[] = {4, 3, 3, 2, 2, 3};
+  for (int v = 0; v < 6; ++v) {
+    if (!views[v]) __builtin_trap();
+    for (int32_t i = 0; i < per[v] * n; ++i)
+      if (!isfinite(views[v][i])) __builtin_trap();
+  }
+  for (int32_t j = 0; j < n; ++j) {
+    pdl_JointParams p;
+    if (pdl_Tree_GetJointParams(t, j, &p) != PDL_OK) __builtin_trap();
+    const float a = views[3][2 * j], b = views[3][2 * j + 1];
+    if (sqrt(double(a) * a + double(b) * b) > p.max_angle + 1e-4) __builtin_trap();
+  }
+}
+
+void run(Input& in) {
+  for (auto& w : worlds) w = 0;
+  for (auto& t : trees) t = 0;
+  for (auto& c : cloths) c = 0;
+  double v[8];
+  pdl_JointDef joints[24];
+  while (in.at < in.size) {
+    switch (in.small(14)) {
+      case 0: {  // create a world
+        pdl_WorldDef d;
+        pdl_DefaultWorldDef(&d);
+        if (in.byte() & 1) d.tolerance = in.number();
+        if (in.byte() & 1) d.max_step = in.number();
+        if (in.byte() & 1) d.integrator = in.small(3);
+        if (in.byte() & 1) d.iterations = in.small(18);
+        d.aggregate = in.small(5);
+        d.sleep = in.small(2);
+        pdl_WorldId& slot = worlds[in.small(kWorlds)];
+        pdl_World_Destroy(slot);  // the program keeps 3 worlds: the one it replaces goes
+        slot = pdl_World_Create(&d);
+        break;
+      }
+      case 1: pdl_World_Destroy(worlds[in.small(kWorlds)]); break;
+      case 2: {  // add a tree
+        const int32_t n = 1 + in.small(24);
+        for (int32_t j = 0; j < n; ++j) {
+          pdl_DefaultJointDef(&joints[j]);
+          joints[j].parent = in.byte() < 240 ? j - 1 - in.small(j + 1) : in.small(40) - 2;
+          for (int c = 0; c < 3; ++c) joints[j].offset[c] = in.byte() & 1 ? in.number() * 0.1 : 0.0;
+          for (int c = 0; c < 3; ++c) joints[j].tail[c] = in.byte() & 1 ? in.number() * 0.2 : (c == 1 ? -0.3 : 0.0);
+          if (in.byte() & 1) joints[j].params.settling_time = in.number();
+          if (in.byte() & 1) joints[j].params.damping_ratio = in.number();
+          if (in.byte() & 1) joints[j].params.inertia = in.number();
+          if (in.byte() & 1) joints[j].params.max_angle = in.number();
+          joints[j].params.target_space = in.small(2);
+          joints[j].params.kinematic = in.small(2);
+        }
+        for (int c = 0; c < 7; ++c) v[c] = in.number();
+        trees[in.small(kTrees)] = pdl_World_AddTree(worlds[in.small(kWorlds)], joints, n, in.byte() & 1 ? v : nullptr,
+                                                    in.byte() & 1 ? v + 3 : nullptr);
+        break;
+      }
+      case 3: pdl_Tree_Destroy(trees[in.small(kTrees)]); break;
+      case 4: {
+        for (int c = 0; c < 3; ++c) v[c] = in.number();
+        pdl_Tree_Perturb(trees[in.small(kTrees)], in.small(30) - 2, v, in.byte() & 1 ? in.number() : 0.0);
+        break;
+      }
+      case 5: {
+        const pdl_TreeId t = trees[in.small(kTrees)];
+        const int32_t j = in.small(26) - 1;
+        pdl_JointParams p;
+        pdl_DefaultJointParams(&p);
+        pdl_Tree_GetJointParams(t, j, &p);
+        switch (in.small(5)) {
+          case 0: p.settling_time = in.number(); break;
+          case 1: p.damping_ratio = in.number(); break;
+          case 2: p.target_space = in.small(3); break;
+          case 3: p.kinematic = in.small(3); break;
+          default: p.max_angle = in.number(); break;
+        }
+        pdl_Tree_SetJointParams(t, j, &p);
+        break;
+      }
+      case 6:
+      case 7: {
+        for (int c = 0; c < 7; ++c) v[c] = in.number();
+        if (in.byte() & 1) { v[3] = v[4] = v[5] = 0.0; v[6] = 1.0; }
+        if (in.byte() & 1) pdl_Tree_SetRootTransform(trees[in.small(kTrees)], v, v + 3);
+        else pdl_Tree_Teleport(trees[in.small(kTrees)], v, v + 3);
+        break;
+      }
+      case 8: {  // write animated rotations, anything at all (the core must cope)
+        const pdl_TreeId t = trees[in.small(kTrees)];
+        float* q = pdl_Tree_GetView(t, PDL_VIEW_LOCAL_ROTATIONS);
+        const int32_t n = pdl_Tree_JointCount(t);
+        if (q && n > 0) for (int k = 0; k < 4; ++k) q[4 * in.small(n) + k] = float(in.number());
+        break;
+      }
+      case 9:
+      case 10: {  // step, then check every live tree
+        const pdl_WorldId w = worlds[in.small(kWorlds)];
+        const double dt = in.byte() & 1 ? in.number() : 1.0 / (1 + in.small(200));
+        if (pdl_World_Step(w, dt) == PDL_OK)
+          for (int k = 0; k < kTrees; ++k) check_tree(trees[k]);
+        break;
+      }
+      case 11: {
+        pdl_WindDef d = {{in.number(), in.number(), in.number()}, in.number(), in.number(), in.number()};
+        pdl_World_SetWind(worlds[in.small(kWorlds)], &d, in.byte());
+        break;
+      }
+      case 12: {  // a small cloth
+        pdl_ClothDef d;
+        pdl_DefaultClothDef(&d);
+        d.columns = in.small(6);
+        d.rows = in.small(6);
+        d.per_side = in.small(4);
+        d.pin = in.small(3);
+        if (in.byte() & 1) d.width = in.number();
+        if (in.byte() & 1) d.sag = in.number();
+        d.rigid_horizontals = in.small(3);
+        cloths[in.small(kCloths)] = pdl_World_AddCloth(worlds[in.small(kWorlds)], &d, nullptr);
+        break;
+      }
+      default: {
+        const pdl_ClothId c = cloths[in.small(kCloths)];
+        switch (in.small(3)) {
+          case 0: pdl_Cloth_Update(c); {
+            const float* vert = pdl_Cloth_GetView(c, 0);
+            int32_t info[4];
+            if (vert && pdl_Cloth_GetInfo(c, info) == PDL_OK)
+              for (int32_t i = 0; i < 3 * info[0] * info[1]; ++i) if (!isfinite(vert[i])) __builtin_trap();
+          } break;
+          case 1: pdl_Cloth_Destroy(c); break;
+          default: for (int k = 0; k < 7; ++k) v[k] = in.number(); pdl_Cloth_SetTransform(c, v, v + 3); break;
+        }
+      }
+    }
+  }
+  for (auto w : worlds) pdl_World_Destroy(w);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  // Run the program twice: the first run may grow the id tables (they are kept for reuse), so
+  // the second must end with exactly the heap the first ended with; anything more is a leak.
+  Input first{data, size};
+  run(first);
+  const int32_t after_first = pdl_HeapInUse();
+  Input second{data, size};
+  run(second);
+  if (pdl_HeapInUse() != after_first) __builtin_trap();
+  return 0;
+}
