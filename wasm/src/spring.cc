@@ -143,8 +143,9 @@ double response_bound(double w0, double zeta, double x, double v) {
   return abs_d(x) + abs_d(v + a * x) * smax;
 }
 
-int verlet_substeps(double w0, double h) {
-  const double n = w0 * h / 0.5;
+int verlet_substeps(double w0, double zeta, double h) {
+  const double by_frequency = w0 * h / 0.5, by_damping = 2.0 * zeta * w0 * h;
+  const double n = by_frequency > by_damping ? by_frequency : by_damping;
   if (!(n > 1.0)) return 1;
   if (n > 1e6) return 1000000;
   const double c = floor_d(n);

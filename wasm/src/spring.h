@@ -35,8 +35,10 @@ double response_bound(double w0, double zeta, double x, double v);
 
 // The paper's Verlet scheme (Stormer-Verlet with the backward-difference velocity that the
 // damper needs): x1 = 2 x - x_prev + h^2 a, v = (x - x_prev) / h, substepped so that
-// w0 * h <= 0.5 (its stability needs w0 h < 2 undamped; 0.5 keeps the damping honest).
-int verlet_substeps(double w0, double h);
+// w0 h <= 0.5 (its stability needs w0 h < 2 undamped; 0.5 keeps the damping honest) and
+// 2 zeta w0 h <= 1 (the explicit damper diverges beyond c h = 2: a property test found it at
+// zeta = 2.25 with w0 h = 0.5).
+int verlet_substeps(double w0, double zeta, double h);
 // force: a constant acceleration of the error over the step (wind), rad/s^2.
 void verlet_step(float w0, float zeta, float h, int substeps, float force, float* x, float* v);
 

@@ -68,7 +68,7 @@ inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float
     *a = a1; *va = va1; *b = b1; *vb = vb1;
   } else {
     if (t->verlet_h[i] != h) {
-      t->verlet_n[i] = verlet_substeps(t->w0[i], h);
+      t->verlet_n[i] = verlet_substeps(t->w0[i], p.damping_ratio, h);
       t->verlet_h[i] = h;
     }
     // The paper's scheme takes the pursuit as a jump at the start of the step.

@@ -86,9 +86,15 @@ TEST(Spring, TransitionComposes) {
 // Verlet converges to the closed form as h shrinks, and substeps keep w0 h <= 0.5.
 TEST(Spring, VerletTracksTheExactSolution) {
   const double zeta = 0.5, w0 = 10.0;
-  EXPECT_EQ(pdl::verlet_substeps(w0, 1.0 / 60), 1);
-  EXPECT_EQ(pdl::verlet_substeps(w0, 1.0 / 10), 2);
-  EXPECT_EQ(pdl::verlet_substeps(100.0, 1.0 / 30), 7);
+  EXPECT_EQ(pdl::verlet_substeps(w0, zeta, 1.0 / 60), 1);
+  EXPECT_EQ(pdl::verlet_substeps(w0, zeta, 1.0 / 10), 2);
+  EXPECT_EQ(pdl::verlet_substeps(100.0, zeta, 1.0 / 30), 7);
+  EXPECT_EQ(pdl::verlet_substeps(240.0, 2.25, 0.032), 35);  // the damping bound: 2 zeta w0 h = 34.6
+  // Heavily damped and stiff, at a coarse step: it decays instead of diverging.
+  float hx = 1, hv = 0;
+  const int n = pdl::verlet_substeps(240.0, 2.25, 0.45);
+  for (int i = 0; i < 100; ++i) pdl::verlet_step(240.f, 2.25f, 0.45f, n, 0.f, &hx, &hv);
+  EXPECT_LT(std::fabs(hx), 1e-6);
   float x = 1, v = 0;
   for (int i = 0; i < 1000; ++i) pdl::verlet_step(float(w0), float(zeta), 1e-3f, 1, 0.f, &x, &v);
   const pdl::Transition p = pdl::exact_transition(w0, zeta, 1.0);
