@@ -1,28 +1,17 @@
-import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
 
-const here = (p: string): string => fileURLToPath(new URL(p, import.meta.url));
+// The demo imports @pendula/core and @pendula/three like a user would: through their package
+// exports, i.e. the built dist/ (run `npm run build` at the root first). Nothing here is needed
+// for the WASM: the core finds it with `new URL('../wasm/pendula.wasm', import.meta.url)`, which
+// vite serves in dev and copies into dist/assets in a build.
+//
+// The headers make the page cross-origin isolated, so that performance.now() has 5 µs resolution
+// instead of 100 µs (the stats line's step time); the demo works without them.
+const isolated = { 'Cross-Origin-Opener-Policy': 'same-origin', 'Cross-Origin-Embedder-Policy': 'require-corp' };
 
-// The demo runs straight from the TypeScript sources of @pendula/core and @pendula/three, so
-// `npm start` needs no prior build. Only the bare specifiers are aliased:
-// '@pendula/core/wasm/pendula.wasm' still goes through the package exports.
 export default defineConfig({
-  root: here('.'),
-  resolve: {
-    alias: [
-      { find: /^@pendula\/core$/, replacement: here('../packages/core/src/index.ts') },
-      { find: /^@pendula\/three$/, replacement: here('../packages/three/src/index.ts') },
-    ],
-    dedupe: ['three'], // one copy for the demo and the adapter's sources
-  },
-  server: {
-    host: '127.0.0.1',
-    port: 5173,
-    strictPort: true,
-    // The repository root: the demo, packages/*/src, packages/core/wasm/pendula.wasm and assets/.
-    fs: { allow: [here('..')] },
-  },
-  preview: { host: '127.0.0.1', port: 4173 },
-  // The characters scene's chunk carries three.js (~650 kB minified): warn only above that.
+  server: { host: '127.0.0.1', port: 5173, strictPort: true, headers: isolated },
+  preview: { host: '127.0.0.1', port: 4173, headers: isolated },
+  // Scene chunks carry three.js (~650 kB minified): warn only above that.
   build: { target: 'es2022', outDir: 'dist', emptyOutDir: true, chunkSizeWarningLimit: 1000 },
 });

@@ -1,16 +1,23 @@
 /**
- * The demo's entry: a menu of scenes and the one chosen by `?scene=` (default: characters).
- * Each scene is a module that mounts itself on the #view canvas and the #panel when imported;
- * switching scenes reloads the page with the other query.
+ * The demo's entry: the menu of scenes and the one chosen by `?scene=` (default: characters).
+ * Each scene is a module in ./scenes/ whose default export is a SceneDef (see ./app.ts); switching
+ * scenes reloads the page with the other query.
  */
-const scenes = {
+import './ui/status.js'; // window.__pendula and the error listeners, before anything can fail
+import { run, type SceneDef } from './app.js';
+import { reportError } from './ui/status.js';
+
+const scenes: Record<string, { label: string; load: () => Promise<{ default: SceneDef }> }> = {
   characters: { label: 'characters', load: () => import('./scenes/characters.js') },
+  mocap: { label: 'mocap', load: () => import('./scenes/mocap.js') },
+  octopus: { label: 'octopus', load: () => import('./scenes/octopus.js') },
+  cloth: { label: 'cloth', load: () => import('./scenes/cloth.js') },
   pendulums: { label: 'single pendulums', load: () => import('./scenes/pendulums.js') },
+  ropes: { label: 'ropes', load: () => import('./scenes/ropes.js') },
 };
-type SceneName = keyof typeof scenes;
 
 const requested = new URLSearchParams(location.search).get('scene');
-const current: SceneName = requested !== null && requested in scenes ? (requested as SceneName) : 'characters';
+const current = requested !== null && requested in scenes ? requested : 'characters';
 
 const nav = document.querySelector<HTMLElement>('#scenes')!;
 for (const [name, { label }] of Object.entries(scenes)) {
@@ -21,9 +28,9 @@ for (const [name, { label }] of Object.entries(scenes)) {
   nav.append(link);
 }
 
-scenes[current].load().catch((err: unknown) => {
-  // A scene that mounted reports its own errors in its panel; this is for one that could not load.
-  const panel = document.querySelector<HTMLElement>('#panel')!;
-  if (!panel.hasChildNodes()) panel.textContent = `Could not load the scene '${current}': ${String(err)}`;
-  throw err;
-});
+scenes[current]!.load()
+  .then((module) => run(module.default))
+  .catch((err: unknown) => {
+    reportError(err);
+    console.error(err);
+  });

@@ -1,0 +1,109 @@
+/**
+ * `?scene=ropes`: a row of ropes and hair strands (createRope: chains whose target is gravity)
+ * hanging from a bar that slides sideways back and forth, in gusty wind. They trail the bar
+ * (inertia 1); click one to push it along the ray.
+ */
+import { createRope, RopeLine, type Rope } from '@pendula/three';
+import {
+  BoxGeometry, Color, LineBasicMaterial, Mesh, MeshStandardMaterial, SphereGeometry, Vector3, type Intersection, type Raycaster,
+} from 'three';
+import type { SceneDef, SceneInstance } from '../app.js';
+import { TreeLines } from '../treeLines.js';
+
+const COUNT = 8;
+const BAR_Y = 2.4, BAR_WIDTH = 2.8; // m
+const SWAY = 0.5, PERIOD = 4; // m and s of the bar's sideways motion
+const LENGTHS = [1.4, 1.0, 1.6, 1.2, 1.5, 0.9, 1.3, 1.1]; // m: strands of different lengths
+const SEGMENTS = 14;
+const WIND = { direction: [0.4, 0, -1], strength: 1.5, gustiness: 0.5, gustFrequency: 0.3 } as const;
+const PICK = 0.12; // m: how close to a line a click counts (the strands move fast: generous)
+
+const ropes: SceneDef = {
+  name: 'ropes',
+  title: 'ropes and hair',
+  hint: 'Ropes trail the sliding bar and blow in the wind; click one to push it along the ray (drag to orbit).',
+  controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
+  defaults: { settlingTime: 1.0, dampingRatio: 0.4, inertia: 1, hitStrength: 0.2, helpers: false },
+  stage: { camera: [1.4, 1.9, 4.8], target: [0, 1.5, 0] },
+
+  async setup(ctx) {
+    const stage = ctx.stage!;
+    const options = { wind: true, sway: true };
+    let current: { wind(): void; push(ray: Raycaster): void } | null = null;
+    ctx.gui.add(options, 'wind').name('wind').onChange(() => current?.wind());
+    ctx.gui.add(options, 'sway').name('bar slides');
+    stage.raycaster.params.Line.threshold = PICK;
+    stage.onClick((ray) => current?.push(ray));
+    const bar = new Mesh(new BoxGeometry(BAR_WIDTH + 0.2, 0.06, 0.06), new MeshStandardMaterial({ color: 0x8a8f99, metalness: 0.6, roughness: 0.4 }));
+    bar.position.y = BAR_Y;
+    bar.castShadow = true;
+    stage.scene.add(bar);
+    let time = 0;
+
+    return (world): SceneInstance => {
+      const anchor = (i: number, out: number[]): number[] => {
+        out[0] = bar.position.x + (i / (COUNT - 1) - 0.5) * BAR_WIDTH; out[1] = BAR_Y; out[2] = 0;
+        return out;
+      };
+      const a = [0, 0, 0];
+      const strands: Rope[] = LENGTHS.map((length, i) => createRope({
+        world, segments: SEGMENTS, length, anchor: anchor(i, a),
+        settlingTime: ctx.tuning.settlingTime, dampingRatio: ctx.tuning.dampingRatio, inertia: ctx.tuning.inertia,
+      }));
+      const colors = strands.map((_, i) => new Color().setHSL(0.08 + 0.07 * i, 0.7, 0.62));
+      const lines = strands.map((rope, i) => new RopeLine(rope, new LineBasicMaterial({ color: colors[i] })));
+      const tips = strands.map((_, i) => new Mesh(new SphereGeometry(0.03, 12, 8), new MeshStandardMaterial({ color: colors[i] })));
+      const helper = new TreeLines(strands.map((r) => r.tree), { bar: 0x33dd66, target: 0x7da2e8 });
+      stage.scene.add(...lines, ...tips, helper);
+      const wind = (): void => world.setWind(options.wind ? { ...WIND, direction: [...WIND.direction] } : null);
+      wind();
+      const push = [0, 0, 0];
+      current = {
+        wind,
+        push(ray) {
+          const hits: Intersection[] = ray.intersectObjects([...lines, ...tips], false);
+          const at = hits[0];
+          if (!at) return;
+          const line = lines.indexOf(at.object as RopeLine), rope = strands[line >= 0 ? line : tips.indexOf(at.object as (typeof tips)[number])]!;
+          const joint = line >= 0 ? Math.min(at.index ?? 0, rope.segments - 1) : rope.segments - 1; // the segment hit, or the tip
+          ray.ray.direction.toArray(push);
+          for (let c = 0; c < 3; c++) push[c]! *= ctx.tuning.hitStrength;
+          rope.tree.perturb(joint, push, { duration: ctx.tuning.hitDuration });
+          ctx.hit();
+        },
+      };
+      const tip = (i: number, out: Vector3): Vector3 => out.fromArray(strands[i]!.tree.tailPositions, 3 * (SEGMENTS - 1));
+
+      return {
+        trees: strands.map((r) => r.tree),
+        targets: { 'rope0.tip': (out) => (tip(0, out), true) },
+        animate(dt) {
+          if (options.sway) time += dt;
+          bar.position.x = SWAY * Math.sin((2 * Math.PI * time) / PERIOD);
+        },
+        step(dt) {
+          strands.forEach((rope, i) => rope.setAnchor(anchor(i, a))); // this frame's anchor: the ropes trail it
+          world.step(dt);
+          for (const line of lines) line.update();
+        },
+        draw() {
+          tips.forEach((m, i) => tip(i, m.position));
+          if (helper.visible) helper.update();
+        },
+        setHelpers(visible) {
+          helper.visible = visible;
+        },
+        dispose() {
+          current = null;
+          stage.scene.remove(...lines, ...tips, helper);
+          for (const line of lines) line.dispose();
+          for (const m of tips) { m.geometry.dispose(); m.material.dispose(); }
+          helper.dispose();
+          for (const rope of strands) rope.dispose();
+        },
+      };
+    };
+  },
+};
+
+export default ropes;

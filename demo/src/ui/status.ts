@@ -1,0 +1,76 @@
+/**
+ * `window.__pendula`: a status object for end-to-end tests, updated in place every frame by the
+ * demo (tests read it; nothing in the demo reads it back). Importing this module installs it and
+ * the window's 'error' and 'unhandledrejection' listeners.
+ */
+
+/** The shape of `window.__pendula`. */
+export interface PendulaStatus {
+  /** The current scene's name. */
+  scene: string;
+  /** Assets loaded and at least 10 frames rendered. */
+  ready: boolean;
+  /** Frames rendered. */
+  frames: number;
+  /** Errors caught by the scene, and the window's 'error' and 'unhandledrejection' events. */
+  errors: string[];
+  /** Pendulums in the world. */
+  joints: number;
+  /** Pendulums in awake trees. */
+  activeJoints: number;
+  /** Moving median, µs per frame, of capture + step + apply/update. */
+  stepMicros: number;
+  /** The current settling time setting, s. */
+  settlingTime: number;
+  /** Now: the largest |swing error| over all pendulums, rad. */
+  maxDeviation: number;
+  /** Hits, pulls and pokes applied so far (clicks and programmatic). */
+  hits: number;
+  /** performance.now() of the last one. */
+  lastHitAt: number | null;
+  /** Screen positions (CSS px from the canvas's top-left) of named points, updated each frame. */
+  targets: Record<string, [number, number] | null>;
+  /** The characters scene only: the largest |swing error| over each rig's pendulums now, rad. */
+  deviation?: Record<string, number>;
+}
+
+/** The one status object, also `window.__pendula`. */
+export const status: PendulaStatus = {
+  scene: '',
+  ready: false,
+  frames: 0,
+  errors: [],
+  joints: 0,
+  activeJoints: 0,
+  stepMicros: 0,
+  settlingTime: 0,
+  maxDeviation: 0,
+  hits: 0,
+  lastHitAt: null,
+  targets: {},
+};
+
+declare global {
+  interface Window {
+    /** The demo's status, for end-to-end tests (read it, don't write it). */
+    readonly __pendula: PendulaStatus;
+  }
+}
+Object.defineProperty(window, '__pendula', { value: status, writable: false, enumerable: true });
+
+const listeners: ((message: string) => void)[] = [];
+
+/** Records an error in `status.errors` (and tells the listeners, e.g. the page's error line). */
+export function reportError(error: unknown): void {
+  const message = error instanceof Error ? `${error.name}: ${error.message}` : String(error);
+  status.errors.push(message);
+  for (const listener of listeners) listener(message);
+}
+
+/** Calls `listener` with every error recorded from now on. */
+export function onError(listener: (message: string) => void): void {
+  listeners.push(listener);
+}
+
+window.addEventListener('error', (e) => reportError(e.error ?? e.message));
+window.addEventListener('unhandledrejection', (e) => reportError(e.reason));
