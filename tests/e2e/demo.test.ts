@@ -1,0 +1,135 @@
+// End-to-end: the built demo in a real Chromium (Debian's /usr/bin/chromium, headless). Each
+// scene loads with no console error; a click on the ninja's arm deviates its pendulums, which then
+// settle back; a poke of the cloth does the same. Screenshots go to tests/e2e/screenshots/.
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync, statSync } from 'node:fs';
+import { createServer, type Server } from 'node:http';
+import { extname, join, normalize } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { chromium, type Browser, type Page } from 'playwright-core';
+
+const CHROMIUM = '/usr/bin/chromium';
+const root = fileURLToPath(new URL('../../', import.meta.url));
+const dist = join(root, 'demo/dist');
+const shots = join(root, 'tests/e2e/screenshots');
+const haveChromium = existsSync(CHROMIUM);
+if (!haveChromium && process.env.CI === 'true') throw new Error(`e2e: ${CHROMIUM} is missing; .ci/run installs Debian's chromium`);
+if (!haveChromium) console.warn(`e2e: skipped, no Chromium at ${CHROMIUM} (apt-get install chromium)`);
+
+interface Status {
+  scene: string; ready: boolean; frames: number; errors: string[]; joints: number; activeJoints: number;
+  stepMicros: number; settlingTime: number; maxDeviation: number; hits: number; lastHitAt: number | null;
+  targets: Record<string, [number, number] | null>; deviation?: Record<string, number>;
+}
+
+const TYPES: Record<string, string> = {
+  '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm',
+  '.glb': 'model/gltf-binary', '.bvh': 'text/plain', '.json': 'application/json', '.jpg': 'image/jpeg', '.png': 'image/png',
+};
+
+function serve(dir: string): Promise<{ server: Server; url: string }> {
+  const server = createServer((req, res) => {
+    const path = normalize(decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
+    let file = join(dir, path);
+    if (!file.startsWith(dir) || !existsSync(file) || statSync(file).isDirectory()) file = join(dir, 'index.html');
+    res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
+    res.end(readFileSync(file));
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => {
+    const a = server.address();
+    resolve({ server, url: `http://127.0.0.1:${typeof a === 'object' && a ? a.port : 0}/` });
+  }));
+}
+
+describe.skipIf(!haveChromium)('the demo in Chromium', () => {
+  let browser: Browser;
+  let server: Server;
+  let base = '';
+  const steps: Record<string, number> = {};
+
+  beforeAll(async () => {
+    execFileSync('npm', ['run', 'build:demo'], { cwd: root, stdio: 'pipe' });  // what `npm run build` ships
+    ({ server, url: base } = await serve(dist));
+    mkdirSync(shots, { recursive: true });
+    browser = await chromium.launch({
+      executablePath: CHROMIUM,
+      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--use-gl=swiftshader', '--enable-unsafe-swiftshader'],
+    });
+  }, 180_000);
+
+  afterAll(async () => {
+    await browser?.close();
+    server?.close();
+    if (Object.keys(steps).length) console.log(`e2e step time per frame (capture + step + apply, moving median): ${JSON.stringify(steps)}`);
+  });
+
+  async function open(scene: string): Promise<{ page: Page; logs: string[] }> {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const logs: string[] = [];
+    page.on('console', (m) => { if (m.type() === 'error') logs.push(m.text()); });
+    page.on('pageerror', (e) => logs.push(`pageerror: ${e.message}`));
+    await page.goto(`${base}?scene=${scene}`);
+    await page.waitForFunction(() => (window as unknown as { __pendula?: Status }).__pendula?.ready === true, null, { timeout: 60_000 });
+    return { page, logs };
+  }
+
+  const status = (page: Page): Promise<Status> => page.evaluate(() => (window as unknown as { __pendula: Status }).__pendula);
+
+  /** Waits (polling simulated time) until test(status) holds; returns the status or throws. */
+  async function until(page: Page, what: string, test: (s: Status) => boolean, seconds: number): Promise<Status> {
+    const end = Date.now() + seconds * 1000;
+    for (;;) {
+      const s = await status(page);
+      if (test(s)) return s;
+      if (Date.now() > end) throw new Error(`e2e: timed out waiting for ${what}: ${JSON.stringify({ ...s, targets: undefined })}`);
+      await page.waitForTimeout(100);
+    }
+  }
+
+  for (const scene of ['characters', 'mocap', 'octopus', 'cloth', 'pendulums', 'ropes']) {
+    it(`${scene}: loads and runs with no console error`, async () => {
+      const { page, logs } = await open(scene);
+      const s = await until(page, 'frames', (x) => x.frames > 30, 30);
+      expect(s.scene).toBe(scene);
+      expect(s.errors).toEqual([]);
+      expect(logs).toEqual([]);
+      if (s.joints > 0) steps[scene] = Math.round(s.stepMicros);
+      await page.screenshot({ path: join(shots, `${scene}.png`) });
+      await page.close();
+    }, 90_000);
+  }
+
+  it("characters: a click on the ninja's arm deviates it, then it settles back", async () => {
+    const { page, logs } = await open('characters');
+    await until(page, 'the ninja on screen', (s) => !!s.targets['ninja.arm'], 20);
+    const before = await status(page);
+    const [x, y] = before.targets['ninja.arm']!;
+    await page.mouse.click(x, y);
+    const hit = await until(page, 'the hit to register', (s) => s.hits > before.hits, 10);
+    const moved = await until(page, 'the ninja to deviate', (s) => (s.deviation?.ninja ?? 0) > 0.02, 10);
+    await page.screenshot({ path: join(shots, 'characters-hit.png') });
+    // Back within tolerance: 5% of the deviation seen, within a few settling times (chains
+    // re-excite each other, so longer than one).
+    const peak = moved.deviation!.ninja!;
+    const back = await until(page, 'the ninja to settle', (s) => (s.deviation?.ninja ?? 1) <= 0.05 * peak, 6 * hit.settlingTime + 5);
+    expect(back.errors).toEqual([]);
+    expect(logs).toEqual([]);
+    await page.screenshot({ path: join(shots, 'characters-settled.png') });
+    await page.close();
+  }, 120_000);
+
+  it('cloth: a poke deviates the sheet, then every chain sleeps again', async () => {
+    const { page, logs } = await open('cloth');
+    const before = await status(page);
+    const [x, y] = before.targets['cloth.center']!;
+    await page.mouse.click(x, y);
+    await until(page, 'the poke to register', (s) => s.hits > before.hits, 10);
+    await until(page, 'the sheet to move', (s) => s.maxDeviation > 0.01 && s.activeJoints > 0, 10);
+    await page.screenshot({ path: join(shots, 'cloth-poked.png') });
+    const back = await until(page, 'the sheet to sleep', (s) => s.activeJoints === 0, 40);
+    expect(back.errors).toEqual([]);
+    expect(logs).toEqual([]);
+    await page.close();
+  }, 120_000);
+});
