@@ -50,7 +50,6 @@ export class PendulumCloth extends Mesh<BufferGeometry, Material> {
     this.name = 'PendulumCloth';
     this.cloth = cloth;
     this.world = world;
-    this.frustumCulled = false;  // its bounds move with it; the sheet is one draw call anyway
     this.apply();
   }
 
@@ -84,6 +83,8 @@ export class PendulumCloth extends Mesh<BufferGeometry, Material> {
     (normal.array as Float32Array).set(this.cloth.normals);
     position.needsUpdate = true;
     normal.needsUpdate = true;
+    // Bounds follow the sheet, so raycasts and frustum culling see where it is now.
+    this.geometry.computeBoundingSphere();
   }
 
   /** Frees the sheet, its geometry and its material. */
