@@ -118,6 +118,8 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     // re-excite each other, so longer than one).
     const peak = moved.deviation!.ninja!;
     const back = await until(page, 'the ninja to settle', (s) => (s.deviation?.ninja ?? 1) <= 0.05 * peak, 6 * hit.settlingTime + 5);
+    const seconds = (await page.evaluate(() => performance.now()) - hit.lastHitAt!) / 1000;
+    console.log(`e2e ninja arm hit: peak ${peak.toFixed(3)} rad, back within 5% ${seconds.toFixed(2)} s after the click (settling time ${hit.settlingTime} s; wall clock at the page's frame rate)`);
     expect(back.errors).toEqual([]);
     expect(logs).toEqual([]);
     await page.screenshot({ path: join(shots, 'characters-settled.png') });
@@ -132,7 +134,9 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     await until(page, 'the poke to register', (s) => s.hits > before.hits, 10);
     await until(page, 'the sheet to move', (s) => s.maxDeviation > 0.01 && s.activeJoints > 0, 10);
     await page.screenshot({ path: join(shots, 'cloth-poked.png') });
+    const poked = (await status(page)).lastHitAt!;
     const back = await until(page, 'the sheet to sleep', (s) => s.activeJoints === 0, 40);
+    console.log(`e2e cloth poke: every chain asleep ${((await page.evaluate(() => performance.now()) - poked) / 1000).toFixed(2)} s after the click`);
     expect(back.errors).toEqual([]);
     expect(logs).toEqual([]);
     await page.close();
