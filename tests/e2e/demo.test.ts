@@ -25,14 +25,25 @@ interface Status {
 
 const TYPES: Record<string, string> = {
   '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm',
-  '.glb': 'model/gltf-binary', '.bvh': 'text/plain', '.json': 'application/json', '.jpg': 'image/jpeg', '.png': 'image/png',
+  '.glb': 'model/gltf-binary', '.mjs': 'text/javascript', '.bvh': 'text/plain', '.json': 'application/json', '.jpg': 'image/jpeg', '.png': 'image/png',
 };
+
+// Besides the built demo: /repo/packages/core/ and /repo/tests/golden/ (the determinism test runs
+// the golden scenarios on the built core in the page), and an empty page.
+const REPO = ['packages/core/', 'tests/golden/'];
 
 function serve(dir: string): Promise<{ server: Server; url: string }> {
   const server = createServer((req, res) => {
     const path = normalize(decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
-    let file = join(dir, path);
-    if (!file.startsWith(dir) || !existsSync(file) || statSync(file).isDirectory()) file = join(dir, 'index.html');
+    if (path === '/blank.html') {
+      res.writeHead(200, { 'content-type': 'text/html', 'cross-origin-opener-policy': 'same-origin', 'cross-origin-embedder-policy': 'require-corp' });
+      res.end('<!doctype html><title>blank</title>');
+      return;
+    }
+    const inRepo = path.startsWith('/repo/') && REPO.some((r) => path.slice(6).startsWith(r));
+    let file = inRepo ? join(root, path.slice(6)) : join(dir, path);
+    if (!inRepo && (!file.startsWith(dir) || !existsSync(file) || statSync(file).isDirectory())) file = join(dir, 'index.html');
+    if (inRepo && !existsSync(file)) { res.writeHead(404); res.end(); return; }
     res.writeHead(200, {
       'content-type': TYPES[extname(file)] ?? 'application/octet-stream',
       // Cross-origin isolated, as the demo's vite config serves it: performance.now() then has
@@ -104,6 +115,21 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
       await page.close();
     }, 90_000);
   }
+
+  it('the golden scenarios hash in Chromium to the native constants (bit-identical WASM)', async () => {
+    const golden = JSON.parse(readFileSync(join(root, 'tests/golden/scenarios.json'), 'utf8')) as Record<string, string | number>;
+    const page = await browser.newPage();
+    await page.goto(`${base}blank.html`);
+    // A string, so that vitest's transform leaves its dynamic imports to the page.
+    const hashes = await page.evaluate(`(async () => {
+      const { loadPendula } = await import('/repo/packages/core/dist/index.js');
+      const { runSinglePendulums, runTrees } = await import('/repo/tests/golden/scenarios.mjs');
+      const p = await loadPendula();  // fetches ../wasm/pendula.wasm next to the built module
+      return [runSinglePendulums(p, ${golden.frames}), runTrees(p, ${golden.frames})];
+    })()`);
+    expect(hashes).toEqual([golden['single-pendulums-v2'], golden['trees-v1']]);
+    await page.close();
+  }, 60_000);
 
   it("characters: a click on the ninja's arm deviates it, then it settles back", async () => {
     const { page, logs } = await open('characters');
