@@ -24,7 +24,7 @@ describe('bad input', () => {
   it('names the joint and field of a bad tree, and adds nothing', async () => {
     const p = await pendula();
     const world = p.createWorld();
-    const heap = p.heapInUse();
+    const heap = p.heapBytes();
     const cases: [unknown, string, RegExp][] = [
       [{ joints: [] }, 'OUT_OF_RANGE', /^joints must hold 1 to 1048576 joints, got 0$/],
       [{ joints: [joint, { ...joint, parent: 1 }] }, 'INVALID_STRUCTURE', /^joints\[1\]\.parent is 1: a joint cannot be its own parent/],
@@ -49,7 +49,7 @@ describe('bad input', () => {
       expect(e.code, e.message).toBe(code);
       expect(e.message).toMatch(message);
       expect(world.treeCount).toBe(0);
-      expect(p.heapInUse()).toBe(heap);
+      expect(p.heapBytes()).toBe(heap);
     }
     world.dispose();
   });
@@ -113,7 +113,7 @@ describe('bad input', () => {
 describe('memory', () => {
   it('keeps views valid across memory growth and returns the heap to its baseline', async () => {
     const p = await pendula();
-    const base = p.heapInUse();
+    const base = p.heapBytes();
     const world = p.createWorld();
     const tree = world.addTree({ joints: [joint] });
     tree.perturb(0, [0.1, 0, 0]);
@@ -129,6 +129,6 @@ describe('memory', () => {
     expect(tree.errors[0]).not.toBe(before[10]);
     for (const t of big) t.dispose();
     world.dispose();
-    expect(p.heapInUse()).toBe(base);
+    expect(p.heapBytes()).toBe(base);
   });
 });

@@ -3,11 +3,11 @@
 // are one plain module (tests/golden/scenarios.mjs) that the e2e suite also runs in Chromium.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { runSinglePendulums, runTrees } from '../golden/scenarios.mjs';
+import { runOctopus, runSinglePendulums, runTrees } from '../golden/scenarios.mjs';
 import { pendula } from './helpers.js';
 
 const golden = JSON.parse(readFileSync(new URL('../golden/scenarios.json', import.meta.url), 'utf8')) as {
-  frames: number; 'single-pendulums-v2': string; 'trees-v1': string;
+  frames: number; 'single-pendulums-v2': string; 'trees-v1': string; 'octopus-steps': number; 'octopus-v1': string;
 };
 
 describe('determinism', () => {
@@ -16,5 +16,8 @@ describe('determinism', () => {
   });
   it('WASM reproduces the native hash of trees-v1', async () => {
     expect(runTrees(await pendula(), golden.frames)).toBe(golden['trees-v1']);
+  });
+  it('WASM reproduces the native hash of octopus-v1 (10,000 steps of seeded pulls)', async () => {
+    expect(runOctopus(await pendula(), golden['octopus-steps'])).toBe(golden['octopus-v1']);
   });
 });

@@ -43,10 +43,10 @@ describe('loadPendula', () => {
   it('gives every instance its own memory', async () => {
     const a = await loadPendula(), b = await loadPendula();
     expect(a.memory).not.toBe(b.memory);
-    const before = b.heapInUse();
+    const before = b.heapBytes();
     const w = a.createWorld();
     w.addTree({ joints: [{ parent: -1, tail: [0, -1, 0] }] });
-    expect(b.heapInUse()).toBe(before);
+    expect(b.heapBytes()).toBe(before);
     w.dispose();
   });
 });

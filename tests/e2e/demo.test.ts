@@ -123,11 +123,11 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     // A string, so that vitest's transform leaves its dynamic imports to the page.
     const hashes = await page.evaluate(`(async () => {
       const { loadPendula } = await import('/repo/packages/core/dist/index.js');
-      const { runSinglePendulums, runTrees } = await import('/repo/tests/golden/scenarios.mjs');
+      const { runOctopus, runSinglePendulums, runTrees } = await import('/repo/tests/golden/scenarios.mjs');
       const p = await loadPendula();  // fetches ../wasm/pendula.wasm next to the built module
-      return [runSinglePendulums(p, ${golden.frames}), runTrees(p, ${golden.frames})];
+      return [runSinglePendulums(p, ${golden.frames}), runTrees(p, ${golden.frames}), runOctopus(p, ${golden['octopus-steps']})];
     })()`);
-    expect(hashes).toEqual([golden['single-pendulums-v2'], golden['trees-v1']]);
+    expect(hashes).toEqual([golden['single-pendulums-v2'], golden['trees-v1'], golden['octopus-v1']]);
     await page.close();
   }, 60_000);
 

@@ -3,3 +3,5 @@ import type { Pendula } from '@pendula/core';
 export function runSinglePendulums(p: Pendula, frames: number): string;
 /** Hash (hex) of every output after every frame of the trees scenario. */
 export function runTrees(p: Pendula, frames: number): string;
+/** Hash (hex) of the octopus scenario's outputs every 10th of `steps` frames. */
+export function runOctopus(p: Pendula, steps: number): string;

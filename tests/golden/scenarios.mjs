@@ -136,7 +136,46 @@ function runTrees(p, frames) {
   for (const w of worlds) w.dispose();
   return h.toString(16).padStart(8, "0");
 }
+/**
+ * The octopus of the paper with seeded pulls (as run_octopus_scenario in golden_test.cc): a
+ * kinematic body and 8 tentacles of 18 pendulums; an LCG picks when and which tentacle root is
+ * pulled toward the centre; `steps` steps at 60 Hz, outputs hashed every 10th frame.
+ */
+function runOctopus(p, steps) {
+  const s = Math.sqrt(0.5);
+  const dirs = [[1, 0], [s, s], [0, 1], [-s, s], [-1, 0], [-s, -s], [0, -1], [s, -s]];
+  const joints = [{ parent: -1, tail: [0, 0.3, 0], kinematic: true }];
+  for (let a = 0; a < 8; a++) {
+    let ts = 1.2;
+    for (let i = 0; i < 18; i++) {
+      const d = [dirs[a][0] * 0.08, -0.02, dirs[a][1] * 0.08];
+      joints.push({
+        parent: i === 0 ? 0 : 18 * a + i, offset: i === 0 ? [d[0], 0, d[2]] : d, tail: d,
+        settlingTime: ts, dampingRatio: 0.25,
+      });
+      ts *= 0.85;
+    }
+  }
+  const world = p.createWorld();
+  const t = world.addTree({ joints });
+  let lcg = 12345;
+  const next = () => (lcg = (Math.imul(lcg, 1664525) + 1013904223) >>> 0);
+  let nextPull = 10, pulls = 0, h = 2166136261;
+  for (let f = 0; f < steps; f++) {
+    if (f === nextPull) {
+      const a = (next() >>> 16) % 8;
+      t.perturb(1 + 18 * a, [-0.15 * dirs[a][0], 0, -0.15 * dirs[a][1]], { duration: pulls % 2 ? 0.1 : 0 });
+      nextPull = f + 20 + (next() >>> 16) % 60;
+      pulls++;
+    }
+    world.step(1 / 60);
+    if (f % 10 === 9) h = hashTrees(h, [t]);
+  }
+  world.dispose();
+  return h.toString(16).padStart(8, '0');
+}
 export {
+  runOctopus,
   runSinglePendulums,
   runTrees
 };

@@ -186,6 +186,52 @@ uint32_t run_tree_scenario() {
   return fnv.h;
 }
 
+// The octopus of the paper with seeded pulls (issue 8's determinism scenario): a kinematic body
+// and 8 tentacles of 18 pendulums, settling times tapering by 0.85 down each tentacle; an LCG
+// picks when (every 20 to 79 frames) and which tentacle root is pulled toward the centre, every
+// other pull spread over 0.1 s; 10,000 steps at 60 Hz, outputs hashed every 10th frame.
+uint32_t run_octopus_scenario(int steps) {
+  const double s = std::sqrt(0.5);
+  const double dirs[8][2] = {{1, 0}, {s, s}, {0, 1}, {-s, s}, {-1, 0}, {-s, -s}, {0, -1}, {s, -s}};
+  pdl_JointDef joints[145];
+  pdl_DefaultJointDef(&joints[0]);
+  joints[0].tail[1] = 0.3;
+  joints[0].params.kinematic = 1;
+  for (int a = 0; a < 8; ++a) {
+    double ts = 1.2;
+    for (int i = 0; i < 18; ++i) {
+      pdl_JointDef& j = joints[1 + 18 * a + i];
+      pdl_DefaultJointDef(&j);
+      j.parent = i == 0 ? 0 : 18 * a + i;
+      const double d[3] = {dirs[a][0] * 0.08, -0.02, dirs[a][1] * 0.08};
+      for (int c = 0; c < 3; ++c) { j.offset[c] = d[c]; j.tail[c] = d[c]; }
+      if (i == 0) j.offset[1] = 0;
+      j.params.settling_time = ts;
+      j.params.damping_ratio = 0.25;
+      ts *= 0.85;
+    }
+  }
+  pendula::World world;
+  pendula::Tree t = world.add_tree(joints, 145);
+  uint32_t lcg = 12345;
+  auto next = [&lcg]() { lcg = lcg * 1664525u + 1013904223u; return lcg; };
+  int next_pull = 10, pulls = 0;
+  Fnv fnv;
+  for (int f = 0; f < steps; ++f) {
+    if (f == next_pull) {
+      const int a = int(next() >> 16) % 8;
+      EXPECT_EQ(t.perturb(1 + 18 * a, -0.15 * dirs[a][0], 0.0, -0.15 * dirs[a][1], pulls % 2 ? 0.1 : 0.0), PDL_OK);
+      next_pull = f + 20 + int(next() >> 16) % 60;
+      ++pulls;
+    }
+    EXPECT_EQ(world.step(1.0 / 60), PDL_OK);
+    if (f % 10 == 9)
+      for (auto span : {t.output_rotations(), t.tail_positions(), t.joint_positions(), t.errors(), t.rates()})
+        fnv.add(span.data, span.size);
+  }
+  return fnv.h;
+}
+
 std::string read_file(const char* path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -201,14 +247,16 @@ std::string hex(uint32_t h) {
 
 // Checks (or, with PENDULA_UPDATE_GOLDEN set, records) the hashes of both scenarios.
 TEST(Golden, ScenarioHashes) {
-  const std::string singles = hex(run_scenario()), trees = hex(run_tree_scenario());
+  const std::string singles = hex(run_scenario()), trees = hex(run_tree_scenario()),
+                    octopus = hex(run_octopus_scenario(10000));
   if (std::getenv("PENDULA_UPDATE_GOLDEN")) {
     std::ofstream out(kGolden);
     out << "{\n  \"frames\": 600,\n  \"single-pendulums-v2\": \"" << singles << "\",\n  \"trees-v1\": \""
-        << trees << "\"\n}\n";
+        << trees << "\",\n  \"octopus-steps\": 10000,\n  \"octopus-v1\": \"" << octopus << "\"\n}\n";
   }
   const std::string text = read_file(kGolden);
-  for (const auto& [key, value] : {std::make_pair("single-pendulums-v2", singles), std::make_pair("trees-v1", trees)}) {
+  for (const auto& [key, value] : {std::make_pair("single-pendulums-v2", singles), std::make_pair("trees-v1", trees),
+                                   std::make_pair("octopus-v1", octopus)}) {
     const std::string quoted = std::string("\"") + key + "\": \"";
     const size_t at = text.find(quoted);
     ASSERT_NE(at, std::string::npos) << "no " << key << " in " << kGolden;

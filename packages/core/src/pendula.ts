@@ -8,6 +8,8 @@ import { World } from './world.js';
 const GAINS_KEYS = ['settling', 'tolerance'] as const;
 const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'iterations', 'aggregate', 'sleep'] as const;
 
+let warnedHeapInUse = false;
+
 /** A loaded Pendula core (from {@link loadPendula}): makes worlds and computes gains. */
 export class Pendula {
   /** @internal */
@@ -76,9 +78,18 @@ export class Pendula {
     return new World(heap, id);
   }
 
-  /** Bytes of the WASM heap in use by worlds, trees and scratch (for leak checks). */
-  heapInUse(): number {
+  /** Bytes of the WASM heap in use by worlds, trees, cloths and scratch (for leak checks). */
+  heapBytes(): number {
     return this.heap.exports.pdl_HeapInUse();
+  }
+
+  /** @deprecated Use {@link Pendula.heapBytes}. */
+  heapInUse(): number {
+    if (!warnedHeapInUse) {
+      warnedHeapInUse = true;
+      console.warn('@pendula/core: pendula.heapInUse() is deprecated, use pendula.heapBytes()');
+    }
+    return this.heapBytes();
   }
 
   /** The module's WebAssembly memory (its buffer changes when it grows). */
