@@ -14,7 +14,7 @@ endif()
 set(PENDULA_FLAGS -ffp-contract=off -fno-fast-math -fno-math-errno -fno-exceptions -fno-rtti
     -Wall -Wextra -Wpedantic)
 
-set(PENDULA_SOURCES src/support.cc src/spring.cc src/tree.cc src/step.cc src/settle.cc src/wind.cc src/cloth.cc src/c_api.cc)
+set(PENDULA_SOURCES src/support.cc src/spring.cc src/tree.cc src/step.cc src/settle.cc src/wind.cc src/cloth.cc src/snapshot.cc src/c_api.cc)
 add_library(pendula STATIC ${PENDULA_SOURCES})
 target_include_directories(pendula PUBLIC include PRIVATE src)
 target_compile_options(pendula PRIVATE ${PENDULA_FLAGS})

@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 5;
+export const ABI_VERSION = 6;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -26,6 +26,8 @@ export const FIELD_NAMES = [
   'rootRotation', 'view', 'iterations', 'aggregate', 'sleep', 'duration', 'wind', 'wind.direction',
   'wind.strength', 'wind.gustiness', 'wind.gustFrequency', 'cloth', 'columns', 'rows', 'perSide', 'width',
   'height', 'blend', 'sag', 'pin', 'position', 'rotation', 'horizontals',
+  'snapshot', 'snapshot.magic', 'snapshot.version', 'snapshot.checksum', 'snapshot.trees', 'snapshot.treeId',
+  'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -101,4 +103,7 @@ export interface Exports {
   pdl_Tree_GetJointParams(tree: number, joint: number, out: Ptr): Status;
   pdl_Tree_SetJointParams(tree: number, joint: number, params: Ptr): Status;
   pdl_Tree_GetView(tree: number, view: number): Ptr;
+  pdl_World_SnapshotSize(world: number): number;
+  pdl_World_Snapshot(world: number, out: Ptr, bytes: number): Status;
+  pdl_World_Restore(world: number, input: Ptr, bytes: number): Status;
 }

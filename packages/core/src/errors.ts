@@ -79,6 +79,10 @@ export function errorFromCore(view: DataView, ptr: number, ctx: ErrorContext = {
   const name = FIELD_NAMES[fieldId] ?? `field ${fieldId}`;
   const unit = UNITS[name] ?? '';
 
+  if (name.startsWith('snapshot')) {
+    return new PendulaError(code, snapshotMessage(status, name, value, min, component, joint), 'snapshot', value);
+  }
+
   let path: string = name + (component >= 0 ? `[${component}]` : '');
   if (joint >= 0 && fieldId !== 3) {
     path = ctx.jointArray ? `joints[${joint}].${path}` : `${path} (joint ${joint})`;
@@ -118,6 +122,38 @@ export function errorFromCore(view: DataView, ptr: number, ctx: ErrorContext = {
     message = `${path} must be in [${min}, ${max}]${unit}, got ${value}`;
   }
   return new PendulaError(code, message, path, value);
+}
+
+/** Why `world.restore()` (or `snapshot()`) refused: `component` is the tree's index in the world. */
+function snapshotMessage(status: number, name: string, value: number, min: number, component: number, joint: number): string {
+  const tree = `tree ${component}`;
+  const same = 'restore needs the same world structure (the same trees, in the same order, with the same joints)';
+  switch (name) {
+    case 'snapshot':
+      if (status === Status.OutOfRange) return `this world is too large for a snapshot (${value} bytes; at most ${2 ** 31 - 1})`;
+      if (Number.isNaN(value)) return 'no snapshot was given';
+      return `the snapshot is truncated: it has ${value} bytes, but needs ${min}`;
+    case 'snapshot.magic':
+      return "these bytes are not a Pendula snapshot (they do not start with 'PDLS'): use the bytes of world.snapshot()";
+    case 'snapshot.version':
+      return `the snapshot was made by a Pendula core of ABI version ${value}, but this one has version ${min}: snapshots do not cross versions`;
+    case 'snapshot.checksum':
+      return 'the snapshot is corrupted: its checksum does not match its contents';
+    case 'snapshot.trees':
+      return `the snapshot holds ${value} tree${value === 1 ? '' : 's'}, but this world has ${min}: ${same}`;
+    case 'snapshot.treeId':
+      return `the snapshot's ${tree} (id ${value}) is no longer this world's ${tree} (id ${min}): a tree was disposed and another added since the snapshot; ${same}`;
+    case 'snapshot.jointCount':
+      return `the snapshot's ${tree} has ${value} joint${value === 1 ? '' : 's'}, but this world's ${tree} has ${min}: ${same}`;
+    case 'snapshot.structure':
+      return `the snapshot's ${tree} has other joints (parents, offsets or tails) than this world's ${tree}: ${same}`;
+    case 'snapshot.world':
+      return 'the snapshot was taken of a world with other options (integrator, settling, tolerance, maxStep, iterations, aggregate or sleep) than this one';
+    default: {
+      const where = component < 0 ? 'the world' : joint < 0 ? tree : `${tree}, joint ${joint}`;
+      return `the snapshot holds a value that no step produces (${where}) although its checksum matches: it was not made by world.snapshot()`;
+    }
+  }
 }
 
 /** A TypeScript-side check failed before anything reached the core. */

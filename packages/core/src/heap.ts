@@ -5,23 +5,44 @@ import { errorFromCore, PendulaError, type ErrorContext } from './errors.js';
 const SCRATCH_BYTES = 256;
 
 /**
+ * Thrown by the module's `proc_exit` import (reached only through `abort()`), so that the call
+ * that aborted unwinds out of the WebAssembly code and is reported like a trap.
+ * @internal
+ */
+export class CoreExit extends Error {
+  constructor(readonly code: number) {
+    super(`abort (proc_exit ${code})`);
+  }
+}
+
+type Fn = (...args: number[]) => unknown;
+
+/**
  * The module's memory, seen from TypeScript: typed-array views re-created only when the buffer
  * changes (memory growth detaches the old one), a scratch area for staging small inputs, and the
  * translation of failures into PendulaErrors. Internal to the package.
+ *
+ * Every export is called through a guard: a call after the instance died throws ABORTED, and a
+ * trap inside a call (a `WebAssembly.RuntimeError`, an abort through `proc_exit`, a stack
+ * overflow) kills the instance, since its memory may be half-updated, and throws ABORTED too.
+ * The guard is a closure of fixed arity with a try/catch that costs nothing while nothing throws,
+ * and allocates nothing.
  * @internal
  */
 export class Heap {
   readonly exports: Exports;
   readonly scratch: number;
   dead = false;
+  /** What killed the instance, for the messages of every later call. */
+  private reason = '';
   private buffer: ArrayBuffer | null = null;
   private f64View!: Float64Array;
   private i32View!: Int32Array;
   private dataView!: DataView;
 
-  constructor(exports: Exports) {
-    this.exports = exports;
-    this.scratch = exports.pdl_Alloc(SCRATCH_BYTES);
+  constructor(raw: Exports) {
+    this.exports = guardExports(raw, this);
+    this.scratch = this.exports.pdl_Alloc(SCRATCH_BYTES);
     if (!this.scratch) throw new PendulaError('OUT_OF_MEMORY', 'could not allocate the scratch area of the Pendula core');
   }
 
@@ -50,7 +71,32 @@ export class Heap {
   }
 
   checkAlive(): void {
-    if (this.dead) throw new PendulaError('ABORTED', 'this Pendula instance aborted earlier; load a new one with loadPendula()');
+    if (this.dead) throw this.abortedError();
+  }
+
+  /** The error of every call into a dead instance. */
+  abortedError(cause?: unknown): PendulaError {
+    const err = new PendulaError(
+      'ABORTED',
+      `the Pendula core trapped (${this.reason || 'abort'}) and this instance is dead; load a new instance with loadPendula()`,
+    );
+    if (cause !== undefined) (err as { cause?: unknown }).cause = cause;
+    return err;
+  }
+
+  /**
+   * An exception out of export `name`: a trap kills the instance (its memory may be half-updated)
+   * and becomes ABORTED; anything else (a bad argument type, before the call ran) is returned as is.
+   */
+  trapped(e: unknown, name: string): unknown {
+    let reason: string;
+    if (e instanceof CoreExit) reason = `${e.message} in ${name}`;
+    else if (e instanceof WebAssembly.RuntimeError || e instanceof RangeError) reason = `${e.name}: ${e.message} in ${name}`;
+    else if (e instanceof PendulaError && e.code === 'ABORTED') reason = `${e.message} in ${name}`;
+    else return e;
+    if (!this.reason) this.reason = reason;
+    this.dead = true;
+    return this.abortedError(e);
   }
 
   /** The last failure of the core, as a PendulaError. */
@@ -72,5 +118,54 @@ export class Heap {
     const f64 = this.f64;
     const at = ptr >> 3;
     for (let i = 0; i < n; i++) f64[at + i] = v[i] as number;
+  }
+}
+
+/** The exports, each function behind a guard of its own arity (no rest arguments: no allocation). */
+function guardExports(raw: Exports, heap: Heap): Exports {
+  const out: Record<string, unknown> = {};
+  for (const [name, value] of Object.entries(raw)) {
+    out[name] = typeof value === 'function' ? guard(value as Fn, name, heap) : value;
+  }
+  return Object.freeze(out) as unknown as Exports;
+}
+
+function guard(f: Fn, name: string, heap: Heap): Fn {
+  switch (f.length) {
+    case 0:
+      return () => {
+        if (heap.dead) throw heap.abortedError();
+        try { return f(); } catch (e) { throw heap.trapped(e, name); }
+      };
+    case 1:
+      return (a: number) => {
+        if (heap.dead) throw heap.abortedError();
+        try { return f(a); } catch (e) { throw heap.trapped(e, name); }
+      };
+    case 2:
+      return (a: number, b: number) => {
+        if (heap.dead) throw heap.abortedError();
+        try { return f(a, b); } catch (e) { throw heap.trapped(e, name); }
+      };
+    case 3:
+      return (a: number, b: number, c: number) => {
+        if (heap.dead) throw heap.abortedError();
+        try { return f(a, b, c); } catch (e) { throw heap.trapped(e, name); }
+      };
+    case 4:
+      return (a: number, b: number, c: number, d: number) => {
+        if (heap.dead) throw heap.abortedError();
+        try { return f(a, b, c, d); } catch (e) { throw heap.trapped(e, name); }
+      };
+    case 5:
+      return (a: number, b: number, c: number, d: number, e: number) => {
+        if (heap.dead) throw heap.abortedError();
+        try { return f(a, b, c, d, e); } catch (x) { throw heap.trapped(x, name); }
+      };
+    default:
+      return (...args: number[]) => {
+        if (heap.dead) throw heap.abortedError();
+        try { return f(...args); } catch (e) { throw heap.trapped(e, name); }
+      };
   }
 }

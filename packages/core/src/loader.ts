@@ -1,5 +1,6 @@
 import { ABI_VERSION, CLOTH_DEF, ERROR_INFO, JOINT_DEF, JOINT_PARAMS, WIND_DEF, WORLD_DEF, type Exports } from './abi.js';
 import { PendulaError } from './errors.js';
+import { CoreExit } from './heap.js';
 import { Pendula } from './pendula.js';
 
 /** Where the module comes from. */
@@ -80,10 +81,11 @@ export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
       emscripten_notify_memory_growth: (_index: number): void => {},
     },
     wasi_snapshot_preview1: {
-      // Only reachable through abort(): the instance cannot be trusted after it.
+      // Only reachable through abort(): the instance cannot be trusted after it. The exception
+      // unwinds the WebAssembly call; the export's guard (heap.ts) turns it into ABORTED.
       proc_exit: (code: number): never => {
         pendula?.markDead();
-        throw new PendulaError('ABORTED', `the Pendula core aborted (exit code ${code}); load a new instance`);
+        throw new CoreExit(code);
       },
     },
   };

@@ -225,6 +225,63 @@ export class World {
     return target;
   }
 
+  /**
+   * The world's whole simulation state, as a copy: per tree the errors, rates, pushes under way,
+   * inertia memory, the animation inputs (`localRotations`), root transforms, sleep, parameters
+   * and outputs; per world the time and the wind. {@link World.restore} puts it back into this
+   * world or into another one built the same way, and stepping from there is bit for bit what
+   * stepping this world from now on gives. The bytes are the same in every Pendula instance of
+   * this version, in the browser and in Node (and natively): save them, send them.
+   * Cloths are covered: their vertical chains are trees of the world.
+   * ```ts
+   * const saved = world.snapshot();      // e.g. before a hit, to replay it
+   * // ... step, hit, step ...
+   * world.restore(saved);                // back to that moment
+   * ```
+   */
+  snapshot(): Uint8Array {
+    const id = this.alive();
+    const heap = this.heap;
+    const size = heap.exports.pdl_World_SnapshotSize(id);
+    if (size < 0) throw heap.lastError();
+    const ptr = heap.exports.pdl_Alloc(size);
+    if (!ptr) throw new PendulaError('OUT_OF_MEMORY', `out of memory for a snapshot of ${size} bytes`);
+    try {
+      heap.check(heap.exports.pdl_World_Snapshot(id, ptr, size));
+      return new Uint8Array(heap.memoryBuffer, ptr, size).slice();  // after the allocation, which may grow memory
+    } finally {
+      heap.exports.pdl_Free(ptr);
+    }
+  }
+
+  /**
+   * Puts back a state from {@link World.snapshot}. Restore needs the same world structure: the
+   * same options and the same trees in the same order with the same joints; in the world the
+   * snapshot was taken of, also the very same trees (a tree disposed and re-added is another
+   * one). Nothing is created or disposed: every `Tree`, `Cloth` and typed array stays valid and
+   * shows the restored state (call `cloth.update()` for a cloth's vertices, as after a step; a
+   * cloth's rod transform is the roots of its trees, restored with them).
+   * @throws PendulaError `INVALID_ARGUMENT` naming the problem (another structure, another
+   *   version, truncated or corrupted bytes); the world is then unchanged.
+   */
+  restore(snapshot: Uint8Array | ArrayBuffer): void {
+    const id = this.alive();
+    const bytes = snapshot instanceof ArrayBuffer ? new Uint8Array(snapshot)
+      : ArrayBuffer.isView(snapshot) ? new Uint8Array(snapshot.buffer, snapshot.byteOffset, snapshot.byteLength)
+      : null;
+    if (!bytes) throw invalidArgument('snapshot', 'the Uint8Array of world.snapshot()', snapshot);
+    const heap = this.heap;
+    const size = bytes.byteLength;
+    const ptr = heap.exports.pdl_Alloc(Math.max(size, 1));
+    if (!ptr) throw new PendulaError('OUT_OF_MEMORY', `out of memory for a snapshot of ${size} bytes`);
+    try {
+      new Uint8Array(heap.memoryBuffer, ptr, size).set(bytes);
+      heap.check(heap.exports.pdl_World_Restore(id, ptr, size));
+    } finally {
+      heap.exports.pdl_Free(ptr);
+    }
+  }
+
   /** Frees the world and all its trees. Safe to call twice. */
   dispose(): void {
     if (this.id === 0) return;

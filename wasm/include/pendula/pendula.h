@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 5
+#define PDL_ABI_VERSION 6
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -86,6 +86,20 @@ typedef enum pdl_Field {
   PDL_FIELD_POSITION = 43,
   PDL_FIELD_ROTATION = 44,
   PDL_FIELD_RIGID_HORIZONTALS = 45,
+  /* pdl_World_Snapshot / pdl_World_Restore (status PDL_ERR_INVALID_ARGUMENT). For the per-tree
+   * ones, `component` is the tree's index in the world (creation order). */
+  PDL_FIELD_SNAPSHOT = 46,             /* the buffer: null or too small (value: its bytes, min = max: the bytes needed) */
+  PDL_FIELD_SNAPSHOT_MAGIC = 47,       /* not a Pendula snapshot (value: the first 4 bytes as a little-endian u32) */
+  PDL_FIELD_SNAPSHOT_VERSION = 48,     /* made by another ABI version (value: its version, min = max: this one) */
+  PDL_FIELD_SNAPSHOT_CHECKSUM = 49,    /* damaged: the checksum does not match the contents */
+  PDL_FIELD_SNAPSHOT_TREES = 50,       /* another tree count (value: the snapshot's, min = max: the world's) */
+  PDL_FIELD_SNAPSHOT_TREE_ID = 51,     /* restoring into the world it was taken of, whose tree `component`
+                                          is another tree now (value: its id then, min = max: the id now) */
+  PDL_FIELD_SNAPSHOT_JOINT_COUNT = 52, /* tree `component` has another joint count (value: the snapshot's, min = max: the tree's) */
+  PDL_FIELD_SNAPSHOT_STRUCTURE = 53,   /* tree `component` has other joints (parents, offsets or tails) */
+  PDL_FIELD_SNAPSHOT_WORLD = 54,       /* other world settings (pdl_WorldDef) */
+  PDL_FIELD_SNAPSHOT_STATE = 55,       /* a value no step produces (tree `component`, `joint`; -1: the world),
+                                          in a buffer whose checksum matches: it was not made by pdl_World_Snapshot */
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -291,6 +305,28 @@ typedef enum pdl_View {
   PDL_VIEW_COUNT_
 } pdl_View;
 float* pdl_Tree_GetView(pdl_TreeId tree, int32_t view); /* null for an invalid id or view */
+
+/* Snapshot and restore: the whole simulation state of a world as bytes (per tree: errors, rates,
+ * pushes under way, inertia memory, the last and current animation inputs, root and previous root
+ * transforms, sleep, peak, son-pursuit overrides, joint parameters and the outputs; per world:
+ * time, wind and stats), with a header (magic, ABI version, size, tree ids and joint counts, a
+ * checksum). Stepping after a restore gives bit-identical results to stepping the world the
+ * snapshot was taken of from that point. Cloths are covered: their chains are trees of the world
+ * (call pdl_Cloth_Update after a restore, as after a step, to recompute their vertices; the rod
+ * transform of pdl_Cloth_SetTransform is not part of the snapshot, its trees' roots are).
+ * Restore needs the same world structure: the same world settings and the same trees in the same
+ * order with the same joints (parents, offsets, tails); restoring into the world the snapshot
+ * was taken of also needs the same tree ids (a tree destroyed and re-added is another tree);
+ * another world built the same way (another instance, a copy) takes it in creation order.
+ * Nothing is created or destroyed: every id and every view stays valid. A snapshot of another
+ * structure or version, truncated or damaged, fails with PDL_ERR_INVALID_ARGUMENT and a
+ * PDL_FIELD_SNAPSHOT_* field, and leaves the world unchanged. The bytes are little-endian and
+ * the same natively and in WASM. */
+int32_t pdl_World_SnapshotSize(pdl_WorldId world); /* bytes, or -1 for an invalid id */
+/* Writes the snapshot into out (at least pdl_World_SnapshotSize bytes, any alignment). */
+pdl_Status pdl_World_Snapshot(pdl_WorldId world, void* out, int32_t bytes);
+/* bytes may exceed the snapshot's size (the rest is ignored). */
+pdl_Status pdl_World_Restore(pdl_WorldId world, const void* in, int32_t bytes);
 
 #ifdef __cplusplus
 }

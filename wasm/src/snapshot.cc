@@ -1,0 +1,406 @@
+// snapshot.cc: a world's whole simulation state as bytes, and back (pdl_World_Snapshot/Restore).
+//
+// Restore needs the same world structure: the same trees in the same order, each with the same
+// joints (parents, offsets, tails), and the same world settings. It never creates or destroys
+// anything, so every handle and every view stays valid. Cloths are covered through their trees
+// (a cloth's vertical chains are ordinary trees of the world); a cloth's own arrays (vertices,
+// normals, stretch) are derived from its trees by pdl_Cloth_Update.
+//
+// Layout (little-endian, as WASM and x86-64 are; every field 4-byte aligned in the buffer, read
+// and written through memcpy so the buffer itself needs no alignment):
+//   header, 136 bytes
+//     0  u32 magic 'PDLS'          4  u32 PDL_ABI_VERSION      8  u32 total bytes   12 u32 0
+//     16 u64 checksum of bytes [0, 16) and [24, total)
+//     24 u32 world id (the source)  28 i32 tree count
+//     32 pdl_WorldDef (40)  72 f64 time  80 f32 wind direction[3]  92 u32 wind seed
+//     96 f64 wind strength, gustiness, gust frequency  120 i32 stats[4]
+//   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
+//   per tree: 104 bytes of scalars (root and previous root transforms, iterations, aggregate,
+//     awake, integrated, peak), then per joint, array by array: params (64), w0 (8) and 40 floats
+//     (err 2, rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
+//     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4).
+// The outputs are included because a sleeping tree whose animation does not move keeps them as
+// they are; anim_rot and dev_rot because changing a joint's target space or kinematic flag
+// re-expresses its error from them (tree_reexpress). The rest of the step's scratch is written
+// before it is read in every step. The transition caches (phi, verlet_n) are marked stale and
+// rebuilt by the next step, from the same w0, zeta and h: bit for bit what they were.
+#include "core.h"
+
+namespace pdl {
+namespace {
+
+constexpr uint32_t kMagic = 0x534c4450u;  // "PDLS" in memory order
+constexpr size_t kHeaderBytes = 136;
+constexpr size_t kDirectoryBytes = 16;   // per tree
+constexpr size_t kTreeScalarBytes = 104;
+constexpr int32_t kMaxTrees = 0xffff;     // ids hold 16-bit indices
+
+// The per-joint float arrays, in snapshot order, and what restore accepts in each: the values a
+// step can produce, so that no buffer, however forged, puts the core where no step would (the
+// animation inputs may hold anything: the step takes a non-finite rotation for the identity).
+enum Kind : uint8_t {
+  kAny,       // animation inputs
+  kFinite,    // rates (a drift over a tiny dt is huge), output rotations (an input, verbatim)
+  kValue,     // finite, |x| <= kValueLimit: positions, errors, pushes
+  kRotation,  // finite, unit length within kUnitSlack (products of normalised rotations)
+};
+constexpr double kValueLimit = 1e15;  // m, rad: far beyond any pose, far below a float square's overflow
+constexpr double kUnitSlack = 0.5;  // rounding drifts by ~1e-7 per product; 0.5 still rules out overflow
+struct FloatArray {
+  float* Tree::*member;
+  int32_t per_joint;
+  Kind kind;
+};
+constexpr FloatArray kArrays[] = {
+    {&Tree::err, 2, kValue},         {&Tree::rate, 2, kFinite},       {&Tree::push_left, 3, kValue},
+    {&Tree::push_time, 1, kValue},   {&Tree::memory, 3, kValue},      {&Tree::last_input, 4, kAny},
+    {&Tree::local_in, 4, kAny},      {&Tree::local_out, 4, kFinite},  {&Tree::tail_pos, 3, kValue},
+    {&Tree::joint_pos, 3, kValue},   {&Tree::target_pos, 3, kValue},  {&Tree::anim_rot, 4, kRotation},
+    {&Tree::dev_rot, 4, kRotation},
+};
+constexpr size_t floats_per_joint() {
+  size_t n = 0;
+  for (const FloatArray& a : kArrays) n += size_t(a.per_joint);
+  return n;
+}
+constexpr size_t kFloatsPerJoint = floats_per_joint();
+static_assert(kFloatsPerJoint == 40, "the layout in the comment above");
+constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
+static_assert(sizeof(pdl_JointParams) == 64, "the snapshot stores pdl_JointParams raw");
+static_assert(sizeof(pdl_WorldDef) == 40, "the snapshot stores pdl_WorldDef raw");
+
+size_t tree_bytes(int32_t joints) { return kTreeScalarBytes + size_t(joints) * kJointBytes; }
+
+// FNV-1a over 32-bit words, 64-bit state, with a final avalanche. Every step is a bijection of
+// the state, so any change of a single word always changes the result.
+struct Hash {
+  uint64_t h = 14695981039346656037ull;
+  void words(const void* p, size_t bytes) {
+    const unsigned char* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i + 4 <= bytes; i += 4) {
+      uint32_t w;
+      memcpy(&w, b + i, 4);
+      h ^= w;
+      h *= 1099511628211ull;
+    }
+  }
+  template <class T> void value(const T& v) { words(&v, sizeof(T)); }
+  uint64_t done() const {
+    uint64_t x = h;
+    x ^= x >> 33; x *= 0xff51afd7ed558ccdull;
+    x ^= x >> 33; x *= 0xc4ceb9fe1a85ec53ull;
+    x ^= x >> 33;
+    return x;
+  }
+};
+
+// The joints of a tree as created: what restore needs to be the same.
+uint64_t structure_hash(const Tree* t) {
+  const size_t n = size_t(t->count);
+  Hash h;
+  h.value(t->count);
+  h.words(t->parent, 4 * n);
+  h.words(t->offset, 12 * n);
+  h.words(t->tail, 12 * n);
+  return h.done();
+}
+
+uint64_t checksum(const unsigned char* p, size_t total) {
+  Hash h;
+  h.words(p, 16);
+  h.words(p + 24, total - 24);
+  return h.done();
+}
+
+struct Writer {
+  unsigned char* p;
+  template <class T> void put(const T& v) { memcpy(p, &v, sizeof(T)); p += sizeof(T); }
+  void raw(const void* src, size_t n) { memcpy(p, src, n); p += n; }
+};
+
+struct Reader {
+  const unsigned char* p;
+  template <class T> T get() { T v; memcpy(&v, p, sizeof(T)); p += sizeof(T); return v; }
+  const unsigned char* take(size_t n) { const unsigned char* q = p; p += n; return q; }
+};
+
+// Bytes of the world's snapshot, or 0 when it would not fit an int32 (then the error is set).
+size_t snapshot_size(const World* w) {
+  size_t total = kHeaderBytes + kDirectoryBytes * size_t(w->tree_count);
+  for (int32_t k = 0; k < w->tree_count; ++k) total += tree_bytes(get_tree(w->trees[k])->count);
+  if (total > size_t(INT32_MAX)) {
+    fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_SNAPSHOT, -1, -1, double(total), 0, double(INT32_MAX));
+    return 0;
+  }
+  return total;
+}
+
+pdl_Status bad_state(int32_t tree, int32_t joint) {
+  return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_STATE, joint, tree);
+}
+
+bool values_ok(const double* v, int n) {
+  for (int c = 0; c < n; ++c) if (!is_finite(v[c]) || abs_d(v[c]) > kValueLimit) return false;
+  return true;
+}
+float float_at(const unsigned char* p, size_t i) {
+  float f;
+  memcpy(&f, p + 4 * i, 4);
+  return f;
+}
+bool floats_ok(const unsigned char* p, size_t n, Kind kind) {
+  if (kind == kAny) return true;
+  double n2 = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const double f = double(float_at(p, i));
+    if (!is_finite(f) || (kind != kFinite && abs_d(f) > kValueLimit)) return false;
+    n2 += f * f;
+  }
+  return kind != kRotation || abs_d(n2 - 1.0) <= kUnitSlack;
+}
+bool rotation_ok(const Q4& q) { return floats_ok(reinterpret_cast<const unsigned char*>(&q), 4, kRotation); }
+
+// The scalars of one tree's block, as read.
+struct TreeScalars {
+  double root_position[3], prev_root_position[3];
+  Q4 root_rotation, prev_root_rotation;
+  int32_t iterations, aggregate, awake, integrated;
+  float peak;
+};
+
+TreeScalars read_scalars(Reader& r) {
+  TreeScalars s;
+  for (double& v : s.root_position) v = r.get<double>();
+  for (double& v : s.prev_root_position) v = r.get<double>();
+  s.root_rotation = r.get<Q4>();
+  s.prev_root_rotation = r.get<Q4>();
+  s.iterations = r.get<int32_t>();
+  s.aggregate = r.get<int32_t>();
+  s.awake = r.get<int32_t>();
+  s.integrated = r.get<int32_t>();
+  s.peak = r.get<float>();
+  r.get<uint32_t>();  // reserved
+  return s;
+}
+
+bool same_def(const pdl_WorldDef& a, const pdl_WorldDef& b) {
+  return a.tolerance == b.tolerance && a.max_step == b.max_step && a.integrator == b.integrator &&
+         a.settling == b.settling && a.iterations == b.iterations && a.aggregate == b.aggregate &&
+         a.sleep == b.sleep;
+}
+
+// Everything restore checks, before it changes anything. On success the world's trees match the
+// snapshot's directory and every value is one the core can step from.
+pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* in, int32_t bytes) {
+  if (!in) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, __builtin_nan(""), kHeaderBytes, kHeaderBytes);
+  Reader r{in};
+  if (bytes >= 4) {
+    const uint32_t magic = r.get<uint32_t>();
+    if (magic != kMagic) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_MAGIC, -1, -1, magic, kMagic, kMagic);
+  }
+  if (bytes >= 8) {
+    const uint32_t version = r.get<uint32_t>();
+    if (version != PDL_ABI_VERSION)
+      return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_VERSION, -1, -1, version, PDL_ABI_VERSION, PDL_ABI_VERSION);
+  }
+  if (bytes < int32_t(kHeaderBytes))
+    return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, bytes, kHeaderBytes, kHeaderBytes);
+  const uint32_t total = r.get<uint32_t>();
+  if (total > uint32_t(bytes)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, bytes, total, total);
+  if (total < kHeaderBytes || total % 4 != 0) return bad_state(-1, -1);
+  uint64_t stored;
+  memcpy(&stored, in + 16, 8);
+  if (stored != checksum(in, total)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_CHECKSUM);
+
+  r.p = in + 24;
+  const uint32_t source = r.get<uint32_t>();
+  const int32_t trees = r.get<int32_t>();
+  if (trees < 0 || trees > kMaxTrees || kHeaderBytes + kDirectoryBytes * size_t(trees) > total) return bad_state(-1, -1);
+  if (trees != w->tree_count)
+    return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_TREES, -1, -1, trees, w->tree_count, w->tree_count);
+  const pdl_WorldDef def = r.get<pdl_WorldDef>();
+  const double time = r.get<double>();
+  float dir[3];
+  for (float& d : dir) d = r.get<float>();
+  r.get<uint32_t>();  // seed: any
+  const double strength = r.get<double>(), gustiness = r.get<double>(), frequency = r.get<double>();
+  r.take(16);  // stats: any
+
+  // The directory: the same trees, in the same order (by id too within the source world).
+  size_t expected = kHeaderBytes + kDirectoryBytes * size_t(trees);
+  for (int32_t k = 0; k < trees; ++k) {
+    const uint32_t tid = r.get<uint32_t>();
+    const int32_t count = r.get<int32_t>();
+    const uint64_t shape = r.get<uint64_t>();
+    const Tree* t = get_tree(w->trees[k]);
+    if (source == id && tid != w->trees[k])
+      return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_TREE_ID, -1, k, tid, w->trees[k], w->trees[k]);
+    if (count != t->count)
+      return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_JOINT_COUNT, -1, k, count, t->count, t->count);
+    if (shape != structure_hash(t)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_STRUCTURE, -1, k);
+    expected += tree_bytes(count);
+  }
+  if (expected != total) return bad_state(-1, -1);
+  if (!same_def(def, w->def)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_WORLD);
+
+  // The values: what the core could have produced (the checksum only says they were not damaged).
+  if (!is_finite(time) || !is_finite(double(dir[0]) + dir[1] + dir[2]) || !(strength >= 0.0 && strength <= 1e3) ||
+      !(gustiness >= 0.0 && gustiness <= 1.0) || !(frequency >= 0.0 && frequency <= 100.0))
+    return bad_state(-1, -1);
+  for (int32_t k = 0; k < trees; ++k) {
+    const int32_t n = get_tree(w->trees[k])->count;
+    const TreeScalars s = read_scalars(r);
+    if (!values_ok(s.root_position, 3) || !values_ok(s.prev_root_position, 3) || !rotation_ok(s.root_rotation) ||
+        !rotation_ok(s.prev_root_rotation) || !(s.iterations == -1 || (s.iterations >= 1 && s.iterations <= 16)) ||
+        s.aggregate < -1 || s.aggregate > PDL_AGGREGATE_WEIGHT || (s.awake != 0 && s.awake != 1) ||
+        s.integrated < 0 || !(s.peak >= 0.f && s.peak <= 4.f))
+      return bad_state(k, -1);
+    const unsigned char* params = r.take(sizeof(pdl_JointParams) * size_t(n));
+    const unsigned char* w0s = r.take(sizeof(double) * size_t(n));
+    for (int32_t j = 0; j < n; ++j) {
+      pdl_JointParams p;
+      double w0;
+      memcpy(&p, params + sizeof(pdl_JointParams) * size_t(j), sizeof p);
+      memcpy(&w0, w0s + sizeof(double) * size_t(j), sizeof w0);
+      if (check_joint_params(p, j)) return bad_state(k, j);
+      // w0 follows from the parameters and the world's settings, bit for bit on every platform
+      // (the tree's own w0 when its parameters are these: the common case, and no work).
+      const Tree* t = get_tree(w->trees[k]);
+      const double expect = memcmp(&p, t->params + j, sizeof p) == 0 ? t->w0[j]
+          : natural_frequency(p.settling_time, p.damping_ratio, w->def.settling == PDL_SETTLING_PAPER, w->def.tolerance);
+      if (bits_of(w0) != bits_of(expect)) return bad_state(k, j);
+    }
+    for (const FloatArray& a : kArrays) {
+      const unsigned char* v = r.take(sizeof(float) * size_t(a.per_joint) * size_t(n));
+      for (int32_t j = 0; j < n; ++j) {
+        const unsigned char* at = v + sizeof(float) * size_t(a.per_joint) * size_t(j);
+        if (!floats_ok(at, size_t(a.per_joint), a.kind)) return bad_state(k, j);
+        if (a.member == &Tree::err) {  // within the joint's max angle (as clamped, give or take rounding)
+          pdl_JointParams p;
+          memcpy(&p, params + sizeof(pdl_JointParams) * size_t(j), sizeof p);
+          const double ea = float_at(at, 0), eb = float_at(at, 1);
+          if (sqrt_d(ea * ea + eb * eb) > p.max_angle + 1e-4) return bad_state(k, j);
+        }
+        if (a.member == &Tree::push_time && !(float_at(at, 0) >= 0.f && float_at(at, 0) <= 60.f)) return bad_state(k, j);
+      }
+    }
+  }
+  return PDL_OK;
+}
+
+}  // namespace
+
+}  // namespace pdl
+
+using namespace pdl;
+
+extern "C" {
+
+PDL_EXPORT(pdl_World_SnapshotSize) int32_t pdl_World_SnapshotSize(pdl_WorldId id) {
+  World* w = get_world(id);
+  if (!w) return -1;
+  const size_t total = snapshot_size(w);
+  if (!total) return -1;
+  ok();
+  return int32_t(total);
+}
+
+PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, void* out, int32_t bytes) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  const size_t total = snapshot_size(w);
+  if (!total) return PDL_ERR_OUT_OF_RANGE;
+  if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, __builtin_nan(""), double(total), double(total));
+  if (bytes < 0 || size_t(bytes) < total)
+    return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, bytes, double(total), double(total));
+  unsigned char* base = static_cast<unsigned char*>(out);
+  Writer o{base};
+  o.put(kMagic);
+  o.put(uint32_t(PDL_ABI_VERSION));
+  o.put(uint32_t(total));
+  o.put(uint32_t(0));
+  o.put(uint64_t(0));  // the checksum, below
+  o.put(uint32_t(id));
+  o.put(w->tree_count);
+  o.put(w->def);
+  o.put(w->time);
+  for (float d : w->wind.dir) o.put(d);
+  o.put(w->wind.seed);
+  o.put(w->wind.strength);
+  o.put(w->wind.gustiness);
+  o.put(w->wind.gust_frequency);
+  for (int32_t s : w->stats) o.put(s);
+  for (int32_t k = 0; k < w->tree_count; ++k) {
+    const Tree* t = get_tree(w->trees[k]);
+    o.put(w->trees[k]);
+    o.put(t->count);
+    o.put(structure_hash(t));
+  }
+  for (int32_t k = 0; k < w->tree_count; ++k) {
+    const Tree* t = get_tree(w->trees[k]);
+    const size_t n = size_t(t->count);
+    for (double v : t->root_position) o.put(v);
+    for (double v : t->prev_root_position) o.put(v);
+    o.put(t->root_rotation);
+    o.put(t->prev_root_rotation);
+    o.put(t->iterations);
+    o.put(t->aggregate);
+    o.put(t->awake);
+    o.put(t->integrated);
+    o.put(t->peak);
+    o.put(uint32_t(0));
+    o.raw(t->params, sizeof(pdl_JointParams) * n);
+    o.raw(t->w0, sizeof(double) * n);
+    for (const FloatArray& a : kArrays) o.raw(t->*a.member, sizeof(float) * size_t(a.per_joint) * n);
+  }
+  const uint64_t sum = checksum(base, total);
+  memcpy(base + 16, &sum, 8);
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const void* in, int32_t bytes) {
+  World* w = get_world(id);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  const unsigned char* base = static_cast<const unsigned char*>(in);
+  if (pdl_Status s = check_snapshot(id, w, base, bytes)) return s;
+  // Checked whole: from here on nothing can fail.
+  Reader r{base + 32};
+  r.take(sizeof(pdl_WorldDef));
+  w->time = r.get<double>();
+  for (float& d : w->wind.dir) d = r.get<float>();
+  w->wind.seed = r.get<uint32_t>();
+  w->wind.strength = r.get<double>();
+  w->wind.gustiness = r.get<double>();
+  w->wind.gust_frequency = r.get<double>();
+  for (int32_t& s : w->stats) s = r.get<int32_t>();
+  r.take(kDirectoryBytes * size_t(w->tree_count));
+  for (int32_t k = 0; k < w->tree_count; ++k) {
+    Tree* t = get_tree(w->trees[k]);
+    const size_t n = size_t(t->count);
+    const TreeScalars s = read_scalars(r);
+    for (int c = 0; c < 3; ++c) {
+      t->root_position[c] = s.root_position[c];
+      t->prev_root_position[c] = s.prev_root_position[c];
+    }
+    t->root_rotation = s.root_rotation;
+    t->prev_root_rotation = s.prev_root_rotation;
+    t->iterations = s.iterations;
+    t->aggregate = s.aggregate;
+    t->awake = s.awake;
+    t->integrated = s.integrated;
+    t->peak = s.peak;
+    // The parameters and w0 (checked: what tree_set_params would compute); the transition
+    // caches are rebuilt by the next step.
+    memcpy(t->params, r.take(sizeof(pdl_JointParams) * n), sizeof(pdl_JointParams) * n);
+    memcpy(t->w0, r.take(sizeof(double) * n), sizeof(double) * n);
+    for (size_t j = 0; j < n; ++j) t->phi_h[j] = t->verlet_h[j] = 0.f;
+    tree_update_flags(t);
+    for (const FloatArray& a : kArrays) {
+      const size_t len = sizeof(float) * size_t(a.per_joint) * n;
+      memcpy(t->*a.member, r.take(len), len);
+    }
+  }
+  return ok();
+}
+
+}  // extern "C"
