@@ -2,17 +2,7 @@
 // exactly as it was (compared with a twin world that never saw the bad call).
 import { describe, expect, it } from 'vitest';
 import { PendulaError, type Tree, type World } from '@pendula/core';
-import { pendula } from './helpers.js';
-
-function thrown(fn: () => unknown): PendulaError {
-  try {
-    fn();
-  } catch (e) {
-    expect(e).toBeInstanceOf(PendulaError);
-    return e as PendulaError;
-  }
-  throw new Error('expected a PendulaError, nothing was thrown');
-}
+import { pendula, thrown } from './helpers.js';
 
 function state(tree: Tree): number[] {
   return [tree.outputRotations, tree.tailPositions, tree.jointPositions, tree.errors, tree.rates].flatMap((v) => Array.from(v));

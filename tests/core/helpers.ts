@@ -1,5 +1,6 @@
 // Shared by the core suites: one loaded module, single pendulums, measured settling times.
-import { loadPendula, type Pendula, type WorldOptions } from '@pendula/core';
+import { expect } from 'vitest';
+import { loadPendula, PendulaError, type Pendula, type WorldOptions } from '@pendula/core';
 
 let shared: Promise<Pendula> | undefined;
 /** One instance for the whole file (loading is ~ms, but worlds of one test share nothing). */
@@ -48,4 +49,15 @@ export function measuredSettling(tr: Trajectory, tol: number): number {
     prev = a;
   });
   return last;
+}
+
+/** The PendulaError that fn throws (fails the test if it throws nothing or something else). */
+export function thrown(fn: () => unknown): PendulaError {
+  try {
+    fn();
+  } catch (e) {
+    expect(e).toBeInstanceOf(PendulaError);
+    return e as PendulaError;
+  }
+  throw new Error('expected a PendulaError, nothing was thrown');
 }

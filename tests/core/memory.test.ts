@@ -3,16 +3,7 @@
 // a trap kills the instance cleanly (every later call throws ABORTED).
 import { describe, expect, it } from 'vitest';
 import { loadPendula, PendulaError, type Pendula, type Tree, type World } from '@pendula/core';
-
-function thrown(fn: () => unknown): PendulaError {
-  try {
-    fn();
-  } catch (e) {
-    expect(e).toBeInstanceOf(PendulaError);
-    return e as PendulaError;
-  }
-  throw new Error('expected a PendulaError, nothing was thrown');
-}
+import { thrown } from './helpers.js';
 
 const chain = (n: number, ts = 0.5) => ({
   joints: Array.from({ length: n }, (_, i) => ({

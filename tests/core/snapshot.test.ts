@@ -4,17 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import { loadPendula, PendulaError, type JointDef, type Pendula, type Tree, type World, type WorldOptions } from '@pendula/core';
 import type { Cloth } from '@pendula/core';
-import { pendula } from './helpers.js';
-
-function thrown(fn: () => unknown): PendulaError {
-  try {
-    fn();
-  } catch (e) {
-    expect(e).toBeInstanceOf(PendulaError);
-    return e as PendulaError;
-  }
-  throw new Error('expected a PendulaError, nothing was thrown');
-}
+import { pendula, thrown } from './helpers.js';
 
 const same = (a: Uint8Array, b: Uint8Array): boolean => Buffer.from(a.buffer, a.byteOffset, a.byteLength).equals(b);
 
