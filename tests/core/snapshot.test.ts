@@ -4,47 +4,13 @@
 import { describe, expect, it } from 'vitest';
 import { loadPendula, PendulaError, type JointDef, type Pendula, type Tree, type World, type WorldOptions } from '@pendula/core';
 import type { Cloth } from '@pendula/core';
+import { skeleton54 } from '../scenes/skeleton.mjs';
 import { pendula, thrown } from './helpers.js';
 
 const same = (a: Uint8Array, b: Uint8Array): boolean => Buffer.from(a.buffer, a.byteOffset, a.byteLength).equals(b);
 
-/** A character-like skeleton of 54 joints (as wasm/tests/snapshot_test.cc), parents first. */
-function skeleton(bend = 0): JointDef[] {
-  const j: JointDef[] = [];
-  const add = (parent: number, offset: [number, number, number], tail: [number, number, number], settlingTime: number,
-    dampingRatio: number, inertia = 0): number => {
-    j.push({ parent, offset, tail, settlingTime, dampingRatio, inertia });
-    return j.length - 1;
-  };
-  const hips = add(-1, [0, 0, 0], [0, 0.1, 0], 0.4, 0.7);
-  j[hips]!.kinematic = true;
-  let spine = hips;
-  for (let k = 0; k < 3; k++) spine = add(spine, [0, 0.1, 0], [0, 0.12, 0], 0.5, 0.5, 0.2);
-  const neck = add(spine, [0, 0.12, 0], [0, 0.08, 0], 0.4, 0.4);
-  const head = add(neck, [0, 0.08, 0], [0, 0.2, 0], 0.6, 0.35);
-  add(head, [0, 0.05, 0.08], [0, -0.05, 0.05], 0.3, 0.5);
-  add(head, [0.03, 0.1, 0.08], [0, 0, 0.02], 0.2, 0.8);
-  add(head, [-0.03, 0.1, 0.08], [0, 0, 0.02], 0.2, 0.8);
-  add(head, [0, 0.2, 0], [0, 0.05, 0], 0.3, 0.6);
-  for (const side of [-1, 1]) {
-    let leg = add(hips, [0.1 * side, 0, 0], [0, -0.45, 0], 0.7, 0.45);
-    leg = add(leg, [0, -0.45, 0], [0, -0.42, 0], 0.6, 0.4);
-    add(leg, [0, -0.42, 0], [0, -0.05, 0.15], 0.4, 0.5);
-  }
-  for (const side of [-1, 1]) {
-    let arm = add(spine, [0.05 * side, 0.1, 0], [0.15 * side, 0, 0], 0.5, 0.5);
-    arm = add(arm, [0.15 * side, 0, 0], [0.28 * side, 0, 0], 0.8, 0.3, 0.3);
-    arm = add(arm, [0.28 * side, 0, 0], [0.25 * side, 0, 0], 0.7, 0.3);
-    const hand = add(arm, [0.25 * side, 0, 0], [0.08 * side, 0, 0], 0.5, 0.4);
-    for (let f = 0; f < 5; f++) {
-      let finger = add(hand, [0.08 * side, 0, 0.02 * (f - 2)], [0.03 * side, 0, 0], 0.3, 0.5);
-      finger = add(finger, [0.03 * side, 0, 0], [0.025 * side, 0, 0], 0.3, 0.5);
-      add(finger, [0.025 * side, 0, 0], [0.02 * side, 0, 0], 0.3, 0.5);
-    }
-  }
-  j[20]!.offset = [j[20]!.offset![0] + bend, j[20]!.offset![1], j[20]!.offset![2]];
-  return j;
-}
+/** The 54-joint skeleton of tests/scenes (as wasm/tests/snapshot_test.cc), with inertia. */
+const skeleton = (bend = 0): JointDef[] => skeleton54({ inertia: true, bend });
 
 interface Scene {
   world: World;
