@@ -51,7 +51,8 @@ describe('PendulumCloth', () => {
       if (settledAt < 0 && cloth.activeCount === 0) settledAt = (f + 1) / 60;
       if (f === 20) {  // deformed: the bounds follow the sheet (raycasts and culling see it there)
         const sphere = cloth.geometry.boundingSphere!, pos = cloth.geometry.getAttribute('position'), p = new Vector3();
-        for (let i = 0; i < pos.count; i++) expect(sphere.containsPoint(p.fromBufferAttribute(pos, i))).toBe(true);
+        // (within rounding: three.js squares the square root of the largest squared distance)
+        for (let i = 0; i < pos.count; i++) expect(sphere.distanceToPoint(p.fromBufferAttribute(pos, i))).toBeLessThan(1e-6);
       }
     }
     console.log(`cloth poke: ${poked} chains, max edge stretch ${(100 * worstStretch).toFixed(1)}%, size change ${(100 * worstSize).toFixed(2)}%, asleep at ${settledAt.toFixed(2)} s (settling times 0.9 s at the top, 0.6 s at the bottom)`);

@@ -53,6 +53,8 @@ struct Tree {
   int32_t has_inertia;        // some joint has inertia > 0: root and animation motion wake it
   int32_t integrated;         // joints integrated by the last step (work counter)
   float peak;                 // largest |e| since the tree last rested, rad
+  int32_t pose_valid;         // the last forward pass left dev_rot, dev_pos and memory consistent
+                              // with err: with the same animation and root, they are the pre-pose
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root
@@ -60,6 +62,8 @@ struct Tree {
   float* tail;              // 3n, m, in the joint's frame
   float* tail_length;       // n, m
   float* rest;              // 4n, the rotation taking +Y onto the tail direction
+  float* axes;              // 9n, rest's X, Y (the tail direction) and Z axes: the target frame G
+                            //     in F's, so that the step turns vectors instead of composing rotations
 
   // parameters (as given, for round trips) and what the step derives from them
   pdl_JointParams* params;  // n

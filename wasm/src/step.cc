@@ -123,8 +123,41 @@ int32_t tree_aggregate(const Tree* t, const pdl_WorldDef& wd) {
   return t->aggregate >= 0 ? t->aggregate : wd.aggregate;
 }
 
-// 1. The pre-pose, and the mass points the forward pass would hold with no push.
-void pre_pose(Tree* t) {
+// The swing of joint i in its target frame F, from the axes of its rest rotation: the local
+// rotation rest swing(e) rest^-1 (a quaternion conjugated by rest keeps its w and turns its
+// vector part) and the bar's direction rest bar(e). Nothing but products and sums.
+struct JointSwing { Q4 local; V3 bar; };
+inline JointSwing joint_swing(const float* axes, float a, float b) {
+  const Swing s = swing_of(a, b);
+  const V3 x = vload(axes), y = vload(axes + 3), z = vload(axes + 6);
+  const float ka = a * s.hs, kb = b * s.hs, sa = a * s.sinc, sb = b * s.sinc;
+  return JointSwing{Q4{kb * x.x - ka * z.x, kb * x.y - ka * z.y, kb * x.z - ka * z.z, s.hc},
+                    V3{sa * x.x + s.cos * y.x + sb * z.x, sa * x.y + s.cos * y.y + sb * z.y,
+                       sa * x.z + s.cos * y.z + sb * z.z}};
+}
+
+// The deviated frame and the mass point of joint i for error (a, b), in target frame f with
+// anchor `anchor`: shared by the pre-pose and the forward pass, so that the same inputs give
+// the same bits in both.
+// `local` receives the swing's local rotation (identity for a zero error).
+inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b, Q4* dev, V3* tip,
+                    Q4* local) {
+  const float* axes = t->axes + 9 * i;
+  if (a == 0.f && b == 0.f) {
+    *dev = f;
+    *tip = add(anchor, mul(qrot(f, vload(axes + 3)), t->tail_length[i]));
+    *local = qidentity();
+    return;
+  }
+  const JointSwing js = joint_swing(axes, a, b);
+  *dev = qmul(f, js.local);
+  *tip = add(anchor, mul(qrot(f, js.bar), t->tail_length[i]));
+  *local = js.local;
+}
+
+// 1. The pre-pose, and the mass points the forward pass would hold with no push; with `hold`
+// false (posing, not stepping), inertia holds nothing.
+void pre_pose(Tree* t, bool hold) {
   const int32_t n = t->count;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
@@ -140,18 +173,15 @@ void pre_pose(Tree* t) {
     const Q4 w = qmul(wp, q);
     const V3 anchor = add(ap, qrot(dp, vload(t->offset + 3 * i)));
     const Q4 f = prm.target_space == PDL_SPACE_PARENT ? qmul(dp, q) : w;
-    const Q4 rest = qload(t->rest + 4 * i);
-    const float a = t->err[2 * i], b = t->err[2 * i + 1];
-    const float len = t->tail_length[i];
-    const bool zero = a == 0.f && b == 0.f;
-    const Q4 dev = zero ? f : qmul(f, qmul(qmul(rest, swing_rotation(a, b)), qconj(rest)));
-    const V3 b1 = add(anchor, mul(qrot(qmul(f, rest), swing_bar(a, b)), len));
+    Q4 dev, local;
+    V3 b1;
+    deviate(t, i, f, anchor, t->err[2 * i], t->err[2 * i + 1], &dev, &b1, &local);
     qstore(t->anim_rot + 4 * i, w);
     qstore(t->pre_rot + 4 * i, dev);
     vstore(t->pre_pos + 3 * i, anchor);
     V3 held = b1;
     uint8_t moved = 0;
-    if (prm.inertia > 0.0 && !prm.kinematic) {
+    if (hold && prm.inertia > 0.0 && !prm.kinematic) {
       // Inertia: the mass stays (a fraction lambda of the way) where it was in world space; the
       // forward pass turns the bar from the new anchor toward it.
       const V3 mem = vload(t->memory + 3 * i);
@@ -163,8 +193,20 @@ void pre_pose(Tree* t) {
   }
 }
 
-// This substep's share of each joint's push, spread over its duration.
-void take_pushes(Tree* t, float h) {
+// The pre-pose when the animation and the root are those of the last forward pass: that pass's
+// frames and mass points, bit for bit what pre_pose would compute (the same arithmetic on the
+// same inputs; with inertia, the memory is the mass point itself, so nothing is held off it).
+void reuse_pose(Tree* t) {
+  const size_t n = size_t(t->count);
+  memcpy(t->pre_rot, t->dev_rot, sizeof(float) * 4 * n);
+  memcpy(t->pre_pos, t->dev_pos, sizeof(float) * 3 * n);
+  memcpy(t->mass, t->memory, sizeof(float) * 3 * n);
+  memset(t->pulled, 0, n);
+}
+
+// This substep's share of each joint's push, spread over its duration; whether there is any.
+bool take_pushes(Tree* t, float h) {
+  bool any = false;
   for (int32_t i = 0; i < t->count; ++i) {
     float* left = t->push_left + 3 * i;
     float* hit = t->hit + 3 * i;
@@ -179,7 +221,9 @@ void take_pushes(Tree* t, float h) {
       time = 0.f;
     }
     if (t->params[i].kinematic) hit[0] = hit[1] = hit[2] = 0.f;  // absorbed
+    any = any || !is_zero3(hit);
   }
+  return any;
 }
 
 // 2. Son pursuit. hits[i]: the displacement of joint i's own mass point (3n), or null.
@@ -239,47 +283,51 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits) {
 void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind) {
   const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
   const int32_t n = t->count;
+  const double* r = t->root_position;
+  const float inv_h = h > 0.f ? 1.f / h : 0.f;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
     const pdl_JointParams& prm = t->params[i];
     const float* in = t->local_in + 4 * i;
-    const Q4 q = qnormalize(qload(in));
+    const float* axes = t->axes + 9 * i;
     Q4 dp = t->root_rotation;
-    V3 ap{0.f, 0.f, 0.f};
     bool parent_changed = false, parent_deviated = false;
     if (p >= 0) {
       dp = qload(t->dev_rot + 4 * p);
-      ap = vload(t->dev_pos + 3 * p);
       parent_changed = t->changed[p] != 0;
       parent_deviated = t->deviated[p] != 0;
     }
-    // Computed exactly as in the pre-pose: an unchanged parent gives bit-identical A and F.
-    const V3 anchor = add(ap, qrot(dp, vload(t->offset + 3 * i)));
+    // With the parent's frame unchanged, the anchor and the target frame are the pre-pose's
+    // (computed there by the same arithmetic from the same inputs).
+    const V3 anchor = parent_changed ? add(vload(t->dev_pos + 3 * p), qrot(dp, vload(t->offset + 3 * i)))
+                                     : vload(t->pre_pos + 3 * i);
     const bool parent_space = prm.target_space == PDL_SPACE_PARENT;
+    const Q4 q = parent_space ? qnormalize(qload(in)) : Q4{};
     const Q4 f = parent_space ? qmul(dp, q) : qload(t->anim_rot + 4 * i);
-    const Q4 rest = qload(t->rest + 4 * i);
-    const Q4 g = qmul(f, rest);
     const float len = t->tail_length[i];
 
-    float a = t->err[2 * i], b = t->err[2 * i + 1];
+    const float a0 = t->err[2 * i], b0 = t->err[2 * i + 1];  // the pre-pose's error
+    float a = a0, b = b0;
     float va = t->rate[2 * i], vb = t->rate[2 * i + 1];
+    bool moved = t->pulled[i] != 0 || parent_changed;  // the pose may differ from the pre-pose's
     if (prm.kinematic) {
       a = b = va = vb = 0.f;
     } else {
       float ra = 0.f, rb = 0.f;  // father pursuit as a drift over the step
-      if (t->pulled[i] || parent_changed) {
+      if (moved) {
         // The mass is held; the bar from the new anchor to it gives the error.
         const V3 d = sub(vload(t->mass + 3 * i), anchor);
         if (length(d) > 1e-6f * len) {
+          const V3 df = qrot(qconj(f), d);  // in F; then in G, by the axes of rest
           float na, nb;
-          swing_error(qrot(qconj(g), d), &na, &nb);
+          swing_error(V3{dot(df, vload(axes)), dot(df, vload(axes + 3)), dot(df, vload(axes + 6))}, &na, &nb);
           if (t->pulled[i] != 1 && advance && h > 0.f) {
             // Only the anchor (or the root, with inertia) moved: it moved during this step, so
             // its effect is spread over it as a constant drift rather than a jump at its start.
             // This makes chains converge to the continuous motion at second order in h: a rope
             // differs by millimetres between 30 and 144 Hz instead of centimetres.
-            ra = (na - a) / h;
-            rb = (nb - b) / h;
+            ra = (na - a) * inv_h;
+            rb = (nb - b) * inv_h;
           } else {
             a = na;
             b = nb;
@@ -288,12 +336,13 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         }
       }
       // Wind: the acceleration's components along the bar's two swing directions (the target
-      // frame's X and Z), over the bar's length, force the two angles.
+      // frame G's X and Z), over the bar's length, force the two angles.
       float fa = 0.f, fb = 0.f;
       if (windy && prm.wind > 0.0) {
         const float k = float(prm.wind) / len;
-        fa = k * dot(wind, qrot(g, V3{1.f, 0.f, 0.f}));
-        fb = k * dot(wind, qrot(g, V3{0.f, 0.f, 1.f}));
+        const V3 wf = qrot(qconj(f), wind);
+        fa = k * dot(wf, vload(axes));
+        fb = k * dot(wf, vload(axes + 6));
       }
       if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f)) {
         integrate(t, wd, i, h, fa, fb, ra, rb, &a, &b, &va, &vb);
@@ -301,15 +350,24 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         ++t->integrated;
       }
     }
+    if (a != a0 || b != b0) moved = true;
     t->err[2 * i] = a; t->err[2 * i + 1] = b;
     t->rate[2 * i] = va; t->rate[2 * i + 1] = vb;
-    const float mag = sqrt_f(a * a + b * b);
-    if (mag > t->peak) t->peak = mag;
+    const float mag2 = a * a + b * b;
+    if (mag2 > t->peak * t->peak) t->peak = sqrt_f(mag2);
 
     const bool zero = a == 0.f && b == 0.f;
-    const Q4 sj = zero ? qidentity() : qmul(qmul(rest, swing_rotation(a, b)), qconj(rest));
-    const Q4 dev = zero ? f : qmul(f, sj);
-    const V3 tip = add(anchor, mul(qrot(g, swing_bar(a, b)), len));
+    Q4 dev, local;
+    V3 tip;
+    bool have_local = true;
+    if (moved) {
+      deviate(t, i, f, anchor, a, b, &dev, &tip, &local);
+    } else {  // the pre-pose's frame and mass point, as they are
+      dev = qload(t->pre_rot + 4 * i);
+      tip = vload(t->mass + 3 * i);
+      have_local = zero;
+      local = qidentity();
+    }
     qstore(t->dev_rot + 4 * i, dev);
     vstore(t->dev_pos + 3 * i, anchor);
     vstore(t->memory + 3 * i, tip);
@@ -326,21 +384,28 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
       // identity it was taken for, so that no NaN ever reaches a bone.
       const bool finite = is_finite(in[0] + in[1] + in[2] + in[3]) && (in[0] != 0.f || in[1] != 0.f || in[2] != 0.f || in[3] != 0.f);
       if (zero && finite) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
-      else qstore(out, zero ? q : qmul(q, sj));
+      else {
+        const Q4 qn = parent_space ? q : qnormalize(qload(in));
+        if (!have_local) local = joint_swing(axes, a, b).local;
+        qstore(out, zero ? qn : qmul(qn, local));
+      }
     } else {
       qstore(out, qmul(qconj(dp), dev));
     }
-    const double* r = t->root_position;
     float* jp = t->joint_pos + 3 * i;
     float* tp = t->tail_pos + 3 * i;
+    float* gp = t->target_pos + 3 * i;
     jp[0] = float(r[0] + double(anchor.x)); jp[1] = float(r[1] + double(anchor.y));
     jp[2] = float(r[2] + double(anchor.z));
     tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
     tp[2] = float(r[2] + double(tip.z));
-    const V3 aim = add(anchor, mul(qrot(g, V3{0.f, 1.f, 0.f}), len));
-    float* gp = t->target_pos + 3 * i;
-    gp[0] = float(r[0] + double(aim.x)); gp[1] = float(r[1] + double(aim.y));
-    gp[2] = float(r[2] + double(aim.z));
+    if (zero) {  // the bar is on its target direction
+      gp[0] = tp[0]; gp[1] = tp[1]; gp[2] = tp[2];
+    } else {
+      const V3 aim = add(anchor, mul(qrot(f, vload(axes + 3)), len));
+      gp[0] = float(r[0] + double(aim.x)); gp[1] = float(r[1] + double(aim.y));
+      gp[2] = float(r[2] + double(aim.z));
+    }
   }
 }
 
@@ -415,14 +480,15 @@ void follow_root(Tree* t) {
 }  // namespace
 
 void tree_pose(Tree* t) {
-  pre_pose(t);
-  memset(t->pulled, 0, size_t(t->count));
+  pre_pose(t, false);
   memset(t->changed, 0, size_t(t->count));
   forward_pass(t, pdl_WorldDef{}, 0.f, false, true, V3{0.f, 0.f, 0.f});
+  t->pose_valid = 1;
 }
 
 void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const Wind& wind, double t0) {
   t->integrated = 0;
+  if (t->count <= 0) return;  // (never: trees have at least one joint)
   if (!t->awake) {
     if (has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
@@ -432,15 +498,17 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
       return;
     }
   }
+  // Unchanged animation and root (a still character, a settling cloth, later substeps): the
+  // last pose is the pre-pose.
+  const bool same_input = t->pose_valid && !root_or_animation_moved(t);
   follow_root(t);
   const int32_t iterations = tree_iterations(t, wd);
   for (int32_t s = 0; s < substeps; ++s) {
     const bool last = s == substeps - 1;
-    pre_pose(t);
-    take_pushes(t, h);
+    if (same_input || s > 0) reuse_pose(t);
+    else pre_pose(t, true);
+    const bool pushed = take_pushes(t, h);
     memset(t->changed, 0, size_t(t->count));
-    bool pushed = false;
-    for (int32_t i = 0; i < 3 * t->count; ++i) pushed = pushed || t->hit[i] != 0.f;
     const V3 air = wind_at(wind, t0 + (double(s) + 0.5) * double(h));  // held over the substep
     if (pushed && iterations > 1) {
       aim_goals(t);
@@ -454,6 +522,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     }
     if (pushed) backward_pass(t, wd, t->hit);
     forward_pass(t, wd, h, true, last, air);
+    t->pose_valid = 1;
   }
   if (wd.sleep && wind.strength == 0.0 && try_sleep(t)) tree_pose(t);
 }
@@ -476,18 +545,19 @@ bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double m
   const Q4 q = qnormalize(qload(t->local_in + 4 * j));
   const Q4 dp = p >= 0 ? qload(t->dev_rot + 4 * p) : t->root_rotation;
   const Q4 f = space == PDL_SPACE_PARENT ? qmul(dp, q) : qload(t->anim_rot + 4 * j);
-  const Q4 rest = qload(t->rest + 4 * j);
+  const float* axes = t->axes + 9 * j;
   float* e = t->err + 2 * j;
   float* v = t->rate + 2 * j;
   if (kinematic) {
     e[0] = e[1] = v[0] = v[1] = 0.f;
   } else {
-    const V3 bar = qrot(qmul(qload(t->dev_rot + 4 * j), rest), V3{0.f, 1.f, 0.f});
-    swing_error(qrot(qconj(qmul(f, rest)), bar), &e[0], &e[1]);
+    const V3 bar = qrot(qload(t->dev_rot + 4 * j), vload(axes + 3));  // world direction, kept
+    const V3 bf = qrot(qconj(f), bar);
+    swing_error(V3{dot(bf, vload(axes)), dot(bf, vload(axes + 3)), dot(bf, vload(axes + 6))}, &e[0], &e[1]);
     clamp_swing(float(max_angle), &e[0], &e[1], &v[0], &v[1]);
   }
   const bool zero = e[0] == 0.f && e[1] == 0.f;
-  const Q4 dev = zero ? f : qmul(f, qmul(qmul(rest, swing_rotation(e[0], e[1])), qconj(rest)));
+  const Q4 dev = zero ? f : qmul(f, joint_swing(axes, e[0], e[1]).local);
   const bool changed = !same4(&dev.x, t->dev_rot + 4 * j);
   qstore(t->dev_rot + 4 * j, dev);
   if (!zero) t->awake = 1;

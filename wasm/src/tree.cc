@@ -25,6 +25,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->tail, 3 * n);
   c.take(t->tail_length, n);
   c.take(t->rest, 4 * n);
+  c.take(t->axes, 9 * n);
   c.take(t->params, n);
   c.take(t->w0, n);
   c.take(t->phi, n);
@@ -86,7 +87,11 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     const double len = sqrt_d(d.tail[0] * d.tail[0] + d.tail[1] * d.tail[1] + d.tail[2] * d.tail[2]);
     t->tail_length[j] = float(len);
     const V3 u{float(d.tail[0] / len), float(d.tail[1] / len), float(d.tail[2] / len)};
-    qstore(t->rest + 4 * j, rotation_from_y(u));
+    const Q4 rest = rotation_from_y(u);
+    qstore(t->rest + 4 * j, rest);
+    vstore(t->axes + 9 * j, qrot(rest, V3{1.f, 0.f, 0.f}));
+    vstore(t->axes + 9 * j + 3, qrot(rest, V3{0.f, 1.f, 0.f}));
+    vstore(t->axes + 9 * j + 6, qrot(rest, V3{0.f, 0.f, 1.f}));
     qstore(t->local_in + 4 * j, qidentity());
     qstore(t->local_out + 4 * j, qidentity());
     qstore(t->last_input + 4 * j, qidentity());
@@ -109,6 +114,7 @@ void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_Joint
   t->w0[j] = natural_frequency(p.settling_time, p.damping_ratio,
                                wd.settling == PDL_SETTLING_PAPER, wd.tolerance);
   t->phi_h[j] = 0.f;     // the transition is rebuilt at the next step
+  t->pose_valid = 0;
   t->verlet_h[j] = 0.f;
 }
 

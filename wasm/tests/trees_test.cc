@@ -321,3 +321,30 @@ TEST(Trees, IterationsBringThePushCloser) {
 }
 
 }  // namespace
+
+// Posing (creation, teleport, a sleeping tree following its animation) puts every mass point on
+// its bar, with or without inertia: inertia only holds masses while stepping. (A regression: the
+// pose once took the inertia memory, still zero at creation, for the mass points.)
+TEST(Trees, PoseIgnoresTheInertiaMemory) {
+  pendula::World world(awake_world());
+  auto j = chain(3, 0.5);
+  for (auto& d : j) d.params.inertia = 1.0;
+  const double root[3] = {1, 2, 3};
+  pendula::Tree t = world.add_tree(j.data(), 3, root);
+  for (int k = 0; k < 3; ++k) {
+    const P3 tip = at(t.tail_positions(), k);
+    EXPECT_NEAR(tip.x, 1.0, 1e-6);
+    EXPECT_NEAR(tip.y, 2.0 - 0.5 * (k + 1), 1e-6);
+    EXPECT_NEAR(tip.z, 3.0, 1e-6);
+  }
+  const double moved[3] = {-4, 0, 7}, identity[4] = {0, 0, 0, 1};
+  EXPECT_EQ(t.teleport(moved, identity), PDL_OK);
+  world.step(1.0 / 60);  // teleported: nothing reacts
+  for (int k = 0; k < 3; ++k) {
+    const P3 tip = at(t.tail_positions(), k);
+    EXPECT_NEAR(tip.x, -4.0, 1e-6);
+    EXPECT_NEAR(tip.y, -0.5 * (k + 1), 1e-6);
+    EXPECT_NEAR(tip.z, 7.0, 1e-6);
+    EXPECT_EQ(err(t, k), 0.0);
+  }
+}
