@@ -12,7 +12,7 @@ exports=$(grep -oE '\bpdl_[A-Za-z_]+\(' "$here/include/pendula/pendula.h" | tr -
   sed 's/^/_/' | paste -sd, -)
 
 cd "$here"
-emcc -O3 -msimd128 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno -std=c++17 \
+emcc -O3 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno -std=c++17 \
   --no-entry -sSTANDALONE_WASM -sMALLOC=emmalloc -sFILESYSTEM=0 -sALLOW_MEMORY_GROWTH=1 \
   -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB -sERROR_ON_UNDEFINED_SYMBOLS=1 \
   -sEXPORTED_FUNCTIONS="$exports" \
