@@ -103,6 +103,29 @@ describe('playback and hits', () => {
     w.dispose();
   });
 
+  it('updateMatrices: false leaves the matrices to the render, moves the bones the same, and still raycasts the current pose', async () => {
+    const w = await world({ sleep: false });
+    const a = skinnedColumn(4, 0.5), b = skinnedColumn(4, 0.5);
+    const defaults = { settlingTime: 0.5, dampingRatio: 0.5 };
+    const ra = new PendulumRig(w, a.mesh, { defaults }), rb = new PendulumRig(w, b.mesh, { defaults, updateMatrices: false });
+    for (const { bones } of [a, b]) bones[0]!.quaternion.setFromAxisAngle(new Vector3(0, 0, 1), Math.PI / 2);
+    ra.hitBone(a.bones[2]!, [0, 0, 0.2]);
+    rb.hitBone(b.bones[2]!, [0, 0, 0.2]);
+    w.step(1 / 60);
+    ra.apply();
+    rb.apply();
+    for (let i = 0; i < 4; i++) expect(b.bones[i]!.quaternion.toArray()).toEqual(a.bones[i]!.quaternion.toArray());
+    const tip = (bones: typeof a.bones) => new Vector3().setFromMatrixPosition(bones[3]!.matrixWorld);
+    expect(tip(a.bones).distanceTo(tip(b.bones))).toBeGreaterThan(1);  // b's matrices: still the bind pose
+    // The raycast brings them up to date: the bent body is hit where it is now.
+    const hits = rb.raycast(new Raycaster(new Vector3(-1.15, 0, 5), new Vector3(0, 0, -1)));
+    expect(hits.length).toBeGreaterThan(0);
+    expect(tip(a.bones).distanceTo(tip(b.bones))).toBeLessThan(1e-12);
+    expect(() => new PendulumRig(w, skinnedColumn().mesh, { updateMatrices: 1 as unknown as boolean }))
+      .toThrow(/updateMatrices must be a boolean, got 1/);
+    w.dispose();
+  });
+
   it('blends bones by skin weight between segments', async () => {
     const w = await world();
     const { mesh } = skinnedColumn(4, 0.5);

@@ -46,6 +46,15 @@ export interface PendulumRigOptions {
   iterations?: number;
   /** How the rig's parents combine their children's pulls. @default the world's */
   aggregate?: Aggregate;
+  /**
+   * `apply()` (and so `update()`) also updates the bones' world matrices, parents first, so that
+   * they can be read before the next render. `false` leaves them to the render's
+   * `scene.updateMatrixWorld()`, as `AnimationMixer` does: the render recomputes every matrix
+   * anyway, so this saves about what `updateMatrixWorld` costs for the skeleton, every frame.
+   * Raycasts (`raycast`, `hit`) bring the matrices they read up to date themselves.
+   * @default true
+   */
+  updateMatrices?: boolean;
 }
 
 /** The last hit, for the helper's arrow (world space). */
@@ -128,6 +137,7 @@ export class PendulumRig {
   lastHit: RigHit | null = null;
 
   private readonly roots: Object3D[] = [];
+  private readonly updateMatrices: boolean;
   private readonly firstJoint: Int32Array;  // per tree: index of its first bone in `bones`
   private readonly jointOfBone = new Map<Object3D, number>();
   private readonly skinJoint: Int32Array;   // skeleton bone index -> rig joint, -1 if none
@@ -140,6 +150,10 @@ export class PendulumRig {
 
   constructor(world: World, target: SkinnedMesh | Skeleton | Bone, options: PendulumRigOptions = {}) {
     this.world = world;
+    if (options.updateMatrices !== undefined && typeof options.updateMatrices !== 'boolean') {
+      throw rigError(`PendulumRig: updateMatrices must be a boolean, got ${String(options.updateMatrices)}`, 'updateMatrices', options.updateMatrices);
+    }
+    this.updateMatrices = options.updateMatrices ?? true;
     let bones: Object3D[];
     let skeleton: Skeleton | null = null;
     if ((target as SkinnedMesh).isSkinnedMesh) {
@@ -333,7 +347,7 @@ export class PendulumRig {
 
   /**
    * Writes the deviated local rotations into `bone.quaternion` and updates the bones' world
-   * matrices (parents first), which skinning and raycasts read.
+   * matrices (parents first), which skinning and raycasts read (unless `updateMatrices` is false).
    */
   apply(): void {
     const bones = this.bones;
@@ -359,6 +373,7 @@ export class PendulumRig {
         this.written[wk] = out[k]!; this.written[wk + 1] = out[k + 1]!;
         this.written[wk + 2] = out[k + 2]!; this.written[wk + 3] = out[k + 3]!;
       }
+      if (!this.updateMatrices) continue;
       for (let j = 0; j < n; j++) {
         const b = bones[from + j]!;
         b.updateMatrix();
@@ -484,6 +499,7 @@ export class PendulumRig {
   raycast(raycaster: Raycaster, target: Intersection[] = []): Intersection[] {
     if (!this.mesh) throw rigError('this rig has no SkinnedMesh to raycast', 'target');
     target.length = 0;
+    if (!this.updateMatrices) for (const root of this.roots) root.updateWorldMatrix(true, true);
     for (const mesh of this.meshes) {
       mesh.updateWorldMatrix(true, false);
       mesh.computeBoundingSphere();
