@@ -40,6 +40,7 @@ pdl_ClothId cloths[kCloths];
 void check_tree(pdl_TreeId t) {
   const int32_t n = pdl_Tree_JointCount(t);
   if (n < 0) return;  // destroyed (by its world, say): fine
+  if (pdl_Tree_UpdateTargets(t) != PDL_OK) __builtin_trap();  // (on demand)
   const float* views[] = {pdl_Tree_GetView(t, PDL_VIEW_OUTPUT_ROTATIONS), pdl_Tree_GetView(t, PDL_VIEW_TAIL_POSITIONS),
                           pdl_Tree_GetView(t, PDL_VIEW_JOINT_POSITIONS), pdl_Tree_GetView(t, PDL_VIEW_ERRORS),
                           pdl_Tree_GetView(t, PDL_VIEW_RATES), pdl_Tree_GetView(t, PDL_VIEW_TARGET_POSITIONS)};

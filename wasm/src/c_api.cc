@@ -394,4 +394,11 @@ PDL_EXPORT(pdl_Tree_GetView) float* pdl_Tree_GetView(pdl_TreeId id, int32_t view
   return v;
 }
 
+PDL_EXPORT(pdl_Tree_UpdateTargets) pdl_Status pdl_Tree_UpdateTargets(pdl_TreeId id) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  tree_targets(t);
+  return ok();
+}
+
 }  // extern "C"

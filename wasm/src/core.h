@@ -36,6 +36,18 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
 pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit);
 pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint);
 
+// What the step reads of a joint's parameters, in 16 bytes (pdl_JointParams is 64, in double):
+// the same values, converted once.
+struct JointHot {
+  float max_angle;      // float(max_angle)
+  float wind;           // float(wind)
+  float inertia;        // float(inertia)
+  uint8_t kinematic;    // kinematic != 0
+  uint8_t parent_space; // target_space == PDL_SPACE_PARENT
+  uint8_t holds;        // inertia > 0 and not kinematic (as the double compares)
+  uint8_t windy;        // wind > 0 (as the double compares)
+};
+
 // One tree: a block of structure-of-arrays storage, one entry per joint, parents first.
 // Everything lives in a single allocation made at creation: stepping never allocates, and the
 // arrays JavaScript views never move. Positions are relative to root_position (precision does
@@ -67,6 +79,7 @@ struct Tree {
 
   // parameters (as given, for round trips) and what the step derives from them
   pdl_JointParams* params;  // n
+  JointHot* hot;            // n, of params, for the step
   double* w0;               // n, rad/s
   Transition* phi;          // n, exact transition cached for phi_h
   float* phi_h;             // n, the h phi was made for; 0 = stale
@@ -87,7 +100,8 @@ struct Tree {
   float* local_out;         // 4n, deviated local rotations
   float* tail_pos;          // 3n, m, world
   float* joint_pos;         // 3n, m, world
-  float* target_pos;        // 3n, m, world: the bar's end on its target direction
+  float* target_pos;        // 3n, m, world: the bar's end on its target direction (on demand:
+                            //     tree_targets)
 
   // scratch of the step
   float* anim_rot;          // 4n, animated world rotation W_i
@@ -140,9 +154,11 @@ void tree_destroy(Tree* tree);
 pdl_Status tree_validate(const pdl_JointDef* joints, int32_t count);
 void tree_set_params(Tree* tree, const pdl_WorldDef& world_def, int32_t joint,
                      const pdl_JointParams& params);
+void tree_derive_hot(Tree* tree, int32_t joint);  // hot[joint] from params[joint]
 void tree_update_flags(Tree* tree);  // has_inertia, after parameters change
 // Advances the tree by `substeps` substeps of h, from world time t0, under the wind.
 void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps, const Wind& wind, double t0);
+void tree_targets(Tree* tree);  // fills target_pos from the current pose
 void tree_pose(Tree* tree);  // outputs of the current state and animation, without advancing
 void tree_teleport(Tree* tree, const double* position, Q4 rotation);
 void tree_reexpress(Tree* tree, int32_t joint, const pdl_JointParams& next);

@@ -394,7 +394,10 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     // caches are rebuilt by the next step.
     memcpy(t->params, r.take(sizeof(pdl_JointParams) * n), sizeof(pdl_JointParams) * n);
     memcpy(t->w0, r.take(sizeof(double) * n), sizeof(double) * n);
-    for (size_t j = 0; j < n; ++j) t->phi_h[j] = t->verlet_h[j] = 0.f;
+    for (size_t j = 0; j < n; ++j) {
+      t->phi_h[j] = t->verlet_h[j] = 0.f;
+      tree_derive_hot(t, int32_t(j));
+    }
     tree_update_flags(t);
     for (const FloatArray& a : kArrays) {
       const size_t len = sizeof(float) * size_t(a.per_joint) * n;

@@ -161,7 +161,7 @@ void pre_pose(Tree* t, bool hold) {
   const int32_t n = t->count;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
-    const pdl_JointParams& prm = t->params[i];
+    const JointHot& prm = t->hot[i];
     const Q4 q = qnormalize(qload(t->local_in + 4 * i));
     Q4 wp = t->root_rotation, dp = t->root_rotation;
     V3 ap{0.f, 0.f, 0.f};
@@ -172,7 +172,7 @@ void pre_pose(Tree* t, bool hold) {
     }
     const Q4 w = qmul(wp, q);
     const V3 anchor = add(ap, qrot(dp, vload(t->offset + 3 * i)));
-    const Q4 f = prm.target_space == PDL_SPACE_PARENT ? qmul(dp, q) : w;
+    const Q4 f = prm.parent_space ? qmul(dp, q) : w;
     Q4 dev, local;
     V3 b1;
     deviate(t, i, f, anchor, t->err[2 * i], t->err[2 * i + 1], &dev, &b1, &local);
@@ -181,11 +181,11 @@ void pre_pose(Tree* t, bool hold) {
     vstore(t->pre_pos + 3 * i, anchor);
     V3 held = b1;
     uint8_t moved = 0;
-    if (hold && prm.inertia > 0.0 && !prm.kinematic) {
+    if (hold && prm.holds) {
       // Inertia: the mass stays (a fraction lambda of the way) where it was in world space; the
       // forward pass turns the bar from the new anchor toward it.
       const V3 mem = vload(t->memory + 3 * i);
-      held = add(b1, mul(sub(mem, b1), float(prm.inertia)));
+      held = add(b1, mul(sub(mem, b1), prm.inertia));
       moved = same3(&held.x, &b1.x) ? 0 : 2;  // held by inertia: a drift, not a jump
     }
     vstore(t->mass + 3 * i, held);
@@ -220,7 +220,7 @@ bool take_pushes(Tree* t, float h) {
       for (int c = 0; c < 3; ++c) { hit[c] = left[c]; left[c] = 0.f; }
       time = 0.f;
     }
-    if (t->params[i].kinematic) hit[0] = hit[1] = hit[2] = 0.f;  // absorbed
+    if (t->hot[i].kinematic) hit[0] = hit[1] = hit[2] = 0.f;  // absorbed
     any = any || !is_zero3(hit);
   }
   return any;
@@ -287,7 +287,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
   const float inv_h = h > 0.f ? 1.f / h : 0.f;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
-    const pdl_JointParams& prm = t->params[i];
+    const JointHot& prm = t->hot[i];
     const float* in = t->local_in + 4 * i;
     const float* axes = t->axes + 9 * i;
     Q4 dp = t->root_rotation;
@@ -301,7 +301,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     // (computed there by the same arithmetic from the same inputs).
     const V3 anchor = parent_changed ? add(vload(t->dev_pos + 3 * p), qrot(dp, vload(t->offset + 3 * i)))
                                      : vload(t->pre_pos + 3 * i);
-    const bool parent_space = prm.target_space == PDL_SPACE_PARENT;
+    const bool parent_space = prm.parent_space != 0;
     const Q4 q = parent_space ? qnormalize(qload(in)) : Q4{};
     const Q4 f = parent_space ? qmul(dp, q) : qload(t->anim_rot + 4 * i);
     const float len = t->tail_length[i];
@@ -331,22 +331,22 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
           } else {
             a = na;
             b = nb;
-            clamp_swing(float(prm.max_angle), &a, &b, &va, &vb);
+            clamp_swing(prm.max_angle, &a, &b, &va, &vb);
           }
         }
       }
       // Wind: the acceleration's components along the bar's two swing directions (the target
       // frame G's X and Z), over the bar's length, force the two angles.
       float fa = 0.f, fb = 0.f;
-      if (windy && prm.wind > 0.0) {
-        const float k = float(prm.wind) / len;
+      if (windy && prm.windy) {
+        const float k = prm.wind / len;
         const V3 wf = qrot(qconj(f), wind);
         fa = k * dot(wf, vload(axes));
         fb = k * dot(wf, vload(axes + 6));
       }
       if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f)) {
         integrate(t, wd, i, h, fa, fb, ra, rb, &a, &b, &va, &vb);
-        clamp_swing(float(prm.max_angle), &a, &b, &va, &vb);
+        clamp_swing(prm.max_angle, &a, &b, &va, &vb);
         ++t->integrated;
       }
     }
@@ -394,18 +394,10 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     }
     float* jp = t->joint_pos + 3 * i;
     float* tp = t->tail_pos + 3 * i;
-    float* gp = t->target_pos + 3 * i;
     jp[0] = float(r[0] + double(anchor.x)); jp[1] = float(r[1] + double(anchor.y));
     jp[2] = float(r[2] + double(anchor.z));
     tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
     tp[2] = float(r[2] + double(tip.z));
-    if (zero) {  // the bar is on its target direction
-      gp[0] = tp[0]; gp[1] = tp[1]; gp[2] = tp[2];
-    } else {
-      const V3 aim = add(anchor, mul(qrot(f, vload(axes + 3)), len));
-      gp[0] = float(r[0] + double(aim.x)); gp[1] = float(r[1] + double(aim.y));
-      gp[2] = float(r[2] + double(aim.z));
-    }
   }
 }
 
@@ -479,9 +471,28 @@ void follow_root(Tree* t) {
 
 }  // namespace
 
+void tree_targets(Tree* t) {
+  // From what the views and the snapshot hold (so a restored tree gives the same): the joint
+  // positions, the animated frames and the parents' deviated rotations.
+  for (int32_t i = 0; i < t->count; ++i) {
+    float* gp = t->target_pos + 3 * i;
+    const float* tp = t->tail_pos + 3 * i;
+    if (t->err[2 * i] == 0.f && t->err[2 * i + 1] == 0.f) {  // the bar is on its target direction
+      gp[0] = tp[0]; gp[1] = tp[1]; gp[2] = tp[2];
+      continue;
+    }
+    const int32_t p = t->parent[i];
+    const Q4 f = t->hot[i].parent_space
+        ? qmul(p >= 0 ? qload(t->dev_rot + 4 * p) : t->root_rotation, qnormalize(qload(t->local_in + 4 * i)))
+        : qload(t->anim_rot + 4 * i);
+    const V3 aim = add(vload(t->joint_pos + 3 * i), mul(qrot(f, vload(t->axes + 9 * i + 3)), t->tail_length[i]));
+    vstore(gp, aim);
+  }
+}
+
 void tree_pose(Tree* t) {
   pre_pose(t, false);
-  memset(t->changed, 0, size_t(t->count));
+  memset(t->changed, 0, size_t(uint32_t(t->count)));
   forward_pass(t, pdl_WorldDef{}, 0.f, false, true, V3{0.f, 0.f, 0.f});
   t->pose_valid = 1;
 }
@@ -508,7 +519,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     if (same_input || s > 0) reuse_pose(t);
     else pre_pose(t, true);
     const bool pushed = take_pushes(t, h);
-    memset(t->changed, 0, size_t(t->count));
+    memset(t->changed, 0, size_t(uint32_t(t->count)));
     const V3 air = wind_at(wind, t0 + (double(s) + 0.5) * double(h));  // held over the substep
     if (pushed && iterations > 1) {
       aim_goals(t);
@@ -517,7 +528,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
         forward_pass(t, wd, h, false, false, air);
         residual_hits(t);
         adopt_pose(t);
-        memset(t->changed, 0, size_t(t->count));
+        memset(t->changed, 0, size_t(uint32_t(t->count)));
       }
     }
     if (pushed) backward_pass(t, wd, t->hit);
@@ -579,7 +590,7 @@ void tree_reexpress(Tree* t, int32_t i, const pdl_JointParams& next) {
   // Without a twist degree of freedom the new frame can keep the bar's direction but not its
   // twist about the bar; so the 'parent'-space joints riding on it are re-expressed in turn,
   // keeping every bar direction (children attached off the bar's axis may still shift).
-  memset(t->changed, 0, size_t(t->count));
+  memset(t->changed, 0, size_t(uint32_t(t->count)));
   t->changed[i] = reexpress_joint(t, i, next.target_space, next.kinematic != 0, next.max_angle) ? 1 : 0;
   for (int32_t c = i + 1; c < t->count; ++c) {
     const int32_t p = t->parent[c];

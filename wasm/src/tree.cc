@@ -27,6 +27,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->rest, 4 * n);
   c.take(t->axes, 9 * n);
   c.take(t->params, n);
+  c.take(t->hot, n);
   c.take(t->w0, n);
   c.take(t->phi, n);
   c.take(t->phi_h, n);
@@ -109,8 +110,21 @@ void tree_destroy(Tree* t) {
   mem_free(t);
 }
 
+void tree_derive_hot(Tree* t, int32_t j) {
+  const pdl_JointParams& p = t->params[j];
+  JointHot& h = t->hot[j];
+  h.max_angle = float(p.max_angle);
+  h.wind = float(p.wind);
+  h.inertia = float(p.inertia);
+  h.kinematic = p.kinematic ? 1 : 0;
+  h.parent_space = p.target_space == PDL_SPACE_PARENT ? 1 : 0;
+  h.holds = p.inertia > 0.0 && !p.kinematic ? 1 : 0;
+  h.windy = p.wind > 0.0 ? 1 : 0;
+}
+
 void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_JointParams& p) {
   t->params[j] = p;
+  tree_derive_hot(t, j);
   t->w0[j] = natural_frequency(p.settling_time, p.damping_ratio,
                                wd.settling == PDL_SETTLING_PAPER, wd.tolerance);
   t->phi_h[j] = 0.f;     // the transition is rebuilt at the next step

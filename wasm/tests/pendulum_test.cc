@@ -198,12 +198,17 @@ TEST(Pendulum, TargetPositions) {
   pdl_JointDef j = pdltest::pendulum(0.5, 0.5, 1.0);
   pendula::Tree tree = world.add_tree(&j, 1);
   const pendula::FloatSpan target = tree.view(PDL_VIEW_TARGET_POSITIONS, 3);
+  ASSERT_EQ(pdl_Tree_UpdateTargets(tree.id()), PDL_OK);
   for (int c = 0; c < 3; ++c) EXPECT_EQ(target[c], tree.tail_positions()[c]);
   tree.perturb(0, 0.5, 0, 0);
+  const float before = target[0];
   world.step(1.0 / 60);
   EXPECT_GT(std::fabs(tree.tail_positions()[0]), 0.1f);
+  EXPECT_EQ(target[0], before);  // on demand: the step leaves it
+  ASSERT_EQ(pdl_Tree_UpdateTargets(tree.id()), PDL_OK);
   EXPECT_NEAR(target[0], 0.f, 1e-6f);
   EXPECT_NEAR(target[1], -1.f, 1e-6f);
+  EXPECT_EQ(pdl_Tree_UpdateTargets(0), PDL_ERR_INVALID_HANDLE);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 6;
+export const ABI_VERSION = 7;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -103,6 +103,7 @@ export interface Exports {
   pdl_Tree_GetJointParams(tree: number, joint: number, out: Ptr): Status;
   pdl_Tree_SetJointParams(tree: number, joint: number, params: Ptr): Status;
   pdl_Tree_GetView(tree: number, view: number): Ptr;
+  pdl_Tree_UpdateTargets(tree: number): number;
   pdl_World_SnapshotSize(world: number): number;
   pdl_World_Snapshot(world: number, out: Ptr, bytes: number): Status;
   pdl_World_Restore(world: number, input: Ptr, bytes: number): Status;

@@ -361,9 +361,14 @@ export class Tree {
   get rates(): Float32Array { return this.view(View.Rates); }
   /**
    * Out: where each mass point would be on its target direction (zero error), from the deviated
-   * anchor, m, 3 per joint: the paper's figure 3b draws these against `tailPositions`.
+   * anchor, m, 3 per joint: the paper's figure 3b draws these against `tailPositions`. Computed
+   * from the current pose when read (the step does not: only debug drawing needs them).
    */
-  get targetPositions(): Float32Array { return this.view(View.TargetPositions); }
+  get targetPositions(): Float32Array {
+    const view = this.view(View.TargetPositions);
+    this.world.heap.exports.pdl_Tree_UpdateTargets(this.id);  // on demand: the step does not
+    return view;
+  }
 
   /** Sets this frame's root transform: position (m) and unit rotation [x, y, z, w]. Allocates nothing. */
   setRootTransform(position: Vec3, rotation: Quat): void {

@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 6
+#define PDL_ABI_VERSION 7
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -301,10 +301,15 @@ typedef enum pdl_View {
   PDL_VIEW_ERRORS = 4,           /* out, 2 per joint: swing error (a, b) in the target frame, rad */
   PDL_VIEW_RATES = 5,            /* out, 2 per joint: its rate, rad/s */
   PDL_VIEW_TARGET_POSITIONS = 6, /* out, 3 per joint: where the mass point would be on its target
-                                    direction (zero error), from the deviated anchor, m, world */
+                                    direction (zero error), from the deviated anchor, m, world;
+                                    filled on demand by pdl_Tree_UpdateTargets (debug drawing) */
   PDL_VIEW_COUNT_
 } pdl_View;
 float* pdl_Tree_GetView(pdl_TreeId tree, int32_t view); /* null for an invalid id or view */
+/* Fills the PDL_VIEW_TARGET_POSITIONS view from the current pose (the step does not: only debug
+ * drawing reads it). Its values are those of the joint positions plus each bar's length along its
+ * target direction (the tail positions where the error is zero). */
+pdl_Status pdl_Tree_UpdateTargets(pdl_TreeId tree);
 
 /* Snapshot and restore: the whole simulation state of a world as bytes (per tree: errors, rates,
  * pushes under way, inertia memory, the last and current animation inputs, root and previous root
