@@ -471,6 +471,52 @@ void follow_root(Tree* t) {
 
 }  // namespace
 
+namespace {
+
+// tree_pose for a tree at rest (every error and rate zero: asleep), in one pass: then every
+// target frame is the animated frame and so is the deviated one (bit for bit: the same products
+// of the same factors), and every bar is on its target direction. Writes exactly what
+// pre_pose + forward_pass would.
+void pose_at_rest(Tree* t) {
+  const int32_t n = t->count;
+  const double* r = t->root_position;
+  for (int32_t i = 0; i < n; ++i) {
+    const int32_t p = t->parent[i];
+    const float* in = t->local_in + 4 * i;
+    const Q4 q = qnormalize(qload(in));
+    Q4 wp = t->root_rotation;
+    V3 ap{0.f, 0.f, 0.f};
+    if (p >= 0) {
+      wp = qload(t->anim_rot + 4 * p);
+      ap = vload(t->pre_pos + 3 * p);
+    }
+    const Q4 w = qmul(wp, q);
+    const V3 anchor = add(ap, qrot(wp, vload(t->offset + 3 * i)));
+    const V3 tip = add(anchor, mul(qrot(w, vload(t->axes + 9 * i + 3)), t->tail_length[i]));
+    qstore(t->anim_rot + 4 * i, w);
+    qstore(t->pre_rot + 4 * i, w);
+    qstore(t->dev_rot + 4 * i, w);
+    vstore(t->pre_pos + 3 * i, anchor);
+    vstore(t->dev_pos + 3 * i, anchor);
+    vstore(t->mass + 3 * i, tip);
+    vstore(t->memory + 3 * i, tip);
+    t->pulled[i] = t->changed[i] = t->deviated[i] = 0;
+    float* out = t->local_out + 4 * i;
+    const bool finite = is_finite(in[0] + in[1] + in[2] + in[3]) && (in[0] != 0.f || in[1] != 0.f || in[2] != 0.f || in[3] != 0.f);
+    if (finite) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
+    else qstore(out, q);
+    float* jp = t->joint_pos + 3 * i;
+    float* tp = t->tail_pos + 3 * i;
+    jp[0] = float(r[0] + double(anchor.x)); jp[1] = float(r[1] + double(anchor.y));
+    jp[2] = float(r[2] + double(anchor.z));
+    tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
+    tp[2] = float(r[2] + double(tip.z));
+  }
+  t->pose_valid = 1;
+}
+
+}  // namespace
+
 void tree_targets(Tree* t) {
   // From what the views and the snapshot hold (so a restored tree gives the same): the joint
   // positions, the animated frames and the parents' deviated rotations.
@@ -505,7 +551,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
       if (!root_or_animation_moved(t)) return;  // and it is already there: no work at all
       follow_root(t);
-      tree_pose(t);
+      pose_at_rest(t);
       return;
     }
   }
@@ -535,7 +581,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     forward_pass(t, wd, h, true, last, air);
     t->pose_valid = 1;
   }
-  if (wd.sleep && wind.strength == 0.0 && try_sleep(t)) tree_pose(t);
+  if (wd.sleep && wind.strength == 0.0 && try_sleep(t)) pose_at_rest(t);
 }
 
 void tree_teleport(Tree* t, const double* position, Q4 rotation) {
