@@ -69,9 +69,7 @@ double bisect_crossing(double zeta, double tol, double lo, double hi) {
   return hi;
 }
 
-}  // namespace
-
-double unit_settling_time(double zeta, double tol) {
+double compute_settling_time(double zeta, double tol) {
   if (zeta < 1.0) {
     // Extremes at t_n = n pi / wd, with |x(t_n)| = e^(-zeta t_n). |x| falls from the extreme t_n to
     // zero and rises to the next extreme, so if peak n is the last one above tol (peak n + 1 is
@@ -90,6 +88,20 @@ double unit_settling_time(double zeta, double tol) {
   double hi = 1.0;
   while (step_response(zeta, hi) > tol) hi *= 2.0;
   return bisect_crossing(zeta, tol, 0.0, hi);
+}
+
+}  // namespace
+
+// T1 is a bisection (about 2 us); a crowd of one character repeats a handful of (zeta, tol) pairs
+// thousands of times. A pure function: a small direct-mapped memo by the bits of its arguments
+// returns the same bits. (An empty entry holds zeta = +0, which is never valid: zeta > 0.)
+double unit_settling_time(double zeta, double tol) {
+  struct Entry { uint64_t zeta, tol; double t1; };
+  static Entry memo[64];
+  const uint64_t z = bits_of(zeta), t = bits_of(tol);
+  Entry& e = memo[((z ^ (t * 0x9E3779B97F4A7C15ull)) * 0xBF58476D1CE4E5B9ull) >> 58];
+  if (e.zeta != z || e.tol != t || z == 0) e = Entry{z, t, compute_settling_time(zeta, tol)};
+  return e.t1;
 }
 
 double natural_frequency(double ts, double zeta, bool paper, double tol) {

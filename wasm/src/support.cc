@@ -1,5 +1,6 @@
 // support.cc: memory accounting, the last-error record and the validation of defs.
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "core.h"
 
@@ -13,8 +14,34 @@ size_t g_in_use = 0;
 constexpr size_t kHeader = 16;
 }  // namespace
 
+}  // namespace pdl
+#if defined(__EMSCRIPTEN__)
+extern "C" void emscripten_notify_memory_growth(size_t memory_index);  // the module's one import
+#endif
+namespace pdl {
+namespace {
+#if defined(__EMSCRIPTEN__)
+// In a standalone module sbrk grows the memory by exactly what it lacks, page by page: building
+// 20,000 trees grew it 1,614 times, a third of the build time. So when an allocation may reach
+// past the end, grow first by a quarter of the memory (at least 1 MB): a few growths in all.
+void reserve(size_t bytes) {
+  constexpr size_t kPage = 65536;
+  const size_t size = __builtin_wasm_memory_size(0) * kPage;
+  const size_t top = reinterpret_cast<size_t>(sbrk(0));
+  if (top + bytes + 2 * kPage <= size) return;
+  size_t grow = size / 4;
+  if (grow < (size_t(1) << 20)) grow = size_t(1) << 20;
+  if (grow < bytes + 2 * kPage) grow = bytes + 2 * kPage;
+  if (__builtin_wasm_memory_grow(0, (grow + kPage - 1) / kPage) != size_t(-1)) emscripten_notify_memory_growth(0);
+}
+#else
+void reserve(size_t) {}
+#endif
+}  // namespace
+
 void* mem_alloc(size_t bytes) {
   if (bytes > (size_t(1) << 30)) return nullptr;
+  reserve(bytes + kHeader);
   unsigned char* p = static_cast<unsigned char*>(calloc(1, bytes + kHeader));
   if (!p) return nullptr;
   memcpy(p, &bytes, sizeof(bytes));
