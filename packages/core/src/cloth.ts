@@ -160,7 +160,8 @@ export class Cloth {
       const rows = this.vertexRows - 1;
       let best = -1, bestD = radius;
       for (let r = 0; r < rows; r++) {
-        const d = Math.hypot(tails[3 * r]! - px, tails[3 * r + 1]! - py, tails[3 * r + 2]! - pz);
+        const dx = tails[3 * r]! - px, dy = tails[3 * r + 1]! - py, dz = tails[3 * r + 2]! - pz;
+        const d = Math.sqrt(dx * dx + dy * dy + dz * dz);  // (Math.hypot allocates in V8)
         if (d < bestD) { bestD = d; best = r; }
       }
       if (best < 0) continue;
