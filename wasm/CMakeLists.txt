@@ -35,6 +35,15 @@ if(PENDULA_TESTS)
   gtest_discover_tests(pendula_tests)
 endif()
 
+# Native side of the shared benchmark (tests/bench/SCENES.md): replays a scene file, prints JSON.
+#   cmake -S wasm -B build/bench -DPENDULA_TESTS=OFF && cmake --build build/bench --target pendula_bench
+option(PENDULA_BENCH "Build the native benchmark" ON)
+if(PENDULA_BENCH)
+  add_executable(pendula_bench bench/bench.cc)
+  target_compile_options(pendula_bench PRIVATE -O3 ${PENDULA_FLAGS})
+  target_link_libraries(pendula_bench PRIVATE pendula)
+endif()
+
 # libFuzzer target over the C ABI, with AddressSanitizer and UndefinedBehaviorSanitizer (clang):
 #   cmake -S wasm -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DPENDULA_FUZZ=ON -DPENDULA_TESTS=OFF
 option(PENDULA_FUZZ "Build the libFuzzer target (clang)" OFF)

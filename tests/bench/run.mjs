@@ -1,116 +1,160 @@
-// npm run bench: per-frame cost of Pendula scenes in Node over the built packages (dist/).
-// Prints a table (median and p95 microseconds per frame, nanoseconds per joint-step) and writes
-// tests/bench/results.json. A benchmark, not a test: nothing here asserts a time.
-import { readFileSync, writeFileSync } from 'node:fs';
+// npm run bench: Pendula's core natively (C++ -O3) and in WASM (Node), and the peer
+// (@pixiv/three-vrm-springbone) on the same scenes (SCENES.md), side by side, one process per
+// engine and scene; then the adapter on a real character; then a scaling run. Prints a table,
+// writes tests/bench/results.json and draws tests/bench/scaling.svg.
+// A benchmark, not a test: nothing here asserts a time.
+//
+//   npm run bench                        (builds the packages first)
+//   node tests/bench/run.mjs [--seconds S] [--only name,name] [--no-scaling] [--baseline]
+//   BENCH_SECONDS=3 npm run bench        (longer rows: steadier medians on a noisy machine)
+//
+// --baseline also copies the results to tests/bench/baseline-<machine>.json.
+import { spawnSync } from 'node:child_process';
+import { mkdirSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
-import { performance } from 'node:perf_hooks';
-import { AnimationMixer } from 'three';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { loadPendula } from '../../packages/core/dist/index.js';
-import { createOctopus, PendulumRig } from '../../packages/three/dist/index.js';
+import { fileURLToPath } from 'node:url';
+import { scalingChart } from './chart.mjs';
+import { sceneByName } from './engine.mjs';
+import { writeScene } from './scene-file.mjs';
+import { SCALING_SIZES } from './scenes.mjs';
 
-const MIN_SECONDS = Number(process.env.BENCH_SECONDS ?? 1);
+const root = fileURLToPath(new URL('../..', import.meta.url));
+const here = fileURLToPath(new URL('.', import.meta.url));
+const argv = process.argv.slice(2);
+const flag = (name) => argv.includes(name);
+const option = (name) => { const i = argv.indexOf(name); return i >= 0 ? argv[i + 1] : undefined; };
+const SECONDS = Number(option('--seconds') ?? process.env.BENCH_SECONDS ?? 1);
+const only = option('--only')?.split(',');
 
-/** Median and p95 of the per-frame time of `frame`, in microseconds, over >= MIN_SECONDS. */
-function measure(frame, batch = 50) {
-  for (let i = 0; i < 300; i++) frame();  // warm-up
-  const samples = [];
-  const start = performance.now();
-  while (performance.now() - start < MIN_SECONDS * 1000 || samples.length < 20) {
-    const t0 = performance.now();
-    for (let i = 0; i < batch; i++) frame();
-    samples.push(((performance.now() - t0) * 1000) / batch);
+const MAIN = ['octopus-145', 'character-92', 'bcn-54', 'cloth-1520', 'crowd-1000x100'];
+const SCALING = flag('--no-scaling') ? [] : SCALING_SIZES.map((n) => `scale-${n}`);
+
+/** Runs a command, returns its last stdout line as JSON (or null with the reason printed). */
+function run(cmd, args, what) {
+  const r = spawnSync(cmd, args, { cwd: root, encoding: 'utf8', maxBuffer: 1 << 26 });
+  if (r.status !== 0) {
+    console.error(`  ${what}: failed (${r.error?.message ?? `exit ${r.status}`})\n${(r.stderr ?? '').trim().split('\n').slice(-5).join('\n')}`);
+    return null;
   }
-  samples.sort((a, b) => a - b);
-  return { median: samples[Math.floor(samples.length / 2)], p95: samples[Math.floor(samples.length * 0.95)] };
+  const line = r.stdout.trim().split('\n').pop();
+  return line === 'null' ? null : JSON.parse(line);
 }
 
-/** A deterministic pseudo-random sequence (LCG), so that runs are comparable. */
-function random(seed) {
-  let s = seed >>> 0;
-  return () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 4294967296);
+// 1. The native benchmark, built as the tests are (cmake, -O3, the same float flags).
+const nativeBin = `${root}build/bench/pendula_bench`;
+let native = true;
+for (const step of [
+  ['cmake', ['-S', 'wasm', '-B', 'build/bench', '-DPENDULA_TESTS=OFF', '-DCMAKE_BUILD_TYPE=Release']],
+  ['cmake', ['--build', 'build/bench', '--target', 'pendula_bench', '-j2']],
+]) {
+  const r = spawnSync(step[0], step[1], { cwd: root, encoding: 'utf8' });
+  if (r.status !== 0) {
+    console.error(`native benchmark not built (${r.error?.message ?? r.stderr.trim().split('\n').pop()}): the native column stays empty`);
+    native = false;
+    break;
+  }
+}
+mkdirSync(`${root}build/bench/scenes`, { recursive: true });
+
+/** Frames to check and warm up by size: the peer costs ~1 us per joint-step. */
+function budget(joints, scene) {
+  if (joints >= 30000) return { checkFrames: 10, warmup: 5 };
+  if (joints >= 3000) return { checkFrames: Math.min(2 * scene.frames, 60), warmup: 50 };
+  return { checkFrames: 2 * scene.frames, warmup: 300 };
 }
 
-const pendula = await loadPendula();
 const rows = [];
-function row(name, joints, frame, note = '') {
-  const { median, p95 } = measure(frame);
-  rows.push({ name, joints, median, p95, nsPerJoint: (median * 1000) / joints, note });
-  console.log(`${name.padEnd(28)} ${String(joints).padStart(7)} joints  ${median.toFixed(2).padStart(9)} us  p95 ${p95.toFixed(2).padStart(9)} us  ${((median * 1000) / joints).toFixed(1).padStart(7)} ns/joint  ${note}`);
+async function bench(name, { peer = true } = {}) {
+  const scene = await sceneByName(name);
+  const joints = scene.trees.reduce((n, t) => n + t.joints.length, 0) || 1520;
+  const { checkFrames, warmup } = budget(joints, scene);
+  const common = ['--seconds', String(SECONDS), '--warmup', String(warmup), '--check-frames', String(checkFrames)];
+  const file = `${root}build/bench/scenes/${name}.txt`;
+  writeFileSync(file, writeScene(scene));
+  const row = { name, note: scene.note ?? '' };
+  row.native = native ? run(nativeBin, [file, ...common], `${name} native`) : null;
+  row.wasm = run(process.execPath, [`${here}engine.mjs`, 'wasm', name, ...common], `${name} wasm`);
+  row.peer = peer && !scene.cloths?.length ? run(process.execPath, [`${here}engine.mjs`, 'peer', name, ...common], `${name} peer`) : null;
+  row.joints = row.wasm?.joints ?? row.native?.joints ?? joints;
+  row.same = row.native && row.wasm ? row.native.hash === row.wasm.hash : null;
+  rows.push(row);
+  print(row);
 }
 
-// 1. The octopus of the paper (body + 8 tentacles of 18: 145 joints), seeded random pulls of a
-// tentacle's root toward the centre (the scenes module of @pendula/three, as tests and demo use).
-{
-  const world = pendula.createWorld({ sleep: false });
-  const octopus = createOctopus({ world, seed: 1, pullEvery: [0.3, 0.8] });
-  let f = 0;
-  row('core: octopus-145 step', octopus.rig.trees[0].jointCount, () => {
-    if (f++ % 20 === 0) octopus.pull(Math.floor(f / 20) % 8);
-    world.step(1 / 60);
-  }, 'the core step, a pull every 20 frames');
-  row('three: octopus-145 update', octopus.rig.trees[0].jointCount, () => octopus.update(1 / 60), 'pulls + capture + step + apply');
-  world.dispose();
+const f = (x, d = 1) => (x === undefined || x === null || Number.isNaN(x) ? '-' : x.toFixed(d));
+const ratio = (a, b) => (a && b ? `${(a / b).toFixed(2)}x` : '-');
+const header = `${'scene'.padEnd(17)} ${'joints'.padStart(7)} | ${'WASM us'.padStart(9)} ${'p95'.padStart(8)} ${'ns/j'.padStart(6)} | ${'native us'.padStart(9)} ${'WASM/nat'.padStart(8)} ${'same'.padStart(4)} | ${'peer us'.padStart(9)} ${'ns/j'.padStart(6)} ${'peer/WASM'.padStart(9)} | ${'graph us'.padStart(8)}`;
+function print(r) {
+  const w = r.wasm?.median_us, n = r.native?.median_us, p = r.peer?.spring_direct_us;
+  console.log(`${r.name.padEnd(17)} ${String(r.joints).padStart(7)} | ${f(w, 2).padStart(9)} ${f(r.wasm?.p95_us, 1).padStart(8)} ${f(w && (w * 1000) / r.joints).padStart(6)} | ${f(n, 2).padStart(9)} ${ratio(w, n).padStart(8)} ${(r.same === null ? '-' : r.same ? 'yes' : 'NO').padStart(4)} | ${f(p, 1).padStart(9)} ${f(p && (p * 1000) / (r.peer?.springs ?? r.joints)).padStart(6)} ${ratio(p, w).padStart(9)} | ${f(r.peer?.scenegraph_us, 1).padStart(8)}`);
 }
 
-// 2. 1,000 ropes of 10 joints (10,000 joints), all awake.
-{
-  const world = pendula.createWorld({ sleep: false });
-  const rope = Array.from({ length: 10 }, (_, i) => ({ parent: i - 1, offset: [0, i ? -0.1 : 0, 0], tail: [0, -0.1, 0], dampingRatio: 0.3 }));
-  const trees = Array.from({ length: 1000 }, (_, k) => world.addTree({ joints: rope, rootPosition: [k % 40, 0, Math.floor(k / 40)] }));
-  const rnd = random(2);
-  let f = 0;
-  row('core: ropes-1000x10', 10000, () => {
-    if (f++ % 5 === 0) trees[Math.floor(rnd() * 1000)].perturb(9, [0.05, 0, 0]);
-    world.step(1 / 60);
-  }, 'step, sleep off');
-  world.dispose();
+console.log(`\nPer frame, median of batches over >= ${SECONDS} s per cell. WASM/native: the core in Node over native C++ -O3;`);
+console.log(`same: the two produced bit-identical outputs; peer: three-vrm-springbone's manager.update alone (ns per spring);`);
+console.log(`graph: the peer's animation copy + three.js updateMatrixWorld for the same bones, the floor of any three.js solution.\n`);
+console.log(header);
+for (const name of MAIN) if (!only || only.includes(name)) await bench(name);
+
+// 2. The adapter on a real character: capture + step + apply (with the bones' world matrices).
+let adapter = null;
+if (!only || only.includes('bcn-54-rig')) {
+  adapter = run(process.execPath, [`${here}adapter.mjs`, '--seconds', String(SECONDS)], 'adapter');
+  if (adapter) {
+    console.log(`\nBCN_Epileptic through PendulumRig (${adapter.joints} joints): full frame ${f(adapter.frame_us, 2)} us (capture ${f(adapter.capture_us, 2)}, step ${f(adapter.step_us, 2)}, apply + bone matrices ${f(adapter.apply_us, 2)}), p95 ${f(adapter.frame_p95_us, 2)} us;`);
+    console.log(`  three.js updateMatrixWorld alone ${f(adapter.scenegraph_us, 2)} us (frame / graph ${ratio(adapter.frame_us, adapter.scenegraph_us)}); the peer's ${adapter.springs} springs ${f(adapter.peer_us, 2)} us (peer springs + graph over our frame + graph: ${ratio(adapter.peer_us + adapter.peer_scenegraph_us, adapter.frame_us + adapter.scenegraph_us)})`);
+    console.log(`  with updateMatrices: false (the render's updateMatrixWorld does the matrices): frame ${f(adapter.lean_frame_us, 2)} us, + graph ${f(adapter.lean_scenegraph_us, 2)} us = ${ratio(adapter.lean_frame_us + adapter.lean_scenegraph_us, adapter.lean_scenegraph_us)} the graph alone; peer springs + graph over ours: ${ratio(adapter.peer_us + adapter.peer_scenegraph_us, adapter.lean_frame_us + adapter.lean_scenegraph_us)}`);
+  }
 }
 
-// 3. The paper's cloth: 1,520 pendulums, a poke every second (so chains are always in motion),
-// the core step and the vertex blend; and the same sheet at rest (sleeping chains cost nothing).
-{
-  const world = pendula.createWorld();
-  const cloth = world.addCloth();
-  let f = 0;
-  row('core: cloth-1520, poked', cloth.pendulumCount, () => {
-    if (f++ % 60 === 0) cloth.poke([0, -0.75, 0], [0, 0, 0.1], 0.4);
-    world.step(1 / 60);
-    cloth.update();
-  }, `step + blend; ~6 chains active`);
-  world.dispose();
-  const still = pendula.createWorld();
-  const rest = still.addCloth();
-  row('core: cloth-1520, at rest', rest.pendulumCount, () => { still.step(1 / 60); rest.update(); }, 'all chains asleep');
-  still.dispose();
+// 3. Scaling: mini-characters of 10 joints, all awake, a hit every frame.
+if (SCALING.length) {
+  console.log(`\nScaling: ${SCALING_SIZES[0]} to ${SCALING_SIZES.at(-1)} joints (trees of 10, all awake, one hit per frame)\n`);
+  console.log(header);
+  for (const name of SCALING) if (!only || only.includes(name)) await bench(name);
 }
 
-// 4. BCN_Epileptic (54 joints) through PendulumRig, playing its clip, hit now and then.
-{
-  const bytes = readFileSync(new URL('../../assets/bcn/BCN_Epileptic.glb', import.meta.url));
-  const gltf = await new Promise((resolve, reject) =>
-    new GLTFLoader().parse(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength), '', resolve, reject));
-  let mesh;
-  gltf.scene.traverse((o) => { if (!mesh && o.isSkinnedMesh) mesh = o; });
-  gltf.scene.updateMatrixWorld(true);
-  const mixer = new AnimationMixer(gltf.scene);
-  mixer.clipAction(gltf.animations[0]).play();
-  const world = pendula.createWorld({ sleep: false });
-  const rig = new PendulumRig(world, mesh, { defaults: { settlingTime: 0.6, dampingRatio: 0.35 } });
-  const forearm = mesh.skeleton.getBoneByName('B_ForeArm_Left');
-  let f = 0;
-  const hit = () => { if (f++ % 60 === 0) rig.hitBone(forearm, [0, 0, -0.1]); };
-  row('three: BCN mixer.update', 54, () => mixer.update(1 / 60), 'the animation alone (floor)');
-  row('three: BCN updateMatrixWorld', 54, () => gltf.scene.updateMatrixWorld(true), 'scene graph alone (floor)');
-  row('three: BCN rig.update', 54, () => { hit(); rig.update(1 / 60); }, 'capture + step + apply + bone matrices');
-  row('three: BCN world.step', 54, () => { hit(); world.step(1 / 60); }, 'the core step alone');
-  world.dispose();
+// 4. results.json, the chart.
+const cpu = os.cpus();
+const machine = `${cpu[0]?.model?.trim() ?? 'unknown CPU'}, ${cpu.length} cores, ${Math.round(os.totalmem() / 2 ** 30)} GiB, ${os.platform()} ${os.arch()}, Node ${process.version}`;
+const scenes = {};
+for (const r of rows) {
+  scenes[r.name] = {
+    joints: r.joints,
+    wasm_us: r.wasm?.median_us ?? null,
+    wasm_p95_us: r.wasm?.p95_us ?? null,
+    native_us: r.native?.median_us ?? null,
+    native_p95_us: r.native?.p95_us ?? null,
+    peer_us: r.peer?.spring_direct_us ?? null,
+    peer_frame_us: r.peer?.median_us ?? null,
+    scenegraph_us: r.peer?.scenegraph_us ?? null,
+    same_result: r.same,
+    hash: r.wasm?.hash ?? r.native?.hash ?? null,
+  };
 }
-
-const results = {
-  machine: `${os.cpus()[0]?.model ?? 'unknown'} x${os.cpus().length}, Node ${process.version}`,
-  date: new Date().toISOString(),
-  scenes: Object.fromEntries(rows.map((r) => [r.name, { joints: r.joints, wasm_us: r.median, wasm_p95_us: r.p95, ns_per_joint: r.nsPerJoint }])),
-};
-writeFileSync(new URL('./results.json', import.meta.url), `${JSON.stringify(results, null, 2)}\n`);
-console.log(`\nwrote tests/bench/results.json (${results.machine})`);
+if (adapter) {
+  scenes['bcn-54-rig'] = {
+    joints: adapter.joints, wasm_us: adapter.frame_us, wasm_p95_us: adapter.frame_p95_us, native_us: null,
+    peer_us: adapter.peer_us, scenegraph_us: adapter.scenegraph_us,
+    capture_us: adapter.capture_us, step_us: adapter.step_us, apply_us: adapter.apply_us, peer_scenegraph_us: adapter.peer_scenegraph_us,
+    lean_frame_us: adapter.lean_frame_us, lean_scenegraph_us: adapter.lean_scenegraph_us,
+  };
+}
+const results = { machine, date: new Date().toISOString(), command: `node tests/bench/run.mjs ${argv.join(' ')}`.trim(), seconds_per_cell: SECONDS, scenes };
+writeFileSync(`${here}results.json`, `${JSON.stringify(results, null, 2)}\n`);
+console.log(`\nwrote tests/bench/results.json (${machine})`);
+if (flag('--baseline')) {
+  const slug = `${(cpu[0]?.model ?? 'cpu').toLowerCase().replace(/\(r\)|\(tm\)|processor|cpu|@.*$/g, '').trim().replace(/[^a-z0-9]+/g, '-').replace(/^-|-$/g, '')}-${cpu.length}core`;
+  writeFileSync(`${here}baseline-${slug}.json`, `${JSON.stringify(results, null, 2)}\n`);
+  console.log(`wrote tests/bench/baseline-${slug}.json`);
+}
+const scaled = rows.filter((r) => r.name.startsWith('scale-'));
+if (scaled.length >= 2) {
+  const pts = (pick) => scaled.map((r) => [r.joints, pick(r)]).filter(([, y]) => y);
+  writeFileSync(`${here}scaling.svg`, scalingChart([
+    { label: 'Pendula, WASM in Node (core step)', color: '#1f77b4', points: pts((r) => r.wasm?.median_us) },
+    { label: 'Pendula, native C++ -O3 (core step)', color: '#2ca02c', points: pts((r) => r.native?.median_us) },
+    { label: 'three-vrm-springbone (manager.update)', color: '#d62728', points: pts((r) => r.peer?.spring_direct_us) },
+    { label: 'three.js updateMatrixWorld (same bones)', color: '#999999', points: pts((r) => r.peer?.scenegraph_us) },
+  ], { title: 'Time per step against joints (trees of 10, all awake)', machine }));
+  console.log('wrote tests/bench/scaling.svg');
+}
