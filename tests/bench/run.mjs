@@ -5,7 +5,7 @@
 // A benchmark, not a test: nothing here asserts a time.
 //
 //   npm run bench                        (builds the packages first)
-//   node tests/bench/run.mjs [--seconds S] [--only name,name] [--no-scaling] [--baseline]
+//   node tests/bench/run.mjs [--seconds S] [--repeat N] [--only name,name] [--no-scaling] [--baseline]
 //   BENCH_SECONDS=3 npm run bench        (longer rows: steadier medians on a noisy machine)
 //
 // --baseline also copies the results to tests/bench/baseline-<machine>.json.
@@ -25,6 +25,10 @@ const flag = (name) => argv.includes(name);
 const option = (name) => { const i = argv.indexOf(name); return i >= 0 ? argv[i + 1] : undefined; };
 const SECONDS = Number(option('--seconds') ?? process.env.BENCH_SECONDS ?? 1);
 const only = option('--only')?.split(',');
+// --repeat N: every cell N times, engines taking turns, keeping each engine's fastest median: on a
+// shared machine noise only ever adds time, so the least disturbed run is the best estimate.
+const REPEAT = Math.max(1, Number(option('--repeat') ?? 1));
+const fastest = (runs) => runs.filter(Boolean).reduce((best, r) => (!best || r.median_us < best.median_us ? r : best), null);
 
 const MAIN = ['octopus-145', 'character-92', 'bcn-54', 'cloth-1520', 'crowd-1000x100'];
 const SCALING = flag('--no-scaling') ? [] : SCALING_SIZES.map((n) => `scale-${n}`);
@@ -72,9 +76,15 @@ async function bench(name, { peer = true } = {}) {
   const file = `${root}build/bench/scenes/${name}.txt`;
   writeFileSync(file, writeScene(scene));
   const row = { name, note: scene.note ?? '' };
-  row.native = native ? run(nativeBin, [file, ...common], `${name} native`) : null;
-  row.wasm = run(process.execPath, [`${here}engine.mjs`, 'wasm', name, ...common], `${name} wasm`);
-  row.peer = peer && !scene.cloths?.length ? run(process.execPath, [`${here}engine.mjs`, 'peer', name, ...common], `${name} peer`) : null;
+  const runs = { native: [], wasm: [], peer: [] };
+  for (let k = 0; k < REPEAT; k++) {
+    if (native) runs.native.push(run(nativeBin, [file, ...common], `${name} native`));
+    runs.wasm.push(run(process.execPath, [`${here}engine.mjs`, 'wasm', name, ...common], `${name} wasm`));
+    if (peer && !scene.cloths?.length) runs.peer.push(run(process.execPath, [`${here}engine.mjs`, 'peer', name, ...common], `${name} peer`));
+  }
+  row.native = fastest(runs.native);
+  row.wasm = fastest(runs.wasm);
+  row.peer = runs.peer.filter(Boolean).reduce((best, r) => (!best || r.spring_direct_us < best.spring_direct_us ? r : best), null);
   row.joints = row.wasm?.joints ?? row.native?.joints ?? joints;
   row.same = row.native && row.wasm ? row.native.hash === row.wasm.hash : null;
   rows.push(row);
@@ -89,7 +99,7 @@ function print(r) {
   console.log(`${r.name.padEnd(17)} ${String(r.joints).padStart(7)} | ${f(w, 2).padStart(9)} ${f(r.wasm?.p95_us, 1).padStart(8)} ${f(w && (w * 1000) / r.joints).padStart(6)} | ${f(n, 2).padStart(9)} ${ratio(w, n).padStart(8)} ${(r.same === null ? '-' : r.same ? 'yes' : 'NO').padStart(4)} | ${f(p, 1).padStart(9)} ${f(p && (p * 1000) / (r.peer?.springs ?? r.joints)).padStart(6)} ${ratio(p, w).padStart(9)} | ${f(r.peer?.scenegraph_us, 1).padStart(8)}`);
 }
 
-console.log(`\nPer frame, median of batches over >= ${SECONDS} s per cell. WASM/native: the core in Node over native C++ -O3;`);
+console.log(`\nPer frame, median of batches over >= ${SECONDS} s per cell${REPEAT > 1 ? `, the fastest of ${REPEAT} runs` : ''}. WASM/native: the core in Node over native C++ -O3;`);
 console.log(`same: the two produced bit-identical outputs; peer: three-vrm-springbone's manager.update alone (ns per spring);`);
 console.log(`graph: the peer's animation copy + three.js updateMatrixWorld for the same bones, the floor of any three.js solution.\n`);
 console.log(header);
@@ -98,7 +108,8 @@ for (const name of MAIN) if (!only || only.includes(name)) await bench(name);
 // 2. The adapter on a real character: capture + step + apply (with the bones' world matrices).
 let adapter = null;
 if (!only || only.includes('bcn-54-rig')) {
-  adapter = run(process.execPath, [`${here}adapter.mjs`, '--seconds', String(SECONDS)], 'adapter');
+  const runs = Array.from({ length: REPEAT }, () => run(process.execPath, [`${here}adapter.mjs`, '--seconds', String(SECONDS)], 'adapter'));
+  adapter = runs.filter(Boolean).reduce((best, r) => (!best || r.frame_us < best.frame_us ? r : best), null);
   if (adapter) {
     console.log(`\nBCN_Epileptic through PendulumRig (${adapter.joints} joints): full frame ${f(adapter.frame_us, 2)} us (capture ${f(adapter.capture_us, 2)}, step ${f(adapter.step_us, 2)}, apply + bone matrices ${f(adapter.apply_us, 2)}), p95 ${f(adapter.frame_p95_us, 2)} us;`);
     console.log(`  three.js updateMatrixWorld alone ${f(adapter.scenegraph_us, 2)} us (frame / graph ${ratio(adapter.frame_us, adapter.scenegraph_us)}); the peer's ${adapter.springs} springs ${f(adapter.peer_us, 2)} us (peer springs + graph over our frame + graph: ${ratio(adapter.peer_us + adapter.peer_scenegraph_us, adapter.frame_us + adapter.scenegraph_us)})`);
@@ -139,7 +150,7 @@ if (adapter) {
     lean_frame_us: adapter.lean_frame_us, lean_scenegraph_us: adapter.lean_scenegraph_us,
   };
 }
-const results = { machine, date: new Date().toISOString(), command: `node tests/bench/run.mjs ${argv.join(' ')}`.trim(), seconds_per_cell: SECONDS, scenes };
+const results = { machine, date: new Date().toISOString(), command: `node tests/bench/run.mjs ${argv.join(' ')}`.trim(), seconds_per_cell: SECONDS, repeat: REPEAT, scenes };
 writeFileSync(`${here}results.json`, `${JSON.stringify(results, null, 2)}\n`);
 console.log(`\nwrote tests/bench/results.json (${machine})`);
 if (flag('--baseline')) {
@@ -154,7 +165,7 @@ if (scaled.length >= 2) {
     { label: 'Pendula, WASM in Node (core step)', color: '#1f77b4', points: pts((r) => r.wasm?.median_us) },
     { label: 'Pendula, native C++ -O3 (core step)', color: '#2ca02c', points: pts((r) => r.native?.median_us) },
     { label: 'three-vrm-springbone (manager.update)', color: '#d62728', points: pts((r) => r.peer?.spring_direct_us) },
-    { label: 'three.js updateMatrixWorld (same bones)', color: '#999999', points: pts((r) => r.peer?.scenegraph_us) },
+    { label: 'three.js: animation copy + updateMatrixWorld (same bones)', color: '#999999', points: pts((r) => r.peer?.scenegraph_us) },
   ], { title: 'Time per step against joints (trees of 10, all awake)', machine }));
   console.log('wrote tests/bench/scaling.svg');
 }
