@@ -65,6 +65,7 @@ struct Tree {
   int32_t has_inertia;        // some joint has inertia > 0: root and animation motion wake it
   int32_t integrated;         // joints integrated by the last step (work counter)
   float peak;                 // largest |e| since the tree last rested, rad
+  int32_t pushing;            // some push_left may be nonzero (0: every push_left is zero)
   int32_t pose_valid;         // the last forward pass left dev_rot, dev_pos and memory consistent
                               // with err: with the same animation and root, they are the pre-pose
 

@@ -390,6 +390,7 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     t->integrated = s.integrated;
     t->peak = s.peak;
     t->pose_valid = 0;  // the step's scratch (dev_pos) is not in the snapshot
+    t->pushing = 1;     // (recomputed by the next step from push_left)
     // The parameters and w0 (checked: what tree_set_params would compute); the transition
     // caches are rebuilt by the next step.
     memcpy(t->params, r.take(sizeof(pdl_JointParams) * n), sizeof(pdl_JointParams) * n);

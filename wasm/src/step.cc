@@ -206,7 +206,8 @@ void reuse_pose(Tree* t) {
 
 // This substep's share of each joint's push, spread over its duration; whether there is any.
 bool take_pushes(Tree* t, float h) {
-  bool any = false;
+  if (!t->pushing) return false;  // (the hits are read only when this returns true)
+  bool any = false, left_over = false;
   for (int32_t i = 0; i < t->count; ++i) {
     float* left = t->push_left + 3 * i;
     float* hit = t->hit + 3 * i;
@@ -222,7 +223,9 @@ bool take_pushes(Tree* t, float h) {
     }
     if (t->hot[i].kinematic) hit[0] = hit[1] = hit[2] = 0.f;  // absorbed
     any = any || !is_zero3(hit);
+    left_over = left_over || !is_zero3(left);
   }
+  t->pushing = left_over ? 1 : 0;
   return any;
 }
 
@@ -433,6 +436,7 @@ bool root_or_animation_moved(const Tree* t) {
 }
 
 bool has_pushes(const Tree* t) {
+  if (!t->pushing) return false;
   for (int32_t i = 0; i < 3 * t->count; ++i)
     if (t->push_left[i] != 0.f) return true;
   return false;
