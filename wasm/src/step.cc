@@ -155,6 +155,19 @@ inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b,
   *local = js.local;
 }
 
+// A point relative to the root, in world space: the root position is kept in double, so that
+// precision does not depend on where the tree stands.
+inline void world_point(const double* root, V3 p, float* out) {
+  out[0] = float(root[0] + double(p.x));
+  out[1] = float(root[1] + double(p.y));
+  out[2] = float(root[2] + double(p.z));
+}
+
+// An animated input that can be a rotation: finite and not zero (else the identity is taken).
+inline bool is_rotation_input(const float* in) {
+  return is_finite(in[0] + in[1] + in[2] + in[3]) && (in[0] != 0.f || in[1] != 0.f || in[2] != 0.f || in[3] != 0.f);
+}
+
 // 1. The pre-pose, and the mass points the forward pass would hold with no push; with `hold`
 // false (posing, not stepping), inertia holds nothing.
 void pre_pose(Tree* t, bool hold) {
@@ -385,7 +398,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     if (parent_space || !parent_deviated) {
       // Verbatim, unless the input is not a rotation at all (NaN, infinite, zero): then the
       // identity it was taken for, so that no NaN ever reaches a bone.
-      const bool finite = is_finite(in[0] + in[1] + in[2] + in[3]) && (in[0] != 0.f || in[1] != 0.f || in[2] != 0.f || in[3] != 0.f);
+      const bool finite = is_rotation_input(in);
       if (zero && finite) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
       else {
         const Q4 qn = parent_space ? q : qnormalize(qload(in));
@@ -395,12 +408,8 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     } else {
       qstore(out, qmul(qconj(dp), dev));
     }
-    float* jp = t->joint_pos + 3 * i;
-    float* tp = t->tail_pos + 3 * i;
-    jp[0] = float(r[0] + double(anchor.x)); jp[1] = float(r[1] + double(anchor.y));
-    jp[2] = float(r[2] + double(anchor.z));
-    tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
-    tp[2] = float(r[2] + double(tip.z));
+    world_point(r, anchor, t->joint_pos + 3 * i);
+    world_point(r, tip, t->tail_pos + 3 * i);
   }
 }
 
@@ -506,15 +515,11 @@ void pose_at_rest(Tree* t) {
     vstore(t->memory + 3 * i, tip);
     t->pulled[i] = t->changed[i] = t->deviated[i] = 0;
     float* out = t->local_out + 4 * i;
-    const bool finite = is_finite(in[0] + in[1] + in[2] + in[3]) && (in[0] != 0.f || in[1] != 0.f || in[2] != 0.f || in[3] != 0.f);
+    const bool finite = is_rotation_input(in);
     if (finite) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
     else qstore(out, q);
-    float* jp = t->joint_pos + 3 * i;
-    float* tp = t->tail_pos + 3 * i;
-    jp[0] = float(r[0] + double(anchor.x)); jp[1] = float(r[1] + double(anchor.y));
-    jp[2] = float(r[2] + double(anchor.z));
-    tp[0] = float(r[0] + double(tip.x)); tp[1] = float(r[1] + double(tip.y));
-    tp[2] = float(r[2] + double(tip.z));
+    world_point(r, anchor, t->joint_pos + 3 * i);
+    world_point(r, tip, t->tail_pos + 3 * i);
   }
   t->pose_valid = 1;
 }
