@@ -48,6 +48,9 @@ inline float flush(float x) { return (x < kFlush && x > -kFlush) ? 0.f : x; }
 // below what shows (0.1 mm at the end of a 1 m bar), so snapping to zero is invisible.
 constexpr float kSleepAngle = 1e-4f;
 
+// The shortest substep over which father pursuit is spread as a drift, s.
+constexpr float kMinDriftStep = 1e-9f;
+
 // fa, fb: a constant forcing of each error component over the step (wind), rad/s^2.
 // ra, rb: a constant drift of each error over the step, rad/s: father pursuit spread over the
 // step in which the anchor moved, instead of a jump at its start (see forward_pass).
@@ -300,7 +303,10 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
   const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
   const int32_t n = t->count;
   const double* r = t->root_position;
-  const float inv_h = h > 0.f ? 1.f / h : 0.f;
+  // Father pursuit as a drift needs 1 / h; below a nanosecond a step is its own limit, a jump (and
+  // 1 / h would overflow for subnormal h, making a zero drift 0 * inf = NaN: found by the fuzzer).
+  const bool drift = advance && h > kMinDriftStep;
+  const float inv_h = drift ? 1.f / h : 0.f;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
     const JointHot& prm = t->hot[i];
@@ -337,7 +343,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
           const V3 df = qrot(qconj(f), d);  // in F; then in G, by the axes of rest
           float na, nb;
           swing_error(V3{dot(df, vload(axes)), dot(df, vload(axes + 3)), dot(df, vload(axes + 6))}, &na, &nb);
-          if (t->pulled[i] != 1 && advance && h > 0.f) {
+          if (t->pulled[i] != 1 && drift) {
             // Only the anchor (or the root, with inertia) moved: it moved during this step, so
             // its effect is spread over it as a constant drift rather than a jump at its start.
             // This makes chains converge to the continuous motion at second order in h: a rope

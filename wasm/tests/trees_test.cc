@@ -348,3 +348,24 @@ TEST(Trees, PoseIgnoresTheInertiaMemory) {
     EXPECT_EQ(err(t, k), 0.0);
   }
 }
+
+// A step far below a nanosecond (subnormal as a float) takes father pursuit as a jump: its
+// drift would divide by h (0 * inf = NaN once 1 / h overflows; the fuzzer found it).
+TEST(Trees, SubnanosecondStepsStayFinite) {
+  pendula::World world(awake_world());
+  auto j = chain(3, 0.5);
+  for (auto& d : j) d.params.inertia = 0.5;  // a moving root holds the masses: father pursuit
+  pendula::Tree t = world.add_tree(j.data(), 3);
+  t.perturb(0, 0.2, 0, 0.1);
+  world.step(1.0 / 60);
+  const double identity[4] = {0, 0, 0, 1};
+  double x = 0;
+  for (double dt : {1e-40, 1e-30, 1e-12, 1e-9}) {
+    const double root[3] = {x += 0.01, 0, 0};
+    ASSERT_EQ(t.set_root_transform(root, identity), PDL_OK);
+    ASSERT_EQ(world.step(dt), PDL_OK);
+    for (auto span : {t.errors(), t.rates(), t.output_rotations(), t.tail_positions()})
+      for (int32_t k = 0; k < span.size; ++k) ASSERT_TRUE(std::isfinite(span[k])) << dt << " " << k;
+  }
+  EXPECT_GT(err(t, 1), 0.01);  // still swinging
+}
