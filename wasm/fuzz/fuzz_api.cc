@@ -1,9 +1,10 @@
 // fuzz_api.cc: libFuzzer target over the whole C ABI. The input is a program: each byte picks an
 // operation (create, destroy, add tree or cloth, perturb, set params, root transforms, wind,
-// step...) whose arguments come from the following bytes, valid or not (NaN, infinities, huge and
-// stale ids included). Every call must return a status instead of crashing (ASan and UBSan watch
-// memory and undefined behaviour), and after every step every live tree's outputs must be finite
-// and its errors within maxAngle: otherwise the target traps.
+// step, snapshot, restore (also damaged)...) whose arguments come from the following bytes,
+// valid or not (NaN, infinities, huge and stale ids included). Every call must return a status
+// instead of crashing (ASan and UBSan watch memory and undefined behaviour), and after every step
+// and every restore every live tree's outputs must be finite and its errors within maxAngle:
+// otherwise the target traps.
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -33,6 +34,8 @@ struct Input {
 };
 
 constexpr int kWorlds = 3, kTrees = 12, kCloths = 3;
+unsigned char snap[1 << 20];  // the program's last snapshot
+int32_t snap_bytes = 0;
 pdl_WorldId worlds[kWorlds];
 pdl_TreeId trees[kTrees];
 pdl_ClothId cloths[kCloths];
@@ -62,10 +65,11 @@ void run(Input& in) {
   for (auto& w : worlds) w = 0;
   for (auto& t : trees) t = 0;
   for (auto& c : cloths) c = 0;
+  snap_bytes = 0;
   double v[8];
   pdl_JointDef joints[24];
   while (in.at < in.size) {
-    switch (in.small(14)) {
+    switch (in.small(16)) {
       case 0: {  // create a world
         pdl_WorldDef d;
         pdl_DefaultWorldDef(&d);
@@ -161,6 +165,22 @@ void run(Input& in) {
         if (in.byte() & 1) d.sag = in.number();
         d.rigid_horizontals = in.small(3);
         cloths[in.small(kCloths)] = pdl_World_AddCloth(worlds[in.small(kWorlds)], &d, nullptr);
+        break;
+      }
+      case 13: {  // snapshot a world
+        const pdl_WorldId w = worlds[in.small(kWorlds)];
+        const int32_t n = pdl_World_SnapshotSize(w);
+        if (n > 0 && n <= int32_t(sizeof snap) && pdl_World_Snapshot(w, snap, n) == PDL_OK) snap_bytes = n;
+        break;
+      }
+      case 14: {  // restore it into any world, at times with a bit flipped or cut short: refused,
+                  // or every tree finite and within its limits
+        int32_t n = snap_bytes;
+        const uint8_t how = in.byte();
+        if ((how & 1) && n > 0) snap[(in.byte() * 97) % n] ^= uint8_t(1u << (in.byte() & 7));
+        if (how & 2) n = in.small(n + 1);
+        pdl_World_Restore(worlds[in.small(kWorlds)], snap, n);
+        for (auto t : trees) check_tree(t);
         break;
       }
       default: {
