@@ -20,6 +20,7 @@ import { VRMSpringBoneJoint, VRMSpringBoneManager } from '@pixiv/three-vrm-sprin
 import { loadPendula } from '../../packages/core/dist/index.js';
 import { PendulumRig } from '../../packages/three/dist/index.js';
 import { mapSettings } from './peer.mjs';
+import { medianP95 } from './stats.mjs';
 
 const DT = 1 / 60;
 const DEFAULTS = { settlingTime: 0.6, dampingRatio: 0.35 };
@@ -56,10 +57,7 @@ function timeParts(frame, parts, { seconds, warmup }) {
     for (const p of parts) samples[p].push((acc[p] * 1000) / B);
   }
   const out = {};
-  for (const p of parts) {
-    const s = samples[p].sort((a, b) => a - b);
-    out[p] = { median: s[Math.floor(s.length / 2)], p95: s[Math.min(s.length - 1, Math.floor(s.length * 0.95))] };
-  }
+  for (const p of parts) out[p] = medianP95(samples[p]);
   return { ...out, frames: samples[parts[0]].length * B };
 }
 

@@ -62,6 +62,7 @@ import { performance } from 'node:perf_hooks';
 import { pathToFileURL } from 'node:url';
 import * as THREE from 'three';
 import { VRMSpringBoneJoint, VRMSpringBoneManager } from '@pixiv/three-vrm-springbone';
+import { medianP95 } from './stats.mjs';
 
 const DEFAULT_SECONDS = Number(process.env.BENCH_SECONDS ?? 1);
 const DEFAULT_WARMUP = 300;
@@ -238,11 +239,7 @@ function timeFrames(frame, f0, { seconds, warmup }, inner = null) {
     samples.push(((t1 - t0) * 1000) / B);
     if (inner) innerSamples.push((inner.acc * 1000) / B);
   }
-  const stats = (s) => {
-    s.sort((a, b) => a - b);
-    return { median: s[Math.floor(s.length / 2)], p95: s[Math.min(s.length - 1, Math.floor(s.length * 0.95))] };
-  };
-  return { ...stats(samples), inner: inner ? stats(innerSamples) : null, batches: samples.length, B, frames: samples.length * B, next: f };
+  return { ...medianP95(samples), inner: inner ? medianP95(innerSamples) : null, batches: samples.length, B, frames: samples.length * B, next: f };
 }
 
 /**

@@ -20,6 +20,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { performance } from 'node:perf_hooks';
 import { pathToFileURL } from 'node:url';
 import { loadPendula } from '../../packages/core/dist/index.js';
+import { medianP95 } from './stats.mjs';
 
 /**
  * A plain array of doubles (V8's PACKED_DOUBLE_ELEMENTS, even for integer values) holding v: the
@@ -218,14 +219,14 @@ export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendu
       for (let end = f + B; f < end; f++) frame(f);
       samples.push(((performance.now() - t0) * 1000) / B);
     }
-    samples.sort((a, b) => a - b);
+    const { median, p95 } = medianP95(samples);
     return {
       engine: 'wasm',
       name: scene.name,
       joints: replay.joints,
       frames_timed: samples.length * B,
-      median_us: samples[Math.floor(samples.length / 2)],
-      p95_us: samples[Math.min(samples.length - 1, Math.floor(samples.length * 0.95))],
+      median_us: median,
+      p95_us: p95,
       hash,
     };
   } finally {
