@@ -79,6 +79,7 @@ void run(Input& in) {
         if (in.byte() & 1) d.iterations = in.small(18);
         d.aggregate = in.small(5);
         d.sleep = in.small(2);
+        if (in.byte() & 1) d.coupling = in.small(3);  // 2: refused
         pdl_WorldId& slot = worlds[in.small(kWorlds)];
         pdl_World_Destroy(slot);  // the program keeps 3 worlds: the one it replaces goes
         slot = pdl_World_Create(&d);

@@ -87,7 +87,7 @@ PDL_EXPORT(pdl_DefaultWorldDef) void pdl_DefaultWorldDef(pdl_WorldDef* d) {
   d->iterations = 1;
   d->aggregate = PDL_AGGREGATE_SUM;
   d->sleep = 1;
-  d->reserved_ = 0;
+  d->coupling = PDL_COUPLING_TREE;
 }
 
 PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* p) {
@@ -382,7 +382,7 @@ pdl_Status pdl_Tree_SetJointParams(pdl_TreeId id, int32_t joint, const pdl_Joint
   World* w = static_cast<World*>(g_worlds.find(t->world));
   tree_reexpress(t, joint, *params);
   tree_set_params(t, w->def, joint, *params);
-  tree_update_flags(t);
+  tree_update_flags(t, w->def);
   return ok();
 }
 

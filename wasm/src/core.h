@@ -48,6 +48,12 @@ struct JointHot {
   uint8_t windy;        // wind > 0 (as the double compares)
 };
 
+// Coupling 'tree': the share of a tree's deadline that the driven parts take, at most, to pass a
+// motion down the tree's longest cascade, and the share from which they are faded out (so that
+// every driven part is zero at the deadline). See step.cc.
+constexpr double kCascadeShare = 0.25;
+constexpr double kFadeFrom = 0.5;
+
 // One tree: a block of structure-of-arrays storage, one entry per joint, parents first.
 // Everything lives in a single allocation made at creation: stepping never allocates, and the
 // arrays JavaScript views never move. Positions are relative to root_position (precision does
@@ -68,6 +74,11 @@ struct Tree {
   int32_t pushing;            // some push_left may be nonzero (0: every push_left is zero)
   int32_t pose_valid;         // the last forward pass left dev_rot, dev_pos and memory consistent
                               // with err: with the same animation and root, they are the pre-pose
+  int32_t fresh;              // never stepped: the first step takes its pose as the previous one
+  float quiet;                // s since the tree last had an input (a push, root or animation
+                              //     motion felt through inertia, wind): the clock of the deadline
+  float deadline;             // s, the largest settling time of a free joint: by quiet = deadline
+                              //     the driven parts are gone (coupling 'tree')
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root
@@ -84,12 +95,18 @@ struct Tree {
   double* w0;               // n, rad/s
   Transition* phi;          // n, exact transition cached for phi_h
   float* phi_h;             // n, the h phi was made for; 0 = stale
+  double* wf;               // n, rad/s, follow frequency of the driven part (critically damped)
+  Transition* phif;         // n, its exact transition, cached for phif_h
+  float* phif_h;            // n
   int32_t* verlet_n;        // n, Verlet substeps for verlet_h
   float* verlet_h;          // n
 
   // state
   float* err;               // 2n, swing error (a, b) in the target frame, rad
   float* rate;              // 2n, rad/s
+  float* drv;               // 2n, rad: the part of err that the parent's motion drove (father
+                            //     pursuit, coupling 'tree'); err - drv is the joint's own response
+  float* drv_rate;          // 2n, rad/s: its part of rate
   float* push_left;         // 3n, displacement of the mass point still to apply, m
   float* push_time;         // n, s over which push_left is spread (0: at the next substep)
   float* memory;            // 3n, mass point at the end of the last step (inertia), m
@@ -105,6 +122,8 @@ struct Tree {
                             //     tree_targets)
 
   // scratch of the step
+  float* lerp_in;           // 4n, animated local rotations between the last frame's and this one's
+                            //     (substeps of a frame whose input moves, with inertia)
   float* anim_rot;          // 4n, animated world rotation W_i
   float* pre_rot;           // 4n, deviated rotation D_i of the pre-pose (last errors, this frame)
   float* pre_pos;           // 3n, anchor A1 of the pre-pose
@@ -152,11 +171,13 @@ Tree* get_tree(pdl_TreeId id);
 // Builds the tree's storage from validated defs (null when out of memory).
 Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count);
 void tree_destroy(Tree* tree);
+Tree* tree_clone(const Tree* tree);  // a copy of the whole state (null when out of memory)
 pdl_Status tree_validate(const pdl_JointDef* joints, int32_t count);
 void tree_set_params(Tree* tree, const pdl_WorldDef& world_def, int32_t joint,
                      const pdl_JointParams& params);
 void tree_derive_hot(Tree* tree, int32_t joint);  // hot[joint] from params[joint]
-void tree_update_flags(Tree* tree);  // has_inertia, after parameters change
+// has_inertia, the deadline and the follow frequencies, after parameters change.
+void tree_update_flags(Tree* tree, const pdl_WorldDef& world_def);
 // Advances the tree by `substeps` substeps of h, from world time t0, under the wind.
 void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps, const Wind& wind, double t0);
 void tree_targets(Tree* tree);  // fills target_pos from the current pose

@@ -33,10 +33,11 @@ double joint_settle_time(double w0, double zeta, double ts, const float* e, cons
 
 }  // namespace
 
-double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
-  for (int32_t i = 0; i < 3 * t->count; ++i)
-    if (t->push_left[i] != 0.f) return kInf;  // a push is still to come
-  const double band = wd.tolerance * double(t->peak);
+namespace {
+
+// Coupling 'joint' (and the end of a 'tree' forecast, when no driven part is left): each joint's
+// closed-form free response.
+double free_settle_time(const Tree* t, int32_t joint, double band) {
   double worst = 0.0;
   const int32_t from = joint < 0 ? 0 : joint, to = joint < 0 ? t->count : joint + 1;
   for (int32_t i = from; i < to; ++i) {
@@ -46,6 +47,75 @@ double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
     if (s > worst) worst = s;
   }
   return worst;
+}
+
+float largest_error(const Tree* t, int32_t joint) {
+  float worst = 0.f;
+  const int32_t from = joint < 0 ? 0 : joint, to = joint < 0 ? t->count : joint + 1;
+  for (int32_t i = from; i < to; ++i) {
+    const float* e = t->err + 2 * i;
+    const float m = sqrt_f(e[0] * e[0] + e[1] * e[1]);
+    if (!(m <= worst)) worst = m;  // (NaN wins: never settled)
+  }
+  return worst;
+}
+
+bool any_driven(const Tree* t) {
+  for (int32_t i = 0; i < 2 * t->count; ++i)
+    if (t->drv[i] != 0.f || t->drv_rate[i] != 0.f) return true;
+  return false;
+}
+
+bool pending(const Tree* t) {
+  for (int32_t i = 0; i < 3 * t->count; ++i)
+    if (t->push_left[i] != 0.f) return true;
+  return false;
+}
+
+}  // namespace
+
+double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
+  const bool push_pending = pending(t);
+  if (wd.coupling == PDL_COUPLING_JOINT || (!push_pending && !any_driven(t))) {
+    if (push_pending) return kInf;  // a push is still to come
+    return free_settle_time(t, joint, wd.tolerance * double(t->peak));
+  }
+  // Coupling 'tree' with driven parts or a push to come: the parents' motion drives the driven
+  // parts, so forecast it. A copy of the tree is stepped with no new input at a fine step (about
+  // 1/240 s) until its pushes are spent and its driven parts have faded (the deadline); from
+  // there every joint is a lone free pendulum, whose settle time is closed-form.
+  Tree* c = tree_clone(t);
+  if (!c) return kInf;  // (out of memory: nothing is known)
+  pdl_WorldDef calm_def = wd;
+  calm_def.sleep = 0;
+  const Wind calm{{0.f, 0.f, 0.f}, 0.0, 0.0, 0.0, 0};
+  double left = 0.0;  // the longest push still to come, s
+  for (int32_t i = 0; i < c->count; ++i)
+    if (c->push_left[3 * i] != 0.f || c->push_left[3 * i + 1] != 0.f || c->push_left[3 * i + 2] != 0.f)
+      if (double(c->push_time[i]) > left) left = double(c->push_time[i]);
+  const double span = left + double(c->deadline) - (push_pending ? 0.0 : double(c->quiet));
+  int32_t steps = int32_t(span * 240.0) + 2;
+  if (steps < 2) steps = 2;
+  if (steps > 100000) steps = 100000;
+  const float h = float((span > 0.0 ? span : 1.0 / 240.0) / double(steps));
+  float* err = static_cast<float*>(mem_alloc(sizeof(float) * size_t(steps)));
+  if (!err) { tree_destroy(c); return kInf; }
+  int32_t k = 0;
+  for (; k < steps; ++k) {
+    tree_step(c, calm_def, h, 1, calm, 0.0);
+    err[k] = largest_error(c, joint);
+    if (!pending(c) && !any_driven(c)) { ++k; break; }
+  }
+  const double band = wd.tolerance * double(c->peak);
+  double settle = -1.0;
+  const double rest = free_settle_time(c, joint, band);
+  if (rest > 0.0 || !(rest >= 0.0)) settle = double(k) * double(h) + rest;
+  else
+    for (int32_t s = k - 1; s >= 0; --s)
+      if (!(err[s] <= band)) { settle = double(s + 1) * double(h); break; }
+  mem_free(err);
+  tree_destroy(c);
+  return settle < 0.0 ? 0.0 : settle;
 }
 
 }  // namespace pdl

@@ -15,9 +15,9 @@
 //     32 pdl_WorldDef (40)  72 f64 time  80 f32 wind direction[3]  92 u32 wind seed
 //     96 f64 wind strength, gustiness, gust frequency  120 i32 stats[4]
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
-//   per tree: 104 bytes of scalars (root and previous root transforms, iterations, aggregate,
-//     awake, integrated, peak), then per joint, array by array: params (64), w0 (8) and 40 floats
-//     (err 2, rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
+//   per tree: 112 bytes of scalars (root and previous root transforms, iterations, aggregate,
+//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (64), w0 (8)
+//     and 44 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
 //     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4).
 // The outputs are included because a sleeping tree whose animation does not move keeps them as
 // they are; anim_rot and dev_rot because changing a joint's target space or kinematic flag
@@ -32,7 +32,7 @@ namespace {
 constexpr uint32_t kMagic = 0x534c4450u;  // "PDLS" in memory order
 constexpr size_t kHeaderBytes = 136;
 constexpr size_t kDirectoryBytes = 16;   // per tree
-constexpr size_t kTreeScalarBytes = 104;
+constexpr size_t kTreeScalarBytes = 112;
 constexpr int32_t kMaxTrees = 0xffff;     // ids hold 16-bit indices
 
 // The per-joint float arrays, in snapshot order, and what restore accepts in each: the values a
@@ -52,7 +52,8 @@ struct FloatArray {
   Kind kind;
 };
 constexpr FloatArray kArrays[] = {
-    {&Tree::err, 2, kValue},         {&Tree::rate, 2, kFinite},       {&Tree::push_left, 3, kValue},
+    {&Tree::err, 2, kValue},         {&Tree::rate, 2, kFinite},       {&Tree::drv, 2, kValue},
+    {&Tree::drv_rate, 2, kFinite},   {&Tree::push_left, 3, kValue},
     {&Tree::push_time, 1, kValue},   {&Tree::memory, 3, kValue},      {&Tree::last_input, 4, kAny},
     {&Tree::local_in, 4, kAny},      {&Tree::local_out, 4, kFinite},  {&Tree::tail_pos, 3, kValue},
     {&Tree::joint_pos, 3, kValue},   {&Tree::target_pos, 3, kValue},  {&Tree::anim_rot, 4, kRotation},
@@ -64,7 +65,7 @@ constexpr size_t floats_per_joint() {
   return n;
 }
 constexpr size_t kFloatsPerJoint = floats_per_joint();
-static_assert(kFloatsPerJoint == 40, "the layout in the comment above");
+static_assert(kFloatsPerJoint == 44, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
 static_assert(sizeof(pdl_JointParams) == 64, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 40, "the snapshot stores pdl_WorldDef raw");
@@ -165,7 +166,8 @@ struct TreeScalars {
   double root_position[3], prev_root_position[3];
   Q4 root_rotation, prev_root_rotation;
   int32_t iterations, aggregate, awake, integrated;
-  float peak;
+  float peak, quiet;
+  int32_t fresh;
 };
 
 TreeScalars read_scalars(Reader& r) {
@@ -179,6 +181,8 @@ TreeScalars read_scalars(Reader& r) {
   s.awake = r.get<int32_t>();
   s.integrated = r.get<int32_t>();
   s.peak = r.get<float>();
+  s.quiet = r.get<float>();
+  s.fresh = r.get<int32_t>();
   r.get<uint32_t>();  // reserved
   return s;
 }
@@ -186,7 +190,7 @@ TreeScalars read_scalars(Reader& r) {
 bool same_def(const pdl_WorldDef& a, const pdl_WorldDef& b) {
   return a.tolerance == b.tolerance && a.max_step == b.max_step && a.integrator == b.integrator &&
          a.settling == b.settling && a.iterations == b.iterations && a.aggregate == b.aggregate &&
-         a.sleep == b.sleep;
+         a.sleep == b.sleep && a.coupling == b.coupling;
 }
 
 // Everything restore checks, before it changes anything. On success the world's trees match the
@@ -253,7 +257,8 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
     if (!values_ok(s.root_position, 3) || !values_ok(s.prev_root_position, 3) || !rotation_ok(s.root_rotation) ||
         !rotation_ok(s.prev_root_rotation) || !(s.iterations == -1 || (s.iterations >= 1 && s.iterations <= 16)) ||
         s.aggregate < -1 || s.aggregate > PDL_AGGREGATE_WEIGHT || (s.awake != 0 && s.awake != 1) ||
-        s.integrated < 0 || !(s.peak >= 0.f && s.peak <= 4.f))
+        s.integrated < 0 || !(s.peak >= 0.f && s.peak <= 4.f) || !(s.quiet >= 0.f && s.quiet <= 1e3f) ||
+        (s.fresh != 0 && s.fresh != 1))
       return bad_state(k, -1);
     const unsigned char* params = r.take(sizeof(pdl_JointParams) * size_t(n));
     const unsigned char* w0s = r.take(sizeof(double) * size_t(n));
@@ -348,6 +353,8 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
     o.put(t->awake);
     o.put(t->integrated);
     o.put(t->peak);
+    o.put(t->quiet);
+    o.put(t->fresh);
     o.put(uint32_t(0));
     o.raw(t->params, sizeof(pdl_JointParams) * n);
     o.raw(t->w0, sizeof(double) * n);
@@ -389,6 +396,8 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     t->awake = s.awake;
     t->integrated = s.integrated;
     t->peak = s.peak;
+    t->quiet = s.quiet;
+    t->fresh = s.fresh;
     t->pose_valid = 0;  // the step's scratch (dev_pos) is not in the snapshot
     t->pushing = 1;     // (recomputed by the next step from push_left)
     // The parameters and w0 (checked: what tree_set_params would compute); the transition
@@ -396,10 +405,10 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     memcpy(t->params, r.take(sizeof(pdl_JointParams) * n), sizeof(pdl_JointParams) * n);
     memcpy(t->w0, r.take(sizeof(double) * n), sizeof(double) * n);
     for (size_t j = 0; j < n; ++j) {
-      t->phi_h[j] = t->verlet_h[j] = 0.f;
+      t->phi_h[j] = t->verlet_h[j] = t->phif_h[j] = 0.f;
       tree_derive_hot(t, int32_t(j));
     }
-    tree_update_flags(t);
+    tree_update_flags(t, w->def);
     for (const FloatArray& a : kArrays) {
       const size_t len = sizeof(float) * size_t(a.per_joint) * n;
       memcpy(t->*a.member, r.take(len), len);

@@ -39,6 +39,22 @@ inline void clamp_swing(float max_angle, float* a, float* b, float* va, float* v
   if (vr > 0.f) { *va -= vr * ra; *vb -= vr * rb; }
 }
 
+// clamp_swing for a joint whose error has a driven part (da, db; rates dva, dvb): both parts
+// are scaled alike, and at the limit the outward part of each rate is removed.
+inline void clamp_parts(float max_angle, float* a, float* b, float* va, float* vb, float* da, float* db,
+                        float* dva, float* dvb) {
+  const float th2 = *a * *a + *b * *b;
+  if (th2 <= max_angle * max_angle) return;
+  if (max_angle <= 0.f) { *a = *b = *va = *vb = *da = *db = *dva = *dvb = 0.f; return; }
+  const float k = max_angle / sqrt_f(th2);
+  *a *= k; *b *= k; *da *= k; *db *= k;
+  const float ra = *a / max_angle, rb = *b / max_angle;
+  const float vr = *va * ra + *vb * rb;
+  if (vr > 0.f) { *va -= vr * ra; *vb -= vr * rb; }
+  const float dr = *dva * ra + *dvb * rb;
+  if (dr > 0.f) { *dva -= dr * ra; *dvb -= dr * rb; }
+}
+
 // Below this an error or a rate is exactly zero: keeps subnormals out of the arithmetic
 // (1e-30 rad is no motion at any scale).
 constexpr float kFlush = 1e-30f;
@@ -83,6 +99,34 @@ inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float
   }
   *a = flush(*a); *b = flush(*b); *va = flush(*va); *vb = flush(*vb);
 }
+
+// Coupling 'tree', a joint under a free parent: its error is its own response plus the driven part
+// (da, db) that father pursuit feeds. The own part (e - d, v - dv) integrates as `integrate` does
+// (the joint's settling time and damping, the wind); the driven part takes the drift (ra, rb)
+// through a critically damped follower of frequency wf (its impulse response is positive, so a
+// chain of them passes a motion on without gain), then the fade of the tree's deadline.
+inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float fa, float fb,
+                             float ra, float rb, const float* fade, float* a, float* b, float* va, float* vb,
+                             float* da, float* db, float* dva, float* dvb) {
+  float oa = *a - *da, ob = *b - *db, ova = *va - *dva, ovb = *vb - *dvb;
+  // The fade in two halves about the integration (Strang splitting: second order in h).
+  *da *= fade[0]; *db *= fade[0]; *dva *= fade[0]; *dvb *= fade[0];
+  if (oa != 0.f || ob != 0.f || ova != 0.f || ovb != 0.f || fa != 0.f || fb != 0.f)
+    integrate(t, wd, i, h, fa, fb, 0.f, 0.f, &oa, &ob, &ova, &ovb);
+  if (t->phif_h[i] != h) {
+    t->phif[i] = exact_transition(t->wf[i], 1.0, h);
+    t->phif_h[i] = h;
+  }
+  const Transition m = t->phif[i];
+  const float a1 = m.p00 * *da + m.p01 * *dva + m.d0 * ra;
+  const float va1 = m.p10 * *da + m.p11 * *dva + m.d1 * ra;
+  const float b1 = m.p00 * *db + m.p01 * *dvb + m.d0 * rb;
+  const float vb1 = m.p10 * *db + m.p11 * *dvb + m.d1 * rb;
+  *da = flush(a1 * fade[1]); *dva = flush(va1 * fade[1]); *db = flush(b1 * fade[1]); *dvb = flush(vb1 * fade[1]);
+  *a = oa + *da; *b = ob + *db; *va = ova + *dva; *vb = ovb + *dvb;
+}
+
+constexpr float kNoFade[2] = {1.f, 1.f};
 
 inline bool same3(const float* a, const float* b) { return memcmp(a, b, 12) == 0; }
 inline bool same4(const float* a, const float* b) { return memcmp(a, b, 16) == 0; }
@@ -173,12 +217,12 @@ inline bool is_rotation_input(const float* in) {
 
 // 1. The pre-pose, and the mass points the forward pass would hold with no push; with `hold`
 // false (posing, not stepping), inertia holds nothing.
-void pre_pose(Tree* t, bool hold) {
+void pre_pose(Tree* t, bool hold, const float* input) {
   const int32_t n = t->count;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
     const JointHot& prm = t->hot[i];
-    const Q4 q = qnormalize(qload(t->local_in + 4 * i));
+    const Q4 q = qnormalize(qload(input + 4 * i));
     Q4 wp = t->root_rotation, dp = t->root_rotation;
     V3 ap{0.f, 0.f, 0.f};
     if (p >= 0) {
@@ -299,8 +343,13 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits) {
 }
 
 // 3. Father pursuit, integrating when `advance`; the last pass also writes the outputs.
-void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind) {
+// `input`: the animated local rotations of this substep (local_in, or between the last frame's and
+// this one's); `fade`: the factors of the driven parts over the first and the second half of this
+// substep (coupling 'tree').
+void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
+                  const float* input, const float* fade) {
   const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
+  const bool coupled = wd.coupling == PDL_COUPLING_TREE;
   const int32_t n = t->count;
   const double* r = t->root_position;
   // Father pursuit as a drift needs 1 / h; below a nanosecond a step is its own limit, a jump (and
@@ -310,7 +359,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
     const JointHot& prm = t->hot[i];
-    const float* in = t->local_in + 4 * i;
+    const float* in = input + 4 * i;
     const float* axes = t->axes + 9 * i;
     Q4 dp = t->root_rotation;
     bool parent_changed = false, parent_deviated = false;
@@ -332,6 +381,12 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     float a = a0, b = b0;
     float va = t->rate[2 * i], vb = t->rate[2 * i + 1];
     bool moved = t->pulled[i] != 0 || parent_changed;  // the pose may differ from the pre-pose's
+    // Coupling 'tree': under a free parent, what father pursuit feeds is the driven part.
+    const bool driven = coupled && p >= 0 && !t->hot[p].kinematic && !prm.kinematic;
+    float* dr = t->drv + 2 * i;
+    float* drr = t->drv_rate + 2 * i;
+    float da = 0.f, db = 0.f, dva = 0.f, dvb = 0.f;
+    if (driven) { da = dr[0]; db = dr[1]; dva = drr[0]; dvb = drr[1]; }
     if (prm.kinematic) {
       a = b = va = vb = 0.f;
     } else {
@@ -346,14 +401,16 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
           if (t->pulled[i] != 1 && drift) {
             // Only the anchor (or the root, with inertia) moved: it moved during this step, so
             // its effect is spread over it as a constant drift rather than a jump at its start.
-            // This makes chains converge to the continuous motion at second order in h: a rope
-            // differs by millimetres between 30 and 144 Hz instead of centimetres.
             ra = (na - a) * inv_h;
             rb = (nb - b) * inv_h;
           } else {
+            // A jump: a push or a pull of son pursuit (the joint's own), or the parent's jump
+            // (driven, when a push step places the tree before integrating).
+            if (driven && t->pulled[i] != 1) { da += na - a; db += nb - b; }
             a = na;
             b = nb;
-            clamp_swing(prm.max_angle, &a, &b, &va, &vb);
+            if (driven) clamp_parts(prm.max_angle, &a, &b, &va, &vb, &da, &db, &dva, &dvb);
+            else clamp_swing(prm.max_angle, &a, &b, &va, &vb);
           }
         }
       }
@@ -366,11 +423,21 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         fa = k * dot(wf, vload(axes));
         fb = k * dot(wf, vload(axes + 6));
       }
-      if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f)) {
-        integrate(t, wd, i, h, fa, fb, ra, rb, &a, &b, &va, &vb);
-        clamp_swing(prm.max_angle, &a, &b, &va, &vb);
+      if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f ||
+                      da != 0.f || db != 0.f || dva != 0.f || dvb != 0.f)) {
+        if (driven) {
+          integrate_driven(t, wd, i, h, fa, fb, ra, rb, fade, &a, &b, &va, &vb, &da, &db, &dva, &dvb);
+          clamp_parts(prm.max_angle, &a, &b, &va, &vb, &da, &db, &dva, &dvb);
+        } else {
+          integrate(t, wd, i, h, fa, fb, ra, rb, &a, &b, &va, &vb);
+          clamp_swing(prm.max_angle, &a, &b, &va, &vb);
+        }
         ++t->integrated;
       }
+    }
+    if (driven) { dr[0] = da; dr[1] = db; drr[0] = dva; drr[1] = dvb; }
+    else if (dr[0] != 0.f || dr[1] != 0.f || drr[0] != 0.f || drr[1] != 0.f) {
+      dr[0] = dr[1] = drr[0] = drr[1] = 0.f;  // (its parent was made kinematic: all of err is its own)
     }
     if (a != a0 || b != b0) moved = true;
     t->err[2 * i] = a; t->err[2 * i + 1] = b;
@@ -469,6 +536,8 @@ bool try_sleep(Tree* t) {
   }
   memset(t->err, 0, sizeof(float) * 2 * size_t(t->count));
   memset(t->rate, 0, sizeof(float) * 2 * size_t(t->count));
+  memset(t->drv, 0, sizeof(float) * 2 * size_t(t->count));
+  memset(t->drv_rate, 0, sizeof(float) * 2 * size_t(t->count));
   t->awake = 0;
   t->peak = 0.f;
   return true;
@@ -552,15 +621,54 @@ void tree_targets(Tree* t) {
 }
 
 void tree_pose(Tree* t) {
-  pre_pose(t, false);
+  pre_pose(t, false, t->local_in);
   memset(t->changed, 0, size_t(uint32_t(t->count)));
-  forward_pass(t, pdl_WorldDef{}, 0.f, false, true, V3{0.f, 0.f, 0.f});
+  forward_pass(t, pdl_WorldDef{}, 0.f, false, true, V3{0.f, 0.f, 0.f}, t->local_in, kNoFade);
   t->pose_valid = 1;
 }
+
+namespace {
+
+// The fade of the driven parts (coupling 'tree') `quiet` seconds after the tree's last input,
+// for deadline T: 1 until kFadeFrom T, then smoothly (C1: no jolt) down to 0 at T.
+double fade_at(double quiet, double deadline) {
+  if (!(deadline > 0.0)) return 0.0;
+  const double x = (quiet / deadline - kFadeFrom) / (1.0 - kFadeFrom);
+  if (x <= 0.0) return 1.0;
+  if (x >= 1.0) return 0.0;
+  return (1.0 - x) * (1.0 - x) * (1.0 + 2.0 * x);
+}
+
+// The rotation a fraction k of the way from p to q (normalised lerp, the short way round).
+Q4 qblend(Q4 p, Q4 q, float k) {
+  if (p.x * q.x + p.y * q.y + p.z * q.z + p.w * q.w < 0.f) q = Q4{-q.x, -q.y, -q.z, -q.w};
+  return qnormalize(Q4{p.x + (q.x - p.x) * k, p.y + (q.y - p.y) * k, p.z + (q.z - p.z) * k, p.w + (q.w - p.w) * k});
+}
+
+// Moves the root to `position` within a step: the inertia memory, relative to the root, follows.
+void move_root(Tree* t, const double* position, Q4 rotation) {
+  const float d[3] = {float(t->root_position[0] - position[0]), float(t->root_position[1] - position[1]),
+                      float(t->root_position[2] - position[2])};
+  for (int32_t i = 0; i < t->count; ++i)
+    for (int c = 0; c < 3; ++c) t->memory[3 * i + c] += d[c];
+  for (int c = 0; c < 3; ++c) t->root_position[c] = position[c];
+  t->root_rotation = rotation;
+}
+
+}  // namespace
 
 void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const Wind& wind, double t0) {
   t->integrated = 0;
   if (t->count <= 0) return;  // (never: trees have at least one joint)
+  if (t->fresh) {
+    // The first step takes its own pose (this animation, this root) as the previous one, so that
+    // inertia reacts to motion, not to the pose the tree was created in.
+    for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
+    t->prev_root_rotation = t->root_rotation;
+    memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
+    tree_pose(t);
+    t->fresh = 0;
+  }
   if (!t->awake) {
     if (has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
@@ -570,31 +678,90 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
       return;
     }
   }
+  const bool moved_input = root_or_animation_moved(t);
   // Unchanged animation and root (a still character, a settling cloth, later substeps): the
   // last pose is the pre-pose.
-  const bool same_input = t->pose_valid && !root_or_animation_moved(t);
-  follow_root(t);
+  const bool same_input = t->pose_valid && !moved_input;
+  const bool coupled = wd.coupling == PDL_COUPLING_TREE;
+  const bool felt = t->has_inertia && moved_input;  // the motion drives the tree (inertia)
+  // With inertia, a frame's root and animation move across its substeps, not in the first one.
+  const bool lerp = felt && substeps > 1;
+  double from_position[3], to_position[3];
+  const Q4 from_rotation = t->prev_root_rotation, to_rotation = t->root_rotation;
+  for (int c = 0; c < 3; ++c) { from_position[c] = t->prev_root_position[c]; to_position[c] = t->root_position[c]; }
+  if (lerp) {
+    for (int c = 0; c < 3; ++c) t->root_position[c] = from_position[c];  // (the memory is relative to it)
+    t->root_rotation = from_rotation;
+  } else {
+    follow_root(t);
+  }
   const int32_t iterations = tree_iterations(t, wd);
   for (int32_t s = 0; s < substeps; ++s) {
     const bool last = s == substeps - 1;
-    if (same_input || s > 0) reuse_pose(t);
-    else pre_pose(t, true);
+    const float* input = t->local_in;
+    if (lerp) {
+      if (last) {
+        move_root(t, to_position, to_rotation);
+      } else {
+        const float k = float(s + 1) / float(substeps);
+        double at[3];
+        for (int c = 0; c < 3; ++c) at[c] = from_position[c] + (to_position[c] - from_position[c]) * double(k);
+        move_root(t, at, qblend(from_rotation, to_rotation, k));
+        for (int32_t i = 0; i < t->count; ++i)
+          qstore(t->lerp_in + 4 * i, qblend(qload(t->last_input + 4 * i), qload(t->local_in + 4 * i), k));
+        input = t->lerp_in;
+      }
+      pre_pose(t, true, input);
+    } else if (same_input || s > 0) {
+      reuse_pose(t);
+    } else {
+      pre_pose(t, true, input);
+    }
     const bool pushed = take_pushes(t, h);
+    // The deadline's clock: it starts again at every input; the driven parts fade out after.
+    float fade[2] = {1.f, 1.f};
+    if (coupled && !pushed && !felt && !(wind.strength > 0.0)) {
+      const double q0 = double(t->quiet), q1 = q0 + double(h);
+      const double w0 = fade_at(q0, t->deadline), wm = fade_at(q0 + 0.5 * double(h), t->deadline),
+                   w1 = fade_at(q1, t->deadline);
+      fade[0] = w0 > 0.0 ? float(wm / w0) : 0.f;
+      fade[1] = wm > 0.0 ? float(w1 / wm) : 0.f;
+      t->quiet = float(q1 < double(t->deadline) ? q1 : double(t->deadline));
+    } else {
+      // A push is applied at the start of its substep, so the deadline counts from there: the
+      // same instant at any frame rate (an input that lasts the substep starts it at its end).
+      t->quiet = pushed && !felt && !(wind.strength > 0.0) ? (h < t->deadline ? h : t->deadline) : 0.f;
+    }
     memset(t->changed, 0, size_t(uint32_t(t->count)));
     const V3 air = wind_at(wind, t0 + (double(s) + 0.5) * double(h));  // held over the substep
     if (pushed && iterations > 1) {
       aim_goals(t);
       for (int32_t k = 1; k < iterations; ++k) {
         backward_pass(t, wd, t->hit);
-        forward_pass(t, wd, h, false, false, air);
+        forward_pass(t, wd, h, false, false, air, input, kNoFade);
         residual_hits(t);
         adopt_pose(t);
         memset(t->changed, 0, size_t(uint32_t(t->count)));
       }
     }
-    if (pushed) backward_pass(t, wd, t->hit);
-    forward_pass(t, wd, h, true, last, air);
+    if (pushed) {
+      backward_pass(t, wd, t->hit);
+      if (coupled) {
+        // A push is a jump: the tree takes it (and father pursuit passes it down) before it
+        // integrates, so that the children feel the jump when it happens and not as a drift
+        // over the substep (which would make every response to a push late by h / 2).
+        forward_pass(t, wd, h, false, false, air, input, kNoFade);
+        adopt_pose(t);
+        memset(t->changed, 0, size_t(uint32_t(t->count)));
+      }
+    }
+    forward_pass(t, wd, h, true, last, air, input, fade);
     t->pose_valid = 1;
+  }
+  if (lerp) {
+    for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
+    t->prev_root_rotation = t->root_rotation;
+    memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
   }
   if (wd.sleep && wind.strength == 0.0 && try_sleep(t)) pose_at_rest(t);
 }
@@ -620,6 +787,7 @@ bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double m
   const float* axes = t->axes + 9 * j;
   float* e = t->err + 2 * j;
   float* v = t->rate + 2 * j;
+  t->drv[2 * j] = t->drv[2 * j + 1] = t->drv_rate[2 * j] = t->drv_rate[2 * j + 1] = 0.f;  // all its own now
   if (kinematic) {
     e[0] = e[1] = v[0] = v[1] = 0.f;
   } else {

@@ -122,6 +122,7 @@ pdl_Status check_world_def(const pdl_WorldDef& d) {
     return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_ITERATIONS, -1, -1, d.iterations, 1, 16);
   if ((s = check_enum(d.aggregate, 4, PDL_FIELD_AGGREGATE, -1))) return s;
   if ((s = check_enum(d.sleep, 2, PDL_FIELD_SLEEP, -1))) return s;
+  if ((s = check_enum(d.coupling, 2, PDL_FIELD_COUPLING, -1))) return s;
   return PDL_OK;
 }
 

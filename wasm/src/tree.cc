@@ -31,10 +31,15 @@ void carve(Tree* t, Carver& c) {
   c.take(t->w0, n);
   c.take(t->phi, n);
   c.take(t->phi_h, n);
+  c.take(t->wf, n);
+  c.take(t->phif, n);
+  c.take(t->phif_h, n);
   c.take(t->verlet_n, n);
   c.take(t->verlet_h, n);
   c.take(t->err, 2 * n);
   c.take(t->rate, 2 * n);
+  c.take(t->drv, 2 * n);
+  c.take(t->drv_rate, 2 * n);
   c.take(t->push_left, 3 * n);
   c.take(t->push_time, n);
   c.take(t->memory, 3 * n);
@@ -44,6 +49,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->tail_pos, 3 * n);
   c.take(t->joint_pos, 3 * n);
   c.take(t->target_pos, 3 * n);
+  c.take(t->lerp_in, 4 * n);
   c.take(t->anim_rot, 4 * n);
   c.take(t->pre_rot, 4 * n);
   c.take(t->pre_pos, 3 * n);
@@ -78,6 +84,7 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
   t->iterations = -1;
   t->aggregate = -1;
   t->awake = 1;
+  t->fresh = 1;
   for (int32_t j = 0; j < count; ++j) {
     const pdl_JointDef& d = joints[j];
     t->parent[j] = d.parent;
@@ -98,8 +105,24 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     qstore(t->last_input + 4 * j, qidentity());
     tree_set_params(t, world_def, j, d.params);
   }
-  tree_update_flags(t);
+  tree_update_flags(t, world_def);
   t->prev_root_rotation = qidentity();
+  return t;
+}
+
+Tree* tree_clone(const Tree* src) {
+  Tree shape{};
+  shape.count = src->count;
+  Carver measure{nullptr};
+  carve(&shape, measure);
+  Tree* t = static_cast<Tree*>(mem_alloc(sizeof(Tree)));
+  if (!t) return nullptr;
+  unsigned char* block = static_cast<unsigned char*>(mem_alloc(measure.used));
+  if (!block) { mem_free(t); return nullptr; }
+  *t = *src;
+  Carver cut{block};
+  carve(t, cut);
+  memcpy(block, src->parent, measure.used);  // the same layout: the first array starts the block
   return t;
 }
 
@@ -132,10 +155,30 @@ void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_Joint
   t->verlet_h[j] = 0.f;
 }
 
-void tree_update_flags(Tree* t) {
+void tree_update_flags(Tree* t, const pdl_WorldDef& wd) {
   t->has_inertia = 0;
-  for (int32_t i = 0; i < t->count; ++i)
-    if (t->params[i].inertia > 0.0 && t->params[i].kinematic == 0) t->has_inertia = 1;
+  t->deadline = 0.f;
+  int32_t height = 0;  // the most driven joints on a path from a root: the longest cascade
+  float* depth = t->pull_weight;  // (the step's scratch, written before it is read)
+  for (int32_t i = 0; i < t->count; ++i) {
+    const pdl_JointParams& p = t->params[i];
+    if (p.inertia > 0.0 && p.kinematic == 0) t->has_inertia = 1;
+    if (!p.kinematic && float(p.settling_time) > t->deadline) t->deadline = float(p.settling_time);
+    const int32_t parent = t->parent[i];
+    const bool driven = parent >= 0 && !t->params[parent].kinematic && !p.kinematic;
+    depth[i] = driven ? depth[parent] + 1.f : 0.f;
+    if (int32_t(depth[i]) > height) height = int32_t(depth[i]);
+  }
+  // The driven part of a joint follows its parent's motion critically damped (it cannot
+  // resonate), within the joint's own settling time, and fast enough that a cascade down the
+  // longest path fits in kCascadeShare of the tree's deadline (each stage delays by 2 / wf).
+  const double critical = unit_settling_time(1.0, wd.tolerance);
+  const double cascade = t->deadline > 0.f ? 2.0 * height / (kCascadeShare * double(t->deadline)) : 0.0;
+  for (int32_t i = 0; i < t->count; ++i) {
+    const double own = critical / t->params[i].settling_time;
+    const double wf = own > cascade ? own : cascade;
+    if (t->wf[i] != wf) { t->wf[i] = wf; t->phif_h[i] = 0.f; }
+  }
 }
 
 float* tree_view(Tree* t, int32_t view) {

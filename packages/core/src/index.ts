@@ -26,6 +26,7 @@ export {
   type StepStats,
   type Gains,
   type GainsOptions,
+  type Coupling,
   type Integrator,
   type JointDef,
   type JointParams,

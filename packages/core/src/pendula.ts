@@ -6,7 +6,7 @@ import type { Gains, GainsOptions, WorldOptions } from './types.js';
 import { World } from './world.js';
 
 const GAINS_KEYS = ['settling', 'tolerance'] as const;
-const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'iterations', 'aggregate', 'sleep'] as const;
+const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'iterations', 'aggregate', 'sleep', 'coupling'] as const;
 
 let warnedHeapInUse = false;
 
@@ -72,6 +72,11 @@ export class Pendula {
     if (options.sleep !== undefined) {
       if (typeof options.sleep !== 'boolean') throw invalidArgument('sleep', 'a boolean', options.sleep);
       i32[(def + WORLD_DEF.sleep) >> 2] = options.sleep ? 1 : 0;
+    }
+    if (options.coupling !== undefined) {
+      const code = ['tree', 'joint'].indexOf(options.coupling);
+      if (code < 0) throw invalidArgument('coupling', "'tree' or 'joint'", options.coupling);
+      i32[(def + WORLD_DEF.coupling) >> 2] = code;
     }
     const id = heap.exports.pdl_World_Create(def);
     if (!id) throw heap.lastError();

@@ -58,7 +58,23 @@ export interface WorldOptions {
    * Turn off to watch every step (tests). @default true
    */
   sleep?: boolean;
+  /**
+   * How the joints of a tree compose. `'tree'`: the whole tree settles by its deadline, the
+   * largest `settlingTime` of its free joints, counted from the last push (and from the last
+   * root or animation motion felt through inertia, and the last wind): the part of each joint's
+   * error that its parent's motion drives (father pursuit) follows critically damped, so a chain
+   * never amplifies a push, and fades out smoothly over the second half of the deadline. A root,
+   * or a joint under a kinematic parent, moves exactly as a lone pendulum. `'joint'`: ABI 7's
+   * behaviour, each joint's own spring takes its father pursuit, so underdamped chains resonate
+   * (a 20-joint rope at ζ = 0.3 hit at the top: 20x the push, settled after 13.7 Ts; see the
+   * README, "Trees that settle on time").
+   * @default 'tree'
+   */
+  coupling?: Coupling;
 }
+
+/** How the joints of a tree compose: see {@link WorldOptions.coupling}. */
+export type Coupling = 'tree' | 'joint';
 
 /**
  * The world's wind: an acceleration `direction · strength · (1 + gustiness · n(t · gustFrequency))`
@@ -197,4 +213,5 @@ export const DEFAULT_WORLD_OPTIONS: Readonly<Required<WorldOptions>> = Object.fr
   iterations: 1,
   aggregate: 'sum',
   sleep: true,
+  coupling: 'tree',
 });

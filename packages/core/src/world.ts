@@ -3,7 +3,7 @@ import { Cloth, writeClothDef, type ClothOptions } from './cloth.js';
 import { invalidArgument, PendulaError } from './errors.js';
 import type { Heap } from './heap.js';
 import type {
-  Aggregate, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3, WindOptions,
+  Aggregate, Coupling, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3, WindOptions,
   WorldOptions,
 } from './types.js';
 import {
@@ -46,6 +46,7 @@ export class World {
       iterations: i32[(def + WORLD_DEF.iterations) >> 2]!,
       aggregate: AGGREGATES[i32[(def + WORLD_DEF.aggregate) >> 2]!] as Aggregate,
       sleep: i32[(def + WORLD_DEF.sleep) >> 2] === 1,
+      coupling: (['tree', 'joint'] as const)[i32[(def + WORLD_DEF.coupling) >> 2]!] as Coupling,
     });
   }
 

@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 7
+#define PDL_ABI_VERSION 8
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -100,6 +100,7 @@ typedef enum pdl_Field {
   PDL_FIELD_SNAPSHOT_WORLD = 54,       /* other world settings (pdl_WorldDef) */
   PDL_FIELD_SNAPSHOT_STATE = 55,       /* a value no step produces (tree `component`, `joint`; -1: the world),
                                           in a buffer whose checksum matches: it was not made by pdl_World_Snapshot */
+  PDL_FIELD_COUPLING = 56,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -137,6 +138,15 @@ typedef enum pdl_Aggregate {
   PDL_AGGREGATE_WEIGHT = 3   /* the mean weighted by the children's weight (branch importance) */
 } pdl_Aggregate;
 
+/* How the joints of a tree compose (see the README, "Trees that settle on time"). */
+typedef enum pdl_Coupling {
+  PDL_COUPLING_TREE = 0, /* the whole tree settles by its largest settling time: the part of a joint's
+                            error that its parent's motion drives follows critically damped (it cannot
+                            resonate) and is faded out by that deadline */
+  PDL_COUPLING_JOINT = 1 /* ABI 7's behaviour: father pursuit feeds each joint's own oscillator, so
+                            underdamped chains resonate and settle many settling times late */
+} pdl_Coupling;
+
 /* World settings. Fill with pdl_DefaultWorldDef() and change what you need. 40 bytes. */
 typedef struct pdl_WorldDef {
   double tolerance;   /* settling band as a fraction of the peak error, in [1e-4, 0.5]. Default 0.05. */
@@ -146,7 +156,7 @@ typedef struct pdl_WorldDef {
   int32_t iterations; /* son-pursuit passes per substep, in [1, 16]; 1 = the paper. Default 1. */
   int32_t aggregate;  /* pdl_Aggregate. Default PDL_AGGREGATE_SUM. */
   int32_t sleep;      /* 0 or 1: settled trees sleep (their output is the animation). Default 1. */
-  int32_t reserved_;  /* set by pdl_DefaultWorldDef */
+  int32_t coupling;   /* pdl_Coupling. Default PDL_COUPLING_TREE. */
 } pdl_WorldDef;
 
 /* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 64 bytes. */
