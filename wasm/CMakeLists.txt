@@ -42,6 +42,10 @@ if(PENDULA_BENCH)
   add_executable(pendula_bench bench/bench.cc)
   target_compile_options(pendula_bench PRIVATE -O3 ${PENDULA_FLAGS})
   target_link_libraries(pendula_bench PRIVATE pendula)
+  # How whole trees settle, amplify and converge (the README's "Trees that settle on time").
+  add_executable(pendula_composition bench/composition.cc)
+  target_compile_options(pendula_composition PRIVATE -O2 ${PENDULA_FLAGS})
+  target_link_libraries(pendula_composition PRIVATE pendula)
 endif()
 
 # libFuzzer target over the C ABI, with AddressSanitizer and UndefinedBehaviorSanitizer (clang):

@@ -122,12 +122,12 @@ describe('snapshot and restore', () => {
     const body = world.addTree({ joints: skeleton() });
     expect(body.jointCount).toBe(54);
     const snap = world.snapshot();
-    expect(snap.byteLength).toBe(136 + 16 + 104 + 54 * 232);  // 12,784 bytes
+    expect(snap.byteLength).toBe(136 + 16 + 112 + 54 * 248);  // 13,656 bytes
     expect(snap.buffer).not.toBe(p.memory.buffer);
     expect(String.fromCharCode(...snap.subarray(0, 4))).toBe('PDLS');
     const cloth = p.createWorld();
     cloth.addCloth();
-    expect(cloth.snapshot().byteLength).toBe(136 + 16 * (16 + 104) + 1520 * 232);  // 354,696 bytes
+    expect(cloth.snapshot().byteLength).toBe(136 + 16 * (16 + 112) + 1520 * 248);  // 379,144 bytes
     snap.fill(0);  // changing the copy changes nothing
     world.step(1 / 60);
     world.dispose();

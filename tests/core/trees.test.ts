@@ -475,7 +475,7 @@ describe('settleTime and isSettled', () => {
   it.each([0.3, 1, 1.5])('count down from Ts after a push, zeta %s', async (zeta) => {
     const [world, tree] = await make({}, { joints: [{ parent: -1, tail: [0, -0.5, 0], settlingTime: 0.5, dampingRatio: zeta }] });
     tree.perturb(0, [0.1, 0, 0]);
-    expect(tree.settleTime()).toBe(Infinity);
+    expect(Math.abs(tree.settleTime() - 0.5)).toBeLessThan(0.01);  // a pending push counts: from the next step on
     expect(tree.isSettled()).toBe(false);
     const h = 1 / 600;
     world.step(h);

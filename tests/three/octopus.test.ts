@@ -7,8 +7,8 @@ import { createOctopus, type Octopus } from '@pendula/three';
 import { allocationsDuring } from '../allocations.js';
 import { pendula } from '../core/helpers.js';
 
-async function world(): Promise<World> {
-  return (await pendula()).createWorld({ sleep: false });
+async function world(options = {}): Promise<World> {
+  return (await pendula()).createWorld({ sleep: false, ...options });
 }
 
 const DT = 1 / 60;
@@ -173,9 +173,9 @@ describe('octopus dynamics', () => {
     w.dispose();
   });
 
-  it('tapered settling times keep a small pull small; identical ones resonate down the tentacle', async () => {
-    const gain = async (settlingTaper: number): Promise<number> => {
-      const w = await world();
+  it('tapered or identical settling times keep a small pull small; identical ones resonate under coupling \'joint\'', async () => {
+    const gain = async (settlingTaper: number, coupling: 'tree' | 'joint' = 'tree'): Promise<number> => {
+      const w = await world({ coupling });
       const o = createOctopus({ world: w, pullEvery: [Infinity, Infinity], settlingTaper });
       const root = o.rig.jointOf(o.tentacles[5]![0]!), tip = o.rig.jointOf(o.tentacles[5]![17]!), e = o.rig.trees[0]!.errors;
       o.pull(5, 0.001);  // 1 mm
@@ -184,10 +184,11 @@ describe('octopus dynamics', () => {
       w.dispose();
       return t / r;
     };
-    const tapered = await gain(0.85), uniform = await gain(1);
-    console.log(`octopus 1 mm pull: tip swing / root swing ${tapered.toFixed(1)} with settlingTaper 0.85, ${uniform.toFixed(0)} with 1`);
+    const tapered = await gain(0.85), uniform = await gain(1), resonant = await gain(1, 'joint');
+    console.log(`octopus 1 mm pull: tip swing / root swing ${tapered.toFixed(1)} with settlingTaper 0.85, ${uniform.toFixed(1)} with 1, ${resonant.toFixed(0)} with 1 under coupling 'joint'`);
     expect(tapered).toBeLessThan(5);
-    expect(uniform).toBeGreaterThan(100);
+    expect(uniform).toBeLessThan(5);
+    expect(resonant).toBeGreaterThan(100);
   });
 
   it('after random pulls stop, the whole octopus comes back to its rest pose', async () => {
@@ -219,7 +220,7 @@ describe('octopus per-frame cost', () => {
     const frame = (): void => o.update(DT);
     let found = await allocationsDuring(frame, 10000);
     for (let i = 1; i < 3 && found.bytes >= 10000; i++) found = await allocationsDuring(frame, 10000);
-    expect(maxError(o.rig.trees[0]!.errors)).toBeGreaterThan(0.01);
+    expect(maxError(o.rig.trees[0]!.errors)).toBeGreaterThan(0.001);  // it moves (2 mm pulls)
     expect(found.bytes, found.stacks.join('\n')).toBeLessThan(10000);
     w.dispose();
   });

@@ -70,14 +70,19 @@ describe('createRope', () => {
     w.dispose();
   });
 
-  it('with stiffenTop false (identical segments) the same rope takes longer: the segments resonate down the chain', async () => {
-    const w = await world();
-    const rope = createRope({ world: w, anchor: ANCHOR, stiffenTop: false });
-    let within1mm = 0;
-    sweep(w, rope, 60 + 900, (f, x, p) => { if (f > 60 && Math.abs(x - p[36]!) > 1e-3) within1mm = (f - 60) / 60; });
-    console.log(`rope, identical segments: within 1 mm ${within1mm.toFixed(2)} s after the stop`);
-    expect(within1mm).toBeGreaterThan(7);
-    w.dispose();
+  it('with stiffenTop false (identical segments) the rope still settles on time; coupling \'joint\' makes it resonate', async () => {
+    const within = async (coupling: 'tree' | 'joint'): Promise<number> => {
+      const w = await world({ coupling });
+      const rope = createRope({ world: w, anchor: ANCHOR, stiffenTop: false });
+      let within1mm = 0;
+      sweep(w, rope, 60 + 900, (f, x, p) => { if (f > 60 && Math.abs(x - p[36]!) > 1e-3) within1mm = (f - 60) / 60; });
+      w.dispose();
+      return within1mm;
+    };
+    const tree = await within('tree'), joint = await within('joint');
+    console.log(`rope, identical segments: within 1 mm ${tree.toFixed(2)} s after the stop (coupling 'tree'), ${joint.toFixed(2)} s ('joint')`);
+    expect(tree).toBeLessThan(2);   // settling time 1 s, and the tip's drag adds a little
+    expect(joint).toBeGreaterThan(7);
   });
 
   it('with inertia 0 the same motion leaves it straight at every frame: outputs equal inputs', async () => {

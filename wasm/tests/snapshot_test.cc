@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "scenes.h"
 #include "testing.h"
 
 namespace {
@@ -15,51 +16,7 @@ const pdl_ErrorInfo& err() { return *pdl_LastError(); }
 pdl_ErrorInfo g_saved;  // the failure a helper checked, before its later calls cleared it
 const pdl_ErrorInfo& saved() { return g_saved; }
 
-// A character-like skeleton of 54 joints: hips, spine, neck, head, jaw and eyes, two legs, two
-// arms with five three-joint fingers each. Parents first.
-std::vector<pdl_JointDef> skeleton() {
-  std::vector<pdl_JointDef> j;
-  auto add = [&](int parent, double ox, double oy, double oz, double tx, double ty, double tz, double ts, double zeta,
-                 double inertia = 0.0) {
-    pdl_JointDef d;
-    pdl_DefaultJointDef(&d);
-    d.parent = parent;
-    d.offset[0] = ox; d.offset[1] = oy; d.offset[2] = oz;
-    d.tail[0] = tx; d.tail[1] = ty; d.tail[2] = tz;
-    d.params.settling_time = ts;
-    d.params.damping_ratio = zeta;
-    d.params.inertia = inertia;
-    j.push_back(d);
-    return int(j.size()) - 1;
-  };
-  const int hips = add(-1, 0, 0, 0, 0, 0.1, 0, 0.4, 0.7);
-  j[0].params.kinematic = 1;
-  int spine = hips;
-  for (int k = 0; k < 3; ++k) spine = add(spine, 0, 0.1, 0, 0, 0.12, 0, 0.5, 0.5, 0.2);
-  const int neck = add(spine, 0, 0.12, 0, 0, 0.08, 0, 0.4, 0.4);
-  const int head = add(neck, 0, 0.08, 0, 0, 0.2, 0, 0.6, 0.35);
-  add(head, 0, 0.05, 0.08, 0, -0.05, 0.05, 0.3, 0.5);  // jaw
-  add(head, 0.03, 0.1, 0.08, 0, 0, 0.02, 0.2, 0.8);    // eyes
-  add(head, -0.03, 0.1, 0.08, 0, 0, 0.02, 0.2, 0.8);
-  add(head, 0, 0.2, 0, 0, 0.05, 0, 0.3, 0.6);           // top
-  for (int side = -1; side <= 1; side += 2) {
-    int leg = add(hips, 0.1 * side, 0, 0, 0, -0.45, 0, 0.7, 0.45);
-    leg = add(leg, 0, -0.45, 0, 0, -0.42, 0, 0.6, 0.4);
-    add(leg, 0, -0.42, 0, 0, -0.05, 0.15, 0.4, 0.5);
-  }
-  for (int side = -1; side <= 1; side += 2) {
-    int arm = add(spine, 0.05 * side, 0.1, 0, 0.15 * side, 0, 0, 0.5, 0.5);
-    arm = add(arm, 0.15 * side, 0, 0, 0.28 * side, 0, 0, 0.8, 0.3, 0.3);
-    arm = add(arm, 0.28 * side, 0, 0, 0.25 * side, 0, 0, 0.7, 0.3);
-    const int hand = add(arm, 0.25 * side, 0, 0, 0.08 * side, 0, 0, 0.5, 0.4);
-    for (int f = 0; f < 5; ++f) {
-      int finger = add(hand, 0.08 * side, 0, 0.02 * (f - 2), 0.03 * side, 0, 0, 0.3, 0.5);
-      finger = add(finger, 0.03 * side, 0, 0, 0.025 * side, 0, 0, 0.3, 0.5);
-      add(finger, 0.025 * side, 0, 0, 0.02 * side, 0, 0, 0.3, 0.5);
-    }
-  }
-  return j;
-}
+std::vector<pdl_JointDef> skeleton() { return pdltest::skeleton(true); }
 
 // A mixed world: the skeleton (animated every frame), a rope with inertia under a moving anchor,
 // a small cloth; pushes at fixed frames, optionally wind.
@@ -283,12 +240,12 @@ TEST(Snapshot, SizesAndHeader) {
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), 136 + 16 + 104 + 54 * 232);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), 136 + 16 + 112 + 54 * 248);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), 136 + 16 * (16 + 104) + 1520 * 232);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), 136 + 16 * (16 + 112) + 1520 * 248);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);
@@ -381,7 +338,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   }
   // Forged with a matching checksum: values no step produces.
   b = good;
-  const size_t params = 136 + 16 * 7 + 104;  // the first tree's first joint's params
+  const size_t params = 136 + 16 * 7 + 112;  // the first tree's first joint's params
   const double nan = NAN;
   std::memcpy(b.data() + params + 8, &nan, 8);  // damping ratio
   forge_checksum(b);

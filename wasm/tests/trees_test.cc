@@ -287,7 +287,8 @@ TEST(Trees, SettleTimePredictsTheMeasuredSettling) {
     pdl_JointDef j = pdltest::pendulum(0.5, zeta);
     pendula::Tree t = world.add_tree(&j, 1);
     t.perturb(0, 0.1, 0, 0);
-    EXPECT_TRUE(std::isinf(t.settle_time()));  // a push is pending
+    // A push is pending: the forecast counts from the push (the next step), not infinity.
+    EXPECT_NEAR(t.settle_time(), 0.5, 0.01) << zeta;
     const double h = 1.0 / 600;
     world.step(h);
     const double predicted = t.settle_time();
