@@ -71,6 +71,7 @@ describe('bad input', () => {
     expect(thrown(() => tree.setRootTransform([0, 0, 0], [0, 0, 0, 2])).code).toBe('OUT_OF_RANGE');
     expect(thrown(() => p.createWorld({ integrator: 'rk4' as never })).message).toBe("integrator must be 'exact' or 'verlet', got 'rk4'");
     expect(thrown(() => p.createWorld({ tolerance: 0.9 })).message).toBe('tolerance must be in [0.0001, 0.5], got 0.9');
+    expect(thrown(() => p.createWorld({ coupling: 'chain' as never })).message).toBe("coupling must be 'tree' or 'joint', got 'chain'");
     expect(thrown(() => p.gains(-1, 0.5)).message).toBe('settlingTime must be in [0.001, 1000] s, got -1');
     expect(state(tree)).toEqual(before);
     world.step(1 / 60);

@@ -78,6 +78,9 @@ describe('parameters', () => {
     expect(DEFAULT_WORLD_OPTIONS).toEqual({
       integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, iterations: 1, aggregate: 'sum', sleep: true, coupling: 'tree',
     });
+    const joint = (await pendula()).createWorld({ coupling: 'joint' });
+    expect(joint.options.coupling).toBe('joint');  // read back from the core's def
+    joint.dispose();
     world.dispose();
   });
 

@@ -180,6 +180,7 @@ void tree_derive_hot(Tree* tree, int32_t joint);  // hot[joint] from params[join
 void tree_update_flags(Tree* tree, const pdl_WorldDef& world_def);
 // Advances the tree by `substeps` substeps of h, from world time t0, under the wind.
 void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps, const Wind& wind, double t0);
+bool tree_has_pushes(const Tree* tree);  // some push is still to be applied
 void tree_targets(Tree* tree);  // fills target_pos from the current pose
 void tree_pose(Tree* tree);  // outputs of the current state and animation, without advancing
 void tree_teleport(Tree* tree, const double* position, Q4 rotation);

@@ -66,16 +66,11 @@ bool any_driven(const Tree* t) {
   return false;
 }
 
-bool pending(const Tree* t) {
-  for (int32_t i = 0; i < 3 * t->count; ++i)
-    if (t->push_left[i] != 0.f) return true;
-  return false;
-}
 
 }  // namespace
 
 double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
-  const bool push_pending = pending(t);
+  const bool push_pending = tree_has_pushes(t);
   if (wd.coupling == PDL_COUPLING_JOINT || (!push_pending && !any_driven(t))) {
     if (push_pending) return kInf;  // a push is still to come
     return free_settle_time(t, joint, wd.tolerance * double(t->peak));
@@ -104,7 +99,7 @@ double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
   for (; k < steps; ++k) {
     tree_step(c, calm_def, h, 1, calm, 0.0);
     err[k] = largest_error(c, joint);
-    if (!pending(c) && !any_driven(c)) { ++k; break; }
+    if (!tree_has_pushes(c) && !any_driven(c)) { ++k; break; }
   }
   const double band = wd.tolerance * double(c->peak);
   double settle = -1.0;

@@ -26,33 +26,28 @@
 namespace pdl {
 namespace {
 
-// Keeps |e| <= max_angle; at the limit the outward part of the rate is removed.
-inline void clamp_swing(float max_angle, float* a, float* b, float* va, float* vb) {
+// Keeps |e| <= max_angle; at the limit the outward part of the rate is removed. d and dv (2 each,
+// or null): the driven part of e and of its rate (coupling 'tree'), scaled and cut alike.
+inline void clamp_swing(float max_angle, float* a, float* b, float* va, float* vb, float* d = nullptr,
+                        float* dv = nullptr) {
   const float th2 = *a * *a + *b * *b;
   if (th2 <= max_angle * max_angle) return;
-  if (max_angle <= 0.f) { *a = *b = *va = *vb = 0.f; return; }
+  if (max_angle <= 0.f) {
+    *a = *b = *va = *vb = 0.f;
+    if (d) d[0] = d[1] = dv[0] = dv[1] = 0.f;
+    return;
+  }
   const float k = max_angle / sqrt_f(th2);
   *a *= k;
   *b *= k;
   const float ra = *a / max_angle, rb = *b / max_angle;  // unit radial direction
   const float vr = *va * ra + *vb * rb;
   if (vr > 0.f) { *va -= vr * ra; *vb -= vr * rb; }
-}
-
-// clamp_swing for a joint whose error has a driven part (da, db; rates dva, dvb): both parts
-// are scaled alike, and at the limit the outward part of each rate is removed.
-inline void clamp_parts(float max_angle, float* a, float* b, float* va, float* vb, float* da, float* db,
-                        float* dva, float* dvb) {
-  const float th2 = *a * *a + *b * *b;
-  if (th2 <= max_angle * max_angle) return;
-  if (max_angle <= 0.f) { *a = *b = *va = *vb = *da = *db = *dva = *dvb = 0.f; return; }
-  const float k = max_angle / sqrt_f(th2);
-  *a *= k; *b *= k; *da *= k; *db *= k;
-  const float ra = *a / max_angle, rb = *b / max_angle;
-  const float vr = *va * ra + *vb * rb;
-  if (vr > 0.f) { *va -= vr * ra; *vb -= vr * rb; }
-  const float dr = *dva * ra + *dvb * rb;
-  if (dr > 0.f) { *dva -= dr * ra; *dvb -= dr * rb; }
+  if (!d) return;
+  d[0] *= k;
+  d[1] *= k;
+  const float dr = dv[0] * ra + dv[1] * rb;
+  if (dr > 0.f) { dv[0] -= dr * ra; dv[1] -= dr * rb; }
 }
 
 // Below this an error or a rate is exactly zero: keeps subnormals out of the arithmetic
@@ -107,23 +102,23 @@ inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float
 // chain of them passes a motion on without gain), then the fade of the tree's deadline.
 inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float fa, float fb,
                              float ra, float rb, const float* fade, float* a, float* b, float* va, float* vb,
-                             float* da, float* db, float* dva, float* dvb) {
-  float oa = *a - *da, ob = *b - *db, ova = *va - *dva, ovb = *vb - *dvb;
-  // The fade in two halves about the integration (Strang splitting: second order in h).
-  *da *= fade[0]; *db *= fade[0]; *dva *= fade[0]; *dvb *= fade[0];
+                             float* d, float* dv) {
+  float oa = *a - d[0], ob = *b - d[1], ova = *va - dv[0], ovb = *vb - dv[1];
   if (oa != 0.f || ob != 0.f || ova != 0.f || ovb != 0.f || fa != 0.f || fb != 0.f)
     integrate(t, wd, i, h, fa, fb, 0.f, 0.f, &oa, &ob, &ova, &ovb);
   if (t->phif_h[i] != h) {
     t->phif[i] = exact_transition(t->wf[i], 1.0, h);
     t->phif_h[i] = h;
   }
+  // The fade in two halves about the integration (Strang splitting: second order in h).
   const Transition m = t->phif[i];
-  const float a1 = m.p00 * *da + m.p01 * *dva + m.d0 * ra;
-  const float va1 = m.p10 * *da + m.p11 * *dva + m.d1 * ra;
-  const float b1 = m.p00 * *db + m.p01 * *dvb + m.d0 * rb;
-  const float vb1 = m.p10 * *db + m.p11 * *dvb + m.d1 * rb;
-  *da = flush(a1 * fade[1]); *dva = flush(va1 * fade[1]); *db = flush(b1 * fade[1]); *dvb = flush(vb1 * fade[1]);
-  *a = oa + *da; *b = ob + *db; *va = ova + *dva; *vb = ovb + *dvb;
+  const float r[2] = {ra, rb};
+  for (int c = 0; c < 2; ++c) {
+    const float x = d[c] * fade[0], v = dv[c] * fade[0];
+    d[c] = flush((m.p00 * x + m.p01 * v + m.d0 * r[c]) * fade[1]);
+    dv[c] = flush((m.p10 * x + m.p11 * v + m.d1 * r[c]) * fade[1]);
+  }
+  *a = oa + d[0]; *b = ob + d[1]; *va = ova + dv[0]; *vb = ovb + dv[1];
 }
 
 constexpr float kNoFade[2] = {1.f, 1.f};
@@ -383,10 +378,8 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     bool moved = t->pulled[i] != 0 || parent_changed;  // the pose may differ from the pre-pose's
     // Coupling 'tree': under a free parent, what father pursuit feeds is the driven part.
     const bool driven = coupled && p >= 0 && !t->hot[p].kinematic && !prm.kinematic;
-    float* dr = t->drv + 2 * i;
-    float* drr = t->drv_rate + 2 * i;
-    float da = 0.f, db = 0.f, dva = 0.f, dvb = 0.f;
-    if (driven) { da = dr[0]; db = dr[1]; dva = drr[0]; dvb = drr[1]; }
+    float drv[2] = {0.f, 0.f}, drv_rate[2] = {0.f, 0.f};  // its driven part, and its rate
+    if (driven) { drv[0] = t->drv[2 * i]; drv[1] = t->drv[2 * i + 1]; drv_rate[0] = t->drv_rate[2 * i]; drv_rate[1] = t->drv_rate[2 * i + 1]; }
     if (prm.kinematic) {
       a = b = va = vb = 0.f;
     } else {
@@ -406,10 +399,10 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
           } else {
             // A jump: a push or a pull of son pursuit (the joint's own), or the parent's jump
             // (driven, when a push step places the tree before integrating).
-            if (driven && t->pulled[i] != 1) { da += na - a; db += nb - b; }
+            if (driven && t->pulled[i] != 1) { drv[0] += na - a; drv[1] += nb - b; }
             a = na;
             b = nb;
-            if (driven) clamp_parts(prm.max_angle, &a, &b, &va, &vb, &da, &db, &dva, &dvb);
+            if (driven) clamp_swing(prm.max_angle, &a, &b, &va, &vb, drv, drv_rate);
             else clamp_swing(prm.max_angle, &a, &b, &va, &vb);
           }
         }
@@ -424,10 +417,10 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         fb = k * dot(wf, vload(axes + 6));
       }
       if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f ||
-                      da != 0.f || db != 0.f || dva != 0.f || dvb != 0.f)) {
+                      drv[0] != 0.f || drv[1] != 0.f || drv_rate[0] != 0.f || drv_rate[1] != 0.f)) {
         if (driven) {
-          integrate_driven(t, wd, i, h, fa, fb, ra, rb, fade, &a, &b, &va, &vb, &da, &db, &dva, &dvb);
-          clamp_parts(prm.max_angle, &a, &b, &va, &vb, &da, &db, &dva, &dvb);
+          integrate_driven(t, wd, i, h, fa, fb, ra, rb, fade, &a, &b, &va, &vb, drv, drv_rate);
+          clamp_swing(prm.max_angle, &a, &b, &va, &vb, drv, drv_rate);
         } else {
           integrate(t, wd, i, h, fa, fb, ra, rb, &a, &b, &va, &vb);
           clamp_swing(prm.max_angle, &a, &b, &va, &vb);
@@ -435,10 +428,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         ++t->integrated;
       }
     }
-    if (driven) { dr[0] = da; dr[1] = db; drr[0] = dva; drr[1] = dvb; }
-    else if (dr[0] != 0.f || dr[1] != 0.f || drr[0] != 0.f || drr[1] != 0.f) {
-      dr[0] = dr[1] = drr[0] = drr[1] = 0.f;  // (its parent was made kinematic: all of err is its own)
-    }
+    if (driven) { t->drv[2 * i] = drv[0]; t->drv[2 * i + 1] = drv[1]; t->drv_rate[2 * i] = drv_rate[0]; t->drv_rate[2 * i + 1] = drv_rate[1]; }
     if (a != a0 || b != b0) moved = true;
     t->err[2 * i] = a; t->err[2 * i + 1] = b;
     t->rate[2 * i] = va; t->rate[2 * i + 1] = vb;
@@ -517,16 +507,10 @@ bool root_or_animation_moved(const Tree* t) {
   return memcmp(t->local_in, t->last_input, sizeof(float) * 4 * size_t(t->count)) != 0;
 }
 
-bool has_pushes(const Tree* t) {
-  if (!t->pushing) return false;
-  for (int32_t i = 0; i < 3 * t->count; ++i)
-    if (t->push_left[i] != 0.f) return true;
-  return false;
-}
 
 // Settled below kSleepAngle everywhere, no push under way: snap to rest and sleep.
 bool try_sleep(Tree* t) {
-  if (has_pushes(t)) return false;
+  if (tree_has_pushes(t)) return false;
   for (int32_t i = 0; i < t->count; ++i) {
     const float lim = kSleepAngle * float(t->w0[i]);
     const float* e = t->err + 2 * i;
@@ -543,18 +527,26 @@ bool try_sleep(Tree* t) {
   return true;
 }
 
-// The inertia memory is relative to the root position of the last step: follow the root.
-void follow_root(Tree* t) {
-  if (t->has_inertia) {
-    const float d[3] = {float(t->prev_root_position[0] - t->root_position[0]),
-                        float(t->prev_root_position[1] - t->root_position[1]),
-                        float(t->prev_root_position[2] - t->root_position[2])};
-    for (int32_t i = 0; i < t->count; ++i)
-      for (int c = 0; c < 3; ++c) t->memory[3 * i + c] += d[c];
-  }
+// The inertia memory is relative to the root position: when the root goes from `from` to `to`,
+// the memory follows.
+void shift_memory(Tree* t, const double* from, const double* to) {
+  if (!t->has_inertia) return;
+  const float d[3] = {float(from[0] - to[0]), float(from[1] - to[1]), float(from[2] - to[2])};
+  for (int32_t i = 0; i < t->count; ++i)
+    for (int c = 0; c < 3; ++c) t->memory[3 * i + c] += d[c];
+}
+
+// This step's root transform and animation become the previous ones.
+void remember_input(Tree* t) {
   for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
   t->prev_root_rotation = t->root_rotation;
   memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
+}
+
+// The inertia memory is relative to the root position of the last step: follow the root.
+void follow_root(Tree* t) {
+  shift_memory(t, t->prev_root_position, t->root_position);
+  remember_input(t);
 }
 
 }  // namespace
@@ -600,6 +592,13 @@ void pose_at_rest(Tree* t) {
 }
 
 }  // namespace
+
+bool tree_has_pushes(const Tree* t) {
+  if (!t->pushing) return false;
+  for (int32_t i = 0; i < 3 * t->count; ++i)
+    if (t->push_left[i] != 0.f) return true;
+  return false;
+}
 
 void tree_targets(Tree* t) {
   // From what the views and the snapshot hold (so a restored tree gives the same): the joint
@@ -647,10 +646,7 @@ Q4 qblend(Q4 p, Q4 q, float k) {
 
 // Moves the root to `position` within a step: the inertia memory, relative to the root, follows.
 void move_root(Tree* t, const double* position, Q4 rotation) {
-  const float d[3] = {float(t->root_position[0] - position[0]), float(t->root_position[1] - position[1]),
-                      float(t->root_position[2] - position[2])};
-  for (int32_t i = 0; i < t->count; ++i)
-    for (int c = 0; c < 3; ++c) t->memory[3 * i + c] += d[c];
+  shift_memory(t, t->root_position, position);
   for (int c = 0; c < 3; ++c) t->root_position[c] = position[c];
   t->root_rotation = rotation;
 }
@@ -663,14 +659,12 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
   if (t->fresh) {
     // The first step takes its own pose (this animation, this root) as the previous one, so that
     // inertia reacts to motion, not to the pose the tree was created in.
-    for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
-    t->prev_root_rotation = t->root_rotation;
-    memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
+    remember_input(t);
     tree_pose(t);
     t->fresh = 0;
   }
   if (!t->awake) {
-    if (has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
+    if (tree_has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
       if (!root_or_animation_moved(t)) return;  // and it is already there: no work at all
       follow_root(t);
@@ -718,19 +712,22 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
       pre_pose(t, true, input);
     }
     const bool pushed = take_pushes(t, h);
-    // The deadline's clock: it starts again at every input; the driven parts fade out after.
+    // The deadline's clock: it starts again at every input; the driven parts fade out after. An
+    // input that lasts the substep (motion felt through inertia, wind) starts it at its end; a push
+    // is applied at the start of its substep, so the deadline counts from there, the same instant
+    // at any frame rate.
     float fade[2] = {1.f, 1.f};
-    if (coupled && !pushed && !felt && !(wind.strength > 0.0)) {
+    if (felt || wind.strength > 0.0 || (!pushed && !coupled)) {
+      t->quiet = 0.f;
+    } else if (pushed) {
+      t->quiet = h < t->deadline ? h : t->deadline;
+    } else {
       const double q0 = double(t->quiet), q1 = q0 + double(h);
       const double w0 = fade_at(q0, t->deadline), wm = fade_at(q0 + 0.5 * double(h), t->deadline),
                    w1 = fade_at(q1, t->deadline);
       fade[0] = w0 > 0.0 ? float(wm / w0) : 0.f;
       fade[1] = wm > 0.0 ? float(w1 / wm) : 0.f;
       t->quiet = float(q1 < double(t->deadline) ? q1 : double(t->deadline));
-    } else {
-      // A push is applied at the start of its substep, so the deadline counts from there: the
-      // same instant at any frame rate (an input that lasts the substep starts it at its end).
-      t->quiet = pushed && !felt && !(wind.strength > 0.0) ? (h < t->deadline ? h : t->deadline) : 0.f;
     }
     memset(t->changed, 0, size_t(uint32_t(t->count)));
     const V3 air = wind_at(wind, t0 + (double(s) + 0.5) * double(h));  // held over the substep
@@ -758,11 +755,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     forward_pass(t, wd, h, true, last, air, input, fade);
     t->pose_valid = 1;
   }
-  if (lerp) {
-    for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
-    t->prev_root_rotation = t->root_rotation;
-    memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
-  }
+  if (lerp) remember_input(t);
   if (wd.sleep && wind.strength == 0.0 && try_sleep(t)) pose_at_rest(t);
 }
 
@@ -808,6 +801,12 @@ bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double m
 
 void tree_reexpress(Tree* t, int32_t i, const pdl_JointParams& next) {
   const pdl_JointParams& prev = t->params[i];
+  if (next.kinematic != prev.kinematic) {
+    // The children's driven parts (coupling 'tree') become their own: a child under a kinematic
+    // parent has none, and under a newly free one it starts without.
+    for (int32_t c = i + 1; c < t->count; ++c)
+      if (t->parent[c] == i) t->drv[2 * c] = t->drv[2 * c + 1] = t->drv_rate[2 * c] = t->drv_rate[2 * c + 1] = 0.f;
+  }
   if (next.target_space == prev.target_space && next.kinematic == prev.kinematic) return;
   if (!next.kinematic && !prev.kinematic) {
     // A root's 'world' and 'parent' frames are one and the same: then nothing changes.

@@ -66,20 +66,33 @@ void carve(Tree* t, Carver& c) {
   c.take(t->deviated, n);
 }
 
-}  // namespace
-
-Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count) {
+size_t block_bytes(int32_t count) {
   Tree shape{};
   shape.count = count;
   Carver measure{nullptr};
   carve(&shape, measure);
+  return measure.used;
+}
+
+// A tree of `count` joints, its header a copy of `header` (or zeroed) and its arrays carved from
+// one new block: the header is the first allocation, the block the second. Null when out of memory.
+Tree* tree_alloc(int32_t count, const Tree* header) {
   Tree* t = static_cast<Tree*>(mem_alloc(sizeof(Tree)));
   if (!t) return nullptr;
-  unsigned char* block = static_cast<unsigned char*>(mem_alloc(measure.used));
+  unsigned char* block = static_cast<unsigned char*>(mem_alloc(block_bytes(count)));
   if (!block) { mem_free(t); return nullptr; }
+  if (header) *t = *header;
   t->count = count;
   Carver cut{block};
   carve(t, cut);
+  return t;
+}
+
+}  // namespace
+
+Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count) {
+  Tree* t = tree_alloc(count, nullptr);
+  if (!t) return nullptr;
   t->root_rotation = qidentity();
   t->iterations = -1;
   t->aggregate = -1;
@@ -111,18 +124,10 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
 }
 
 Tree* tree_clone(const Tree* src) {
-  Tree shape{};
-  shape.count = src->count;
-  Carver measure{nullptr};
-  carve(&shape, measure);
-  Tree* t = static_cast<Tree*>(mem_alloc(sizeof(Tree)));
+  Tree* t = tree_alloc(src->count, src);
   if (!t) return nullptr;
-  unsigned char* block = static_cast<unsigned char*>(mem_alloc(measure.used));
-  if (!block) { mem_free(t); return nullptr; }
-  *t = *src;
-  Carver cut{block};
-  carve(t, cut);
-  memcpy(block, src->parent, measure.used);  // the same layout: the first array starts the block
+  // The same layout: the first array starts each block.
+  memcpy(t->parent, src->parent, block_bytes(src->count));
   return t;
 }
 

@@ -423,8 +423,11 @@ export class Tree {
 
   /**
    * Seconds until the error of `joint` (default: every joint) stays within the tolerance band
-   * (tolerance times the tree's peak error since it last rested) if nothing else happens, from
-   * the closed-form response: 0 when settled, Infinity while a push is still to be applied.
+   * (tolerance times the tree's peak error since it last rested) if nothing else happens: 0 when
+   * settled. A pending push counts. Under `coupling: 'tree'` it is a forecast (a copy of the tree
+   * stepped at about 240 Hz until its driven parts are gone, then each joint's closed-form
+   * response), costing about a deadline's worth of steps of this tree: call it after a hit, not
+   * every frame. Under `'joint'`: the closed-form response, Infinity while a push is pending.
    */
   settleTime(joint?: number): number {
     const id = this.alive();

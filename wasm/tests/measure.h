@@ -1,0 +1,193 @@
+// measure.h: how whole trees settle, amplify and converge, measured on scenes of trees (or a cloth)
+// pushed at rest: shared by the Composition suite and the pendula_composition tool (README, "Trees
+// that settle on time"). A first step of 1 us at the start pose, then the pushes, then frames; the
+// settle is the last frame where some joint of a tree is outside tolerance x the tree's peak error
+// since the push ended, minus the end of the push step; the gains are the largest joint error (and
+// mass-point distance from rest) over the reaction over their values at the end of the push step.
+#ifndef PENDULA_TEST_MEASURE_H
+#define PENDULA_TEST_MEASURE_H
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pendula/pendula.h"
+
+namespace pdltest {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kFine = 7200.0;  // Hz: 30, 60, 120 and 144 Hz frames fall on its steps
+
+struct Push { int tree, joint; double d[3]; double duration; };
+
+inline Push push(int tree, int joint, double dx, double dy, double dz, double duration = 0) {
+  return Push{tree, joint, {dx, dy, dz}, duration};
+}
+
+struct Scene {
+  std::string name;
+  std::vector<std::vector<pdl_JointDef>> trees;
+  std::vector<Push> pushes;
+  bool cloth = false;         // a default cloth (pdl_DefaultClothDef) instead of `trees`
+  double root_amplitude = 0;  // m: every root moves x = amplitude sin(2 pi t), identity rotation
+  double seconds = 0;         // simulated time; 0: span x the largest deadline
+  double span = 4;
+};
+
+struct Result {
+  double tolerance = 0;
+  std::vector<double> deadline;  // per tree: largest settling time of its non-kinematic joints
+  std::vector<double> settle;    // per tree: last frame above the band - end of the push step
+  std::vector<double> peak;      // per tree: peak error since the push ended
+  double err_gain = 0, dist_gain = 0;
+  std::vector<double> times;              // frame ends (recorded only when asked)
+  std::vector<std::vector<float>> tails;  // per frame, every tree's tail positions
+  std::vector<std::vector<float>> errors; // per frame, tree 0's signed errors a + b (one is 0 for a push in one plane)
+  std::string failure;                    // what went wrong in the harness itself (empty: nothing)
+  double max_deadline() const { return *std::max_element(deadline.begin(), deadline.end()); }
+};
+
+inline double norm2(const float* e) { return std::hypot(double(e[0]), double(e[1])); }
+
+// Steps the scene at `hz` under `coupling`, sleep off. record: keep every frame's tails and tree 0's
+// errors. true_peak: per tree, the peak error of the same scene at a fine step (the frames may step
+// over it).
+inline Result measure(const Scene& s, int coupling, double hz, bool record = false,
+                      const std::vector<double>* true_peak = nullptr) {
+  pdl_WorldDef wd;
+  pdl_DefaultWorldDef(&wd);
+  wd.coupling = coupling;
+  wd.sleep = 0;
+  const pdl_WorldId w = pdl_World_Create(&wd);
+  Result r;
+  r.tolerance = wd.tolerance;
+  std::vector<pdl_TreeId> ids;
+  if (s.cloth) {
+    pdl_ClothDef cd;
+    pdl_DefaultClothDef(&cd);
+    ids.resize(size_t(cd.columns));
+    if (!pdl_World_AddCloth(w, &cd, ids.data())) r.failure += "pdl_World_AddCloth failed; ";
+  } else {
+    for (const auto& t : s.trees) {
+      ids.push_back(pdl_World_AddTree(w, t.data(), int32_t(t.size()), nullptr, nullptr));
+      if (!ids.back())
+        r.failure += "pdl_World_AddTree failed, field " + std::to_string(pdl_LastError()->field) + " joint " +
+                     std::to_string(pdl_LastError()->joint) + "; ";
+    }
+  }
+  std::vector<int32_t> counts;
+  for (pdl_TreeId id : ids) {
+    const int32_t n = pdl_Tree_JointCount(id);
+    counts.push_back(n);
+    double T = 0;
+    for (int32_t j = 0; j < n; ++j) {
+      pdl_JointParams p;
+      pdl_Tree_GetJointParams(id, j, &p);
+      if (!p.kinematic) T = std::max(T, p.settling_time);
+    }
+    r.deadline.push_back(T);
+  }
+  auto tails = [&](std::vector<float>& out) {
+    out.clear();
+    for (size_t k = 0; k < ids.size(); ++k) {
+      const float* tp = pdl_Tree_GetView(ids[k], PDL_VIEW_TAIL_POSITIONS);
+      out.insert(out.end(), tp, tp + 3 * counts[k]);
+    }
+  };
+  // A first step of 1 us at the start pose: the first step takes its pose as the previous one.
+  pdl_World_Step(w, 1e-6);
+  std::vector<float> rest, now;
+  tails(rest);
+  double push_end = 0;
+  for (const Push& p : s.pushes) {
+    if (pdl_Tree_Perturb(ids[size_t(p.tree)], p.joint, p.d, p.duration) != PDL_OK) r.failure += "a push was refused; ";
+    push_end = std::max(push_end, p.duration);
+  }
+  const double seconds = s.seconds > 0 ? s.seconds : s.span * r.max_deadline();
+  const size_t trees = ids.size();
+  std::vector<double> start_err(trees, -1.0), last(trees, -1.0);
+  r.peak.assign(trees, 0.0);
+  double start_dist = -1, max_dist = 0, t = 0, t0 = 0;
+  bool started = false;
+  std::vector<std::vector<double>> frame_err;
+  std::vector<double> ends;
+  const double dt = 1.0 / hz;
+  const int frames = int(std::lround(seconds * hz));
+  for (int k = 0; k < frames; ++k) {
+    t += dt;
+    if (s.root_amplitude != 0) {
+      const double pos[3] = {s.root_amplitude * std::sin(2 * kPi * t), 0, 0};
+      const double identity[4] = {0, 0, 0, 1};
+      for (pdl_TreeId id : ids) pdl_Tree_SetRootTransform(id, pos, identity);
+    }
+    pdl_World_Step(w, dt);
+    tails(now);
+    if (record) {
+      r.times.push_back(t);
+      r.tails.push_back(now);
+      const float* e0 = pdl_Tree_GetView(ids[0], PDL_VIEW_ERRORS);
+      std::vector<float> signed_errors(static_cast<size_t>(counts[0]), 0.f);
+      for (int32_t j = 0; j < counts[0]; ++j) signed_errors[size_t(j)] = e0[2 * j] + e0[2 * j + 1];
+      r.errors.push_back(signed_errors);
+    }
+    std::vector<double> fe(trees, 0.0);
+    for (size_t k2 = 0; k2 < trees; ++k2) {
+      const float* ev = pdl_Tree_GetView(ids[k2], PDL_VIEW_ERRORS);
+      for (int32_t j = 0; j < counts[k2]; ++j) fe[k2] = std::max(fe[k2], norm2(ev + 2 * j));
+    }
+    double dist = 0;
+    for (size_t c = 0; c + 2 < now.size(); c += 3) {
+      const double dx = now[c] - rest[c], dy = now[c + 1] - rest[c + 1], dz = now[c + 2] - rest[c + 2];
+      dist = std::max(dist, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    if (!started && t >= push_end - 1e-9) {
+      started = true;
+      t0 = t;
+      start_dist = dist;
+      start_err = fe;
+    }
+    if (started) {
+      max_dist = std::max(max_dist, dist);
+      frame_err.push_back(fe);
+      ends.push_back(t);
+      for (size_t k2 = 0; k2 < trees; ++k2) r.peak[k2] = std::max(r.peak[k2], fe[k2]);
+    }
+  }
+  if (true_peak)
+    for (size_t k2 = 0; k2 < trees && k2 < true_peak->size(); ++k2) r.peak[k2] = std::max(r.peak[k2], (*true_peak)[k2]);
+  for (size_t f = 0; f < frame_err.size(); ++f)
+    for (size_t k2 = 0; k2 < trees; ++k2) {
+      if (r.peak[k2] > 0 && frame_err[f][k2] > wd.tolerance * r.peak[k2]) last[k2] = ends[f];
+      if (start_err[k2] > 0) r.err_gain = std::max(r.err_gain, frame_err[f][k2] / start_err[k2]);
+    }
+  r.settle.assign(trees, 0.0);
+  for (size_t k2 = 0; k2 < trees; ++k2)
+    if (last[k2] >= 0) r.settle[k2] = last[k2] - t0;
+  r.dist_gain = start_dist > 0 ? max_dist / start_dist : 0;
+  pdl_World_Destroy(w);
+  return r;
+}
+
+// Largest distance between the coarse run's tails and the fine run's at the coarse frame ends (both
+// recorded); `failure` (or null) is told when the frame ends do not line up.
+inline double distance(const Result& coarse, const Result& fine, std::string* failure = nullptr) {
+  double worst = 0;
+  size_t f = 0;
+  for (size_t k = 0; k < coarse.times.size(); ++k) {
+    while (f < fine.times.size() && fine.times[f] < coarse.times[k] - 1e-9) ++f;
+    if (f >= fine.times.size()) break;
+    if (failure && std::abs(fine.times[f] - coarse.times[k]) > 1e-7) *failure += "frame ends do not line up; ";
+    const auto& a = coarse.tails[k];
+    const auto& b = fine.tails[f];
+    for (size_t c = 0; c + 2 < a.size(); c += 3) {
+      const double dx = a[c] - b[c], dy = a[c + 1] - b[c + 1], dz = a[c + 2] - b[c + 2];
+      worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  }
+  return worst;
+}
+
+}  // namespace pdltest
+
+#endif  // PENDULA_TEST_MEASURE_H
