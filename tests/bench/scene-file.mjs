@@ -11,7 +11,7 @@ import { pathToFileURL } from 'node:url';
 // DEFAULT_JOINT_PARAMS, and the ClothOptions @defaults of cloth.ts). Spelled out here so that
 // this module has no dependency; check-scenes.mjs compares the first two with the package's.
 export const WORLD_DEFAULTS = Object.freeze({
-  integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, iterations: 1, aggregate: 'sum', sleep: true,
+  integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, iterations: 1, aggregate: 'sum', sleep: true, coupling: 'tree',
 });
 export const JOINT_DEFAULTS = Object.freeze({
   settlingTime: 0.5, dampingRatio: 0.5, inertia: 0, mass: 1, weight: 1, maxAngle: Math.PI - 0.01, wind: 1,
@@ -22,7 +22,7 @@ export const CLOTH_DEFAULTS = Object.freeze({
   settlingTime: [0.9, 0.6], dampingRatio: [0.6, 0.45], blend: 1, pin: 'edge', sag: 0.08, inertia: 0, horizontals: 'rigid',
 });
 
-const WORLD_STRINGS = new Set(['integrator', 'settling', 'aggregate']);
+const WORLD_STRINGS = new Set(['integrator', 'settling', 'aggregate', 'coupling']);
 const JOINT_STRINGS = new Set(['targetSpace']);
 const CLOTH_STRINGS = new Set(['pin', 'horizontals']);
 const BOOLEANS = new Set(['sleep', 'kinematic']);

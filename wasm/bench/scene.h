@@ -182,7 +182,7 @@ inline bool Bool(const Reader& r, const char* key, const char* value) {
 
 // WorldOptions (packages/core/src/pendula.ts createWorld).
 inline void ParseWorld(Reader& r, pdl_WorldDef* w) {
-  r.KeyValues(1, "world", "integrator, settling, tolerance, maxStep, iterations, aggregate, sleep",
+  r.KeyValues(1, "world", "integrator, settling, tolerance, maxStep, iterations, aggregate, sleep, coupling",
               [&](const char* k, char* v) {
     if (!std::strcmp(k, "integrator")) w->integrator = r.Enum(k, v, {"exact", "verlet"});
     else if (!std::strcmp(k, "settling")) w->settling = r.Enum(k, v, {"exact", "paper"});
@@ -191,6 +191,7 @@ inline void ParseWorld(Reader& r, pdl_WorldDef* w) {
     else if (!std::strcmp(k, "iterations")) w->iterations = r.Int(v, k, INT32_MIN, INT32_MAX);
     else if (!std::strcmp(k, "aggregate")) w->aggregate = r.Enum(k, v, {"sum", "average", "mass", "weight"});
     else if (!std::strcmp(k, "sleep")) w->sleep = Bool(r, k, v) ? 1 : 0;
+    else if (!std::strcmp(k, "coupling")) w->coupling = r.Enum(k, v, {"tree", "joint"});
     else return false;
     return true;
   });
