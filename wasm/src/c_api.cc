@@ -310,11 +310,11 @@ pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displace
     return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
   // Pushes under way add up; the sum is bounded like a single one.
   float* left = t->push_left + 3 * joint;
-  t->pushing = 1;
   double sum[3];
   for (int c = 0; c < 3; ++c) sum[c] = double(left[c]) + displacement[c];
   if ((s = check_vector(sum, 3, PDL_FIELD_DISPLACEMENT, joint, 1e6))) return s;
   for (int c = 0; c < 3; ++c) left[c] = float(sum[c]);
+  t->pushing = 1;
   if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);
   t->awake = 1;
   return ok();
