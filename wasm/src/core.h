@@ -85,6 +85,7 @@ struct Tree {
   float* offset;            // 3n, m, in the parent's frame
   float* tail;              // 3n, m, in the joint's frame
   float* tail_length;       // n, m
+  float* inv_length2;       // n, 1 / tail_length^2, 1/m^2
   float* rest;              // 4n, the rotation taking +Y onto the tail direction
   float* axes;              // 9n, rest's X, Y (the tail direction) and Z axes: the target frame G
                             //     in F's, so that the step turns vectors instead of composing rotations

@@ -123,6 +123,28 @@ inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h
 
 constexpr float kNoFade[2] = {1.f, 1.f};
 
+// Coupling 'tree', exact integrator: where joint i's error would be after h with no input (no
+// drift, no wind), from (a, b) and its rate; d and dv (or null): its driven part. The caches of
+// the transitions are brought up to date for h, as the integration then finds them.
+inline void free_end(Tree* t, int32_t i, float h, const float* e, const float* v, const float* d,
+                     const float* dv, float* out) {
+  if (t->phi_h[i] != h) {
+    t->phi[i] = exact_transition(t->w0[i], t->params[i].damping_ratio, h);
+    t->phi_h[i] = h;
+  }
+  const Transition m = t->phi[i];
+  if (!d) {
+    for (int c = 0; c < 2; ++c) out[c] = m.p00 * e[c] + m.p01 * v[c];
+    return;
+  }
+  if (t->phif_h[i] != h) {
+    t->phif[i] = exact_transition(t->wf[i], 1.0, h);
+    t->phif_h[i] = h;
+  }
+  const Transition f = t->phif[i];
+  for (int c = 0; c < 2; ++c) out[c] = m.p00 * (e[c] - d[c]) + m.p01 * (v[c] - dv[c]) + f.p00 * d[c] + f.p01 * dv[c];
+}
+
 inline bool same3(const float* a, const float* b) { return memcmp(a, b, 12) == 0; }
 inline bool same4(const float* a, const float* b) { return memcmp(a, b, 16) == 0; }
 inline bool is_zero3(const float* v) { return v[0] == 0.f && v[1] == 0.f && v[2] == 0.f; }
@@ -146,6 +168,48 @@ inline V3 rotate_by(V3 w, V3 v) {
   sincos_d(0.5 * th, &s, &c);
   const float k = float(s / th);
   return qrot(Q4{w.x * k, w.y * k, w.z * k, float(c)}, v);
+}
+
+// The direction of a bar (unit `bar`, from its anchor to its mass) after the anchor moves by `move`
+// with the mass dragged behind it, moving only along the bar so that the length `len` is kept: a
+// tractrix. The angle phi from the trailing direction -u (u = move / |move|) obeys
+// tan(phi / 2) = tan(phi0 / 2) exp(-|move| / len), in the plane of u and the bar; written with
+// x = 1 + cos phi0 and the bar's part p across u (|p| = sin phi0), without dividing by either.
+inline V3 drag_bar(V3 bar, V3 move, float len) {
+  const double mx = move.x, my = move.y, mz = move.z;
+  const double s = sqrt_d(mx * mx + my * my + mz * mz);
+  if (!(s > 0.0) || !(len > 0.f)) return bar;
+  const double ux = mx / s, uy = my / s, uz = mz / s;
+  const double c = -(bar.x * ux + bar.y * uy + bar.z * uz);  // cos phi0
+  const double px = bar.x + ux * c, py = bar.y + uy * c, pz = bar.z + uz * c;
+  const double x = 1.0 + c, y2 = px * px + py * py + pz * pz;
+  const double k = exp_d(-s / double(len)), yk2 = y2 * k * k;
+  const double den = x * x + yk2;
+  if (!(den > 1e-30)) return bar;  // along the move, ahead of the anchor: it stays
+  const double cos1 = (x * x - yk2) / den, across = 2.0 * x * k / den;
+  return V3{float(-ux * cos1 + px * across), float(-uy * cos1 + py * across), float(-uz * cos1 + pz * across)};
+}
+
+// A world vector in joint frame G (target frame f, rest axes `axes`), and back from G to F.
+inline V3 to_g(Q4 f, const float* axes, V3 v) {
+  const V3 vf = qrot(qconj(f), v);
+  return V3{dot(vf, vload(axes)), dot(vf, vload(axes + 3)), dot(vf, vload(axes + 6))};
+}
+inline V3 from_g(const float* axes, V3 v) {
+  return add(add(mul(vload(axes), v.x), mul(vload(axes + 3), v.y)), mul(vload(axes + 6), v.z));
+}
+
+// drag_bar for a bar r (len long, from the anchor to the mass; inv_len2 = 1 / len^2), as a vector
+// from the moved anchor toward the mass (any length). For moves up to len / 8 (all but the fastest
+// steps) its expansion to second order in x = |move| / len, without a square root or exp, within
+// 3e-4 rad of the tractrix: the held mass (r - move) turned by -(x^2 / 2) sin(phi0) cos(phi0),
+// which is (k / 2) (move - k r) with k = r.move / len^2.
+inline V3 drag(V3 r, V3 move, float len, float inv_len2) {
+  if (dot(move, move) * inv_len2 <= 0.015625f) {
+    const float k = dot(r, move) * inv_len2;
+    return add(sub(r, move), mul(sub(move, mul(r, k)), 0.5f * k));
+  }
+  return drag_bar(mul(r, 1.f / len), move, len);
 }
 
 // A pull at point x of a pendulum anchored at a: the displacement d of x turns the bar a->x
@@ -386,16 +450,48 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
       float ra = 0.f, rb = 0.f;  // father pursuit as a drift over the step
       if (moved) {
         // The mass is held; the bar from the new anchor to it gives the error.
-        const V3 d = sub(vload(t->mass + 3 * i), anchor);
-        if (length(d) > 1e-6f * len) {
-          const V3 df = qrot(qconj(f), d);  // in F; then in G, by the axes of rest
+        const bool spread = t->pulled[i] != 1 && drift;
+        float ma = a, mb = b;  // the error the drift starts from
+        V3 dg;                 // from the new anchor toward the mass, in G (the bar at rest is +Y)
+        const V3 a1 = vload(t->pre_pos + 3 * i);
+        const V3 move_w = sub(anchor, a1);  // the anchor's move past the held mass, world
+        if (spread && coupled && (prm.holds || dot(move_w, move_w) > 1e-6f * len * len)) {
+          // Coupling 'tree': the anchor moved during the step while the bar swung. The mass is
+          // dragged behind the anchor (the limit of holding it over many small steps: a tractrix,
+          // not one projection, which is first order in h), from where the bar's swing puts it
+          // halfway through the step (the mean of its ends with no input: Strang, half swing,
+          // the anchor's move, half swing). Second order in h. Inertia's lag is kept. All in G.
+          // (An anchor that moved under a thousandth of the bar is held as below: the two differ
+          // by under a thousandth of the swing over the step.)
+          if (wd.integrator == PDL_INTEGRATOR_EXACT && (va != 0.f || vb != 0.f || a != 0.f || b != 0.f)) {
+            const float e0[2] = {a, b}, v0[2] = {va, vb};
+            float e1[2];
+            free_end(t, i, h, e0, v0, driven ? drv : nullptr, driven ? drv_rate : nullptr, e1);
+            ma = 0.5f * (a + e1[0]);
+            mb = 0.5f * (b + e1[1]);
+          }
+          // The held bar from the pre-pose's anchor, len long, from the pre-pose's G to this one's
+          // (F turns with the parent's deviation in 'parent' space).
+          const Q4 f0 = parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, q) : f;
+          auto from_g0 = [&](V3 v) { return parent_space ? to_g(f, axes, qrot(f0, from_g(axes, v))) : v; };
+          const V3 bar = from_g0(mul(swing_bar_f(ma, mb), len));
+          V3 move = to_g(f, axes, move_w);
+          if (prm.holds) {  // inertia held the mass off the bar's end: that lag moves the anchor too
+            const V3 lag = sub(to_g(f, axes, sub(vload(t->mass + 3 * i), a1)), from_g0(mul(swing_bar_f(a, b), len)));
+            move = sub(move, lag);
+          }
+          dg = drag(bar, move, len, t->inv_length2[i]);
+        } else {
+          dg = to_g(f, axes, sub(vload(t->mass + 3 * i), anchor));
+        }
+        if (dot(dg, dg) > 1e-12f * len * len) {
           float na, nb;
-          swing_error(V3{dot(df, vload(axes)), dot(df, vload(axes + 3)), dot(df, vload(axes + 6))}, &na, &nb);
-          if (t->pulled[i] != 1 && drift) {
+          swing_error(dg, &na, &nb);
+          if (spread) {
             // Only the anchor (or the root, with inertia) moved: it moved during this step, so
             // its effect is spread over it as a constant drift rather than a jump at its start.
-            ra = (na - a) * inv_h;
-            rb = (nb - b) * inv_h;
+            ra = (na - ma) * inv_h;
+            rb = (nb - mb) * inv_h;
           } else {
             // A jump: a push or a pull of son pursuit (the joint's own), or the parent's jump
             // (driven, when a push step places the tree before integrating).

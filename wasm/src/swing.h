@@ -47,6 +47,18 @@ inline V3 swing_bar(float a, float b) {
   return V3{a * s.sinc, s.cos, b * s.sinc};
 }
 
+// swing_bar in float, to a few ulps of float (the polynomials of swing_of to x^12, truncation
+// below 1e-8): for the step's own estimates, where float rounding is below everything else.
+inline V3 swing_bar_f(float a, float b) {
+  const float u = 0.25f * (a * a + b * b), u2 = u * u, u4 = u2 * u2;
+  const float s = ((1.f - u * (1.f / 6.f)) + u2 * (1.f / 120.f - u * (1.f / 5040.f))) +
+                  u4 * ((1.f / 362880.f - u * (1.f / 39916800.f)) + u2 * (1.f / 6227020800.f));
+  const float c = ((1.f - u * 0.5f) + u2 * (1.f / 24.f - u * (1.f / 720.f))) +
+                  u4 * ((1.f / 40320.f - u * (1.f / 3628800.f)) + u2 * (1.f / 479001600.f));
+  const float sinc = s * c;
+  return V3{a * sinc, 1.f - 2.f * u * s * s, b * sinc};
+}
+
 // atan2(y, x) for y > 0, to 5e-10: t = min/max in [0, 1], moved to |t| <= tan(pi/8) by
 // atan t = pi/4 + atan((t - 1) / (t + 1)), then the series to t^19 (truncation < 5e-10).
 inline double atan2_up(double y, double x) {

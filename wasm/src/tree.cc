@@ -24,6 +24,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->offset, 3 * n);
   c.take(t->tail, 3 * n);
   c.take(t->tail_length, n);
+  c.take(t->inv_length2, n);
   c.take(t->rest, 4 * n);
   c.take(t->axes, 9 * n);
   c.take(t->params, n);
@@ -107,6 +108,7 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     }
     const double len = sqrt_d(d.tail[0] * d.tail[0] + d.tail[1] * d.tail[1] + d.tail[2] * d.tail[2]);
     t->tail_length[j] = float(len);
+    t->inv_length2[j] = 1.f / (t->tail_length[j] * t->tail_length[j]);
     const V3 u{float(d.tail[0] / len), float(d.tail[1] / len), float(d.tail[2] / len)};
     const Q4 rest = rotation_from_y(u);
     qstore(t->rest + 4 * j, rest);

@@ -1,7 +1,9 @@
 // Composition of whole trees (README, "Trees that settle on time"): under coupling 'tree' a tree
 // settles by its deadline T (the largest settling time of its non-kinematic joints), does not
-// amplify a push, converges at second order for short chains and under a moving root, and leaves
-// single pendulums and joints under kinematic parents bit for bit as coupling 'joint' has them.
+// amplify a push, converges at second order (short chains, the skeleton's hand hit, a moving root;
+// one step against two half steps), stays close to the fine motion under frame times that vary,
+// and leaves single pendulums and joints under kinematic parents bit for bit as coupling 'joint'
+// has them.
 // The measurements are measure.h's, which the pendula_composition tool (bench/composition.cc) uses
 // for the README's table.
 #include <gtest/gtest.h>
@@ -367,7 +369,7 @@ TEST(Composition, ConvergesAtSecondOrderForShortChains) {
   }
 }
 
-// 8. A moving root with inertia: the frame rate hardly changes the motion.
+// 8. A moving root with inertia: the frame rate hardly changes the motion, at second order.
 TEST(Composition, RootMotionWithInertiaConverges) {
   Scene s;
   auto r = pdltest::rope(10, 0.1, 0.5, 0.5);
@@ -376,13 +378,179 @@ TEST(Composition, RootMotionWithInertiaConverges) {
   s.root_amplitude = 0.3;
   s.seconds = 3;
   const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
-  const double d60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), fine);
   const double d30 = checked_distance(run(s, PDL_COUPLING_TREE, 30, true), fine);
-  std::printf("[ root     ] rope 10, inertia 0.5, root 0.3 m at 1 Hz: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm (ratio %.2f)\n",
-              d30 * 1e3, d60 * 1e3, d30 / d60);
+  const double d60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), fine);
+  const double d120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), fine);
+  const double order = std::log2(d60 / d120);
+  std::printf("[ root     ] rope 10, inertia 0.5, root 0.3 m at 1 Hz: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm, at 120 Hz %.3f mm (order 60/120 %.2f)\n",
+              d30 * 1e3, d60 * 1e3, d120 * 1e3, order);
   EXPECT_LE(d60, 10e-3) << "60 Hz is " << d60 * 1e3 << " mm from the 7200 Hz run";
   EXPECT_LE(d30, 4 * d60) << "30 Hz is " << d30 * 1e3 << " mm from the 7200 Hz run, more than 4x the 60 Hz "
                           << d60 * 1e3 << " mm";
+  EXPECT_GE(order, 1.8) << "log2(d60 / d120) = log2(" << d60 * 1e3 << " mm / " << d120 * 1e3 << " mm)";
+}
+
+// The 54-joint skeleton (fingers free) hit at the hand, as in the README's table.
+Scene hand_hit() {
+  Scene s;
+  s.trees.push_back(pdltest::skeleton(false));
+  s.pushes.push_back(push(0, 19, 0, 0.05, 0.05));
+  return s;
+}
+
+// 9. A branching tree: the skeleton's hand hit (short fingers under a fast hand) converges at
+// second order and is within 5 mm of the fine motion at 60 Hz.
+TEST(Composition, SkeletonHandHitConverges) {
+  const Scene s = hand_hit();
+  const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
+  const double d30 = checked_distance(run(s, PDL_COUPLING_TREE, 30, true), fine);
+  const double d60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), fine);
+  const double d120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), fine);
+  const double order = std::log2(d60 / d120);
+  std::printf("[ hand     ] skeleton 54, hand hit: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm, at 120 Hz %.3f mm (order 60/120 %.2f)\n",
+              d30 * 1e3, d60 * 1e3, d120 * 1e3, order);
+  EXPECT_LE(d60, 5e-3) << "60 Hz is " << d60 * 1e3 << " mm from the 7200 Hz run";
+  EXPECT_LE(d30, 4 * 5e-3) << "30 Hz is " << d30 * 1e3 << " mm from the 7200 Hz run";
+  EXPECT_GE(order, 1.8) << "log2(d60 / d120) = log2(" << d60 * 1e3 << " mm / " << d120 * 1e3 << " mm)";
+}
+
+// 10. Frame times that vary (uniform in 8-50 ms: a mean of 29 ms, and frames over maxStep take two
+// substeps) stay within 1.5x of the 60 Hz bounds (2 mm for the rope, 5 mm for the hand hit, 10 mm
+// under a moving root). Against the measured 60 Hz distances they are 1.5-2.4x (printed): about
+// what a second-order scheme gives for substeps of 22 ms on average against 16.7.
+TEST(Composition, VaryingFrameTimes) {
+  struct Case { std::string name; Scene scene; double bound; };
+  std::vector<Case> cases;
+  {
+    Scene s;
+    s.trees.push_back(pdltest::rope(10, 0.1, 0.3, 0.5));
+    s.pushes.push_back(push(0, 0, 0.01, 0, 0));
+    cases.push_back({"rope 10, top hit", s, 2e-3});
+    s.pushes[0] = push(0, 9, 0.02, 0, 0);
+    cases.push_back({"rope 10, tip hit", s, 2e-3});
+  }
+  cases.push_back({"skeleton 54, hand hit", hand_hit(), 5e-3});
+  {
+    Scene s;
+    auto r = pdltest::rope(10, 0.1, 0.5, 0.5);
+    for (auto& d : r) d.params.inertia = 0.5;
+    s.trees.push_back(r);
+    s.root_amplitude = 0.3;
+    s.seconds = 3;
+    cases.push_back({"rope 10, inertia 0.5, moving root", s, 10e-3});
+  }
+  for (const Case& c : cases) {
+    const Result fine = run(c.scene, PDL_COUPLING_TREE, kFine, true);
+    const double d60 = checked_distance(run(c.scene, PDL_COUPLING_TREE, 60, true), fine);
+    const double seconds = c.scene.seconds > 0 ? c.scene.seconds : c.scene.span * fine.max_deadline();
+    double worst = 0;
+    for (uint32_t seed : {1u, 2u, 3u}) {
+      const std::vector<double> times = pdltest::random_frame_times(seed, 0.008, 0.050, seconds);
+      const double d = checked_distance(pdltest::measure(c.scene, PDL_COUPLING_TREE, 0, true, nullptr, &times), fine);
+      worst = std::max(worst, d);
+    }
+    std::printf("[ varying  ] %s: distance from 7200 Hz with frames of 8-50 ms %.3f mm (worst of 3), at 60 Hz %.3f mm (ratio %.2f)\n",
+                c.name.c_str(), worst * 1e3, d60 * 1e3, worst / d60);
+    EXPECT_LE(worst, 1.5 * c.bound) << c.name << ": frames of 8-50 ms are " << worst * 1e3
+                                    << " mm from the 7200 Hz run, over 1.5x the 60 Hz bound " << c.bound * 1e3 << " mm";
+    EXPECT_LE(d60, c.bound) << c.name << ": 60 Hz is " << d60 * 1e3 << " mm from the 7200 Hz run";
+  }
+}
+
+// 11. Father pursuit is second order per step: one step of h and two of h / 2 from the same state
+// differ by O(h^3) (their ratio for h and h / 2 is 8 at third order, 4 at second).
+TEST(Composition, FatherPursuitIsThirdOrderPerStep) {
+  auto bent = pdltest::rope(2, 0.1, 0.3, 0.5);
+  bent[1].tail[0] = 0.07;
+  bent[1].tail[1] = -0.07;
+  bent[1].params.settling_time = 3.0;
+  std::vector<double> local;
+  for (double h : {1.0 / 60, 1.0 / 120, 1.0 / 240}) {
+    pdl_WorldDef wd = pdltest::world_def();
+    wd.sleep = 0;
+    pendula::World one(wd), two(wd);
+    pendula::Tree a = one.add_tree(bent.data(), 2), b = two.add_tree(bent.data(), 2);
+    ASSERT_TRUE(a && b);
+    for (auto* w : {&one, &two}) w->step(1e-6);
+    ASSERT_EQ(a.perturb(0, 0.03, 0, 0), PDL_OK);
+    ASSERT_EQ(b.perturb(0, 0.03, 0, 0), PDL_OK);
+    for (int k = 0; k < 60; ++k) { one.step(1.0 / 1200); two.step(1.0 / 1200); }  // the same state, mid-swing
+    one.step(h);
+    two.step(h / 2);
+    two.step(h / 2);
+    local.push_back(std::hypot(double(a.errors()[2]) - b.errors()[2], double(a.errors()[3]) - b.errors()[3]));
+  }
+  std::printf("[ local    ] one step of h against two of h / 2 (child error, rad): h = 1/60 %.3e, 1/120 %.3e, 1/240 %.3e\n",
+              local[0], local[1], local[2]);
+  EXPECT_GE(local[0] / local[1], 6.0) << "1/60 -> 1/120: " << local[0] << " -> " << local[1] << " rad";
+  EXPECT_GE(local[1] / local[2], 6.0) << "1/120 -> 1/240: " << local[1] << " -> " << local[2] << " rad";
+  EXPECT_GT(local[0], 1e-7) << "the comparison is vacuous: no difference at h = 1/60";
+}
+
+// 12. settleTime() forecasts the whole tree under coupling 'tree' (its driven parts, a push still to
+// come): read at the push, one frame later, and halfway, it matches the settle measured from the
+// frames that follow within one frame, for a rope hit at its top, the skeleton's hand hit and a
+// rope whose root turns (no inertia: the animation moves the frames the errors live in).
+TEST(Composition, SettleTimeForecastsTheTree) {
+  struct Case { std::string name; std::vector<pdl_JointDef> joints; int joint; double d[3]; double duration; bool turning; };
+  std::vector<Case> cases;
+  cases.push_back({"rope 10, top hit", pdltest::rope(10, 0.1, 0.3, 0.5), 0, {0.01, 0, 0}, 0, false});
+  cases.push_back({"rope 10, top pushed over 0.2 s", pdltest::rope(10, 0.1, 0.3, 0.5), 0, {0.02, 0, 0}, 0.2, false});
+  cases.push_back({"skeleton 54, hand hit", pdltest::skeleton(false), 19, {0, 0.05, 0.05}, 0, false});
+  cases.push_back({"rope 10, top hit, root turning", pdltest::rope(10, 0.1, 0.3, 0.5), 0, {0.01, 0, 0}, 0, true});
+  const double hz = 60, dt = 1 / hz;
+  for (const Case& c : cases) {
+    const int n = int(c.joints.size());
+    // The tree's peak error, as the core sees it (every substep): from the same scene at 7,200 Hz.
+    auto simulate = [&](double step_hz, int frames, std::vector<double>* largest, std::vector<double>* forecasts,
+                        const std::vector<int>& read_at) {
+      pdl_WorldDef wd = pdltest::world_def();
+      wd.sleep = 0;
+      pendula::World w(wd);
+      pendula::Tree t = w.add_tree(c.joints.data(), n);
+      EXPECT_TRUE(t) << c.name;
+      w.step(1e-6);
+      EXPECT_EQ(t.perturb(c.joint, c.d[0], c.d[1], c.d[2], c.duration), PDL_OK);
+      double time = 0;
+      for (int k = 0; k <= frames; ++k) {
+        if (std::find(read_at.begin(), read_at.end(), k) != read_at.end()) forecasts->push_back(t.settle_time());
+        if (k == frames) break;
+        time += 1 / step_hz;
+        if (c.turning) {
+          const double pos[3] = {0, 0, 0}, half = 0.25 * std::sin(2 * kPi * 0.5 * time);
+          const double rot[4] = {0, 0, std::sin(half), std::cos(half)};
+          pdl_Tree_SetRootTransform(t.id(), pos, rot);
+        }
+        w.step(1 / step_hz);
+        double m = 0;
+        for (int j = 0; j < n; ++j) m = std::max(m, std::hypot(double(t.errors()[2 * j]), double(t.errors()[2 * j + 1])));
+        largest->push_back(m);
+      }
+    };
+    double T = 0;  // the deadline: the largest settling time of a free joint
+    for (const auto& j : c.joints)
+      if (!j.params.kinematic) T = std::max(T, j.params.settling_time);
+    const int frames = int(std::lround(3 * T * hz));
+    std::vector<double> fine_err, fine_unused, err, forecast;
+    simulate(kFine, int(std::lround(3 * T * kFine)), &fine_err, &fine_unused, {});
+    const double band = pdltest::world_def().tolerance * *std::max_element(fine_err.begin(), fine_err.end());
+    const std::vector<int> reads = {0, 1, int(std::lround(0.5 * T * hz))};
+    simulate(hz, frames, &err, &forecast, reads);
+    int last = -1;
+    for (int k = 0; k < int(err.size()); ++k)
+      if (err[size_t(k)] > band) last = k;
+    // err[k] is at the end of frame k + 1: the tree is last seen outside the band at (last + 1) dt
+    // and inside from (last + 2) dt on, so it settles within that frame; the forecast must be
+    // within one frame of it.
+    for (size_t r = 0; r < reads.size(); ++r) {
+      const double lo = std::max(0.0, (last + 1 - reads[r]) * dt), hi = std::max(0.0, (last + 2 - reads[r]) * dt);
+      std::printf("[ forecast ] %s: settleTime() after %d frames %.4f s, measured between %.4f and %.4f s\n",
+                  c.name.c_str(), reads[r], forecast[r], lo, hi);
+      EXPECT_GE(forecast[r], lo - dt - 1e-9) << c.name << ", read after " << reads[r] << " frames";
+      EXPECT_LE(forecast[r], hi + dt + 1e-9) << c.name << ", read after " << reads[r] << " frames";
+    }
+    EXPECT_GT(last, 0) << c.name << ": never outside the band, the comparison is vacuous";
+  }
 }
 
 }  // namespace

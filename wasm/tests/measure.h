@@ -44,6 +44,7 @@ struct Result {
   std::vector<double> times;              // frame ends (recorded only when asked)
   std::vector<std::vector<float>> tails;  // per frame, every tree's tail positions
   std::vector<std::vector<float>> errors; // per frame, tree 0's signed errors a + b (one is 0 for a push in one plane)
+  std::vector<std::vector<float>> rotations;  // per frame, tree 0's output rotations (4 per joint)
   std::string failure;                    // what went wrong in the harness itself (empty: nothing)
   double max_deadline() const { return *std::max_element(deadline.begin(), deadline.end()); }
 };
@@ -52,9 +53,10 @@ inline double norm2(const float* e) { return std::hypot(double(e[0]), double(e[1
 
 // Steps the scene at `hz` under `coupling`, sleep off. record: keep every frame's tails and tree 0's
 // errors. true_peak: per tree, the peak error of the same scene at a fine step (the frames may step
-// over it).
+// over it). frame_times (or null): the length of every frame instead (hz is then ignored).
 inline Result measure(const Scene& s, int coupling, double hz, bool record = false,
-                      const std::vector<double>* true_peak = nullptr) {
+                      const std::vector<double>* true_peak = nullptr,
+                      const std::vector<double>* frame_times = nullptr) {
   pdl_WorldDef wd;
   pdl_DefaultWorldDef(&wd);
   wd.coupling = coupling;
@@ -112,9 +114,9 @@ inline Result measure(const Scene& s, int coupling, double hz, bool record = fal
   bool started = false;
   std::vector<std::vector<double>> frame_err;
   std::vector<double> ends;
-  const double dt = 1.0 / hz;
-  const int frames = int(std::lround(seconds * hz));
+  const int frames = frame_times ? int(frame_times->size()) : int(std::lround(seconds * hz));
   for (int k = 0; k < frames; ++k) {
+    const double dt = frame_times ? (*frame_times)[size_t(k)] : 1.0 / hz;
     t += dt;
     if (s.root_amplitude != 0) {
       const double pos[3] = {s.root_amplitude * std::sin(2 * kPi * t), 0, 0};
@@ -130,6 +132,8 @@ inline Result measure(const Scene& s, int coupling, double hz, bool record = fal
       std::vector<float> signed_errors(static_cast<size_t>(counts[0]), 0.f);
       for (int32_t j = 0; j < counts[0]; ++j) signed_errors[size_t(j)] = e0[2 * j] + e0[2 * j + 1];
       r.errors.push_back(signed_errors);
+      const float* q = pdl_Tree_GetView(ids[0], PDL_VIEW_OUTPUT_ROTATIONS);
+      r.rotations.emplace_back(q, q + 4 * counts[0]);
     }
     std::vector<double> fe(trees, 0.0);
     for (size_t k2 = 0; k2 < trees; ++k2) {
@@ -167,6 +171,52 @@ inline Result measure(const Scene& s, int coupling, double hz, bool record = fal
   r.dist_gain = start_dist > 0 ? max_dist / start_dist : 0;
   pdl_World_Destroy(w);
   return r;
+}
+
+// The angle between two rotations (quaternions, either sign), rad.
+inline double rotation_angle(const float* a, const float* b) {
+  const double d = std::abs(double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2] + double(a[3]) * b[3]);
+  return 2.0 * std::acos(std::min(1.0, d));
+}
+
+// Pops (issue 12, point 4): over every coarse frame after the first and every joint of tree 0, how
+// far the frame's output rotation change exceeds 1.25 x the fine run's change over the same
+// interval plus 0.05 rad (negative: within), where it is worst. Both runs recorded.
+struct Pop { double excess = -1e9; int joint = -1; double time = 0, coarse = 0, fine = 0; };
+inline Pop worst_pop(const Result& coarse, const Result& fine) {
+  Pop w;
+  size_t f = 0, prev = 0;
+  for (size_t k = 0; k < coarse.times.size(); ++k) {
+    while (f < fine.times.size() && fine.times[f] < coarse.times[k] - 1e-9) ++f;
+    if (f >= fine.times.size()) break;
+    if (k > 0) {
+      const size_t n = coarse.rotations[k].size() / 4;
+      for (size_t i = 0; i < n; ++i) {
+        const double c = rotation_angle(&coarse.rotations[k][4 * i], &coarse.rotations[k - 1][4 * i]);
+        const double g = rotation_angle(&fine.rotations[f][4 * i], &fine.rotations[prev][4 * i]);
+        const double e = c - (1.25 * g + 0.05);
+        if (e > w.excess) w = Pop{e, int(i), coarse.times[k], c, g};
+      }
+    }
+    prev = f;
+  }
+  return w;
+}
+
+// Frame times drawn uniformly from [lo, hi] s, each a whole number of kFine steps (so that the fine
+// run has a frame end at every one of theirs), until they cover `seconds`.
+inline std::vector<double> random_frame_times(uint32_t seed, double lo, double hi, double seconds) {
+  std::vector<double> out;
+  uint32_t x = seed ? seed : 1u;
+  const long a = std::lround(std::ceil(lo * kFine)), b = std::lround(std::floor(hi * kFine));
+  double sum = 0;
+  while (sum < seconds) {
+    x ^= x << 13; x ^= x >> 17; x ^= x << 5;  // xorshift32
+    const double dt = double(a + long(x % uint32_t(b - a + 1))) / kFine;
+    out.push_back(dt);
+    sum += dt;
+  }
+  return out;
 }
 
 // Largest distance between the coarse run's tails and the fine run's at the coarse frame ends (both
