@@ -1,7 +1,7 @@
 // composition.cc: measures how whole trees settle, amplify and converge (README, "Trees that settle
 // on time"). Every figure of that section comes from this program:
 //   cmake -S wasm -B build/native && cmake --build build/native --target pendula_composition
-//   build/native/pendula_composition [--plot DIR] [--tree-only]
+//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops]
 // For each scene it prints, under coupling 'tree' (the default) and 'joint' (ABI 7's): the
 // requested deadline T (the largest settling time), the whole-tree settle time after the push
 // (the last frame where some joint is outside tolerance x the tree's peak error since the push
@@ -9,6 +9,9 @@
 // largest at the end of the push step; the same for the mass points' distances from rest), and
 // the largest mass-point distance from the same scene stepped at 7,200 Hz, at 30, 60 and 120 Hz,
 // with the convergence order log2(d30 / d60) and log2(d60 / d120).
+// --pops adds the frame rotation check of short bars under fast parents (issue 12, point 4): for
+// each scene and frame rate, the worst excess of a frame's output rotation change over 1.25 x the
+// 7,200 Hz motion's change over the same interval plus 0.05 rad (within the check when negative).
 // --plot DIR writes the joint errors (signed: the push is in one swing plane) of a 10-joint rope hit
 // at its top, both couplings, as CSV (node scripts/plot-composition.mjs DIR draws them).
 #include <algorithm>
@@ -28,6 +31,8 @@ namespace {
 
 using pdltest::kFine;
 using pdltest::measure;
+using pdltest::Pop;
+using pdltest::Push;
 using pdltest::push;
 using pdltest::Result;
 using pdltest::Scene;
@@ -103,14 +108,43 @@ void print_row(Scene s, int coupling) {
   std::fflush(stdout);
 }
 
+void print_pops() {
+  struct Case { std::string name; std::vector<pdl_JointDef> joints; Push hit; };
+  const std::vector<Case> cases = {
+      {"skeleton 54 (fingers free), hand pushed 0.22 m", pdltest::skeleton(false), push(0, 19, 0, 0.1, 0.2)},
+      {"skeleton 54 (fingers free), hand pushed 0.40 m", pdltest::skeleton(false), push(0, 19, 0, 0.2, 0.35)},
+      {"skeleton 54 (fingers free), forearm pushed 0.32 m", pdltest::skeleton(false), push(0, 18, 0, 0.1, 0.3)},
+      {"octopus (taper 0.93), tentacle base pushed 0.32 m", pdltest::octopus(1.2, 0.25, 0.93), push(0, 1, 0, 0.3, 0.1)},
+      {"octopus (taper 0.93), mid-tentacle pushed 0.32 m", pdltest::octopus(1.2, 0.25, 0.93), push(0, 9, 0.1, 0.3, 0)},
+      {"rope 10, zeta 0.1, top pushed 0.1 m", pdltest::rope(10, 0.1, 0.1, 0.5), push(0, 0, 0.1, 0, 0)},
+      {"rope 10, zeta 0.1, top pushed 0.3 m", pdltest::rope(10, 0.1, 0.1, 0.5), push(0, 0, 0.3, 0, 0)},
+  };
+  std::printf("\n| scene (frames over 1.5 s) | coupling | worst excess at 30 Hz (rad) | at 60 Hz (rad) | worst at 60 Hz: joint, frame change / fine change (rad) |\n");
+  std::printf("|---|---|---|---|---|\n");
+  for (const Case& c : cases)
+    for (int coupling : {PDL_COUPLING_TREE, PDL_COUPLING_JOINT}) {
+      Scene s;
+      s.trees.push_back(c.joints);
+      s.pushes.push_back(c.hit);
+      s.seconds = 1.5;
+      const Result fine = measure(s, coupling, kFine, true);
+      const Pop p30 = pdltest::worst_pop(measure(s, coupling, 30, true), fine);
+      const Pop p60 = pdltest::worst_pop(measure(s, coupling, 60, true), fine);
+      std::printf("| %s | %s | %+.3f | %+.3f | %d, %.3f / %.3f |\n", c.name.c_str(), coupling_name(coupling), p30.excess,
+                  p60.excess, p60.joint, p60.coarse, p60.fine);
+    }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const char* plot = nullptr;
-  bool joint = true;
+  bool joint = true, pops = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--plot") && i + 1 < argc) plot = argv[++i];
     else if (!std::strcmp(argv[i], "--tree-only")) joint = false;
+    else if (!std::strcmp(argv[i], "--pops")) pops = true;
   }
   std::printf("| scene | coupling | T (s) | settled after (s, / T) | error gain | distance gain | 30 Hz (mm) | 60 Hz (mm) | 120 Hz (mm) | order 30/60 | order 60/120 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -118,6 +152,7 @@ int main(int argc, char** argv) {
     print_row(s, PDL_COUPLING_TREE);
     if (joint) print_row(s, PDL_COUPLING_JOINT);
   }
+  if (pops) print_pops();
   if (plot) {
     Scene s;
     s.trees.push_back(pdltest::rope(10, 0.1, 0.3, 0.5));
