@@ -32,7 +32,6 @@ namespace {
 using pdltest::kFine;
 using pdltest::measure;
 using pdltest::Pop;
-using pdltest::Push;
 using pdltest::push;
 using pdltest::Result;
 using pdltest::Scene;
@@ -109,29 +108,15 @@ void print_row(Scene s, int coupling) {
 }
 
 void print_pops() {
-  struct Case { std::string name; std::vector<pdl_JointDef> joints; Push hit; };
-  const std::vector<Case> cases = {
-      {"skeleton 54 (fingers free), hand pushed 0.22 m", pdltest::skeleton(false), push(0, 19, 0, 0.1, 0.2)},
-      {"skeleton 54 (fingers free), hand pushed 0.40 m", pdltest::skeleton(false), push(0, 19, 0, 0.2, 0.35)},
-      {"skeleton 54 (fingers free), forearm pushed 0.32 m", pdltest::skeleton(false), push(0, 18, 0, 0.1, 0.3)},
-      {"octopus (taper 0.93), tentacle base pushed 0.32 m", pdltest::octopus(1.2, 0.25, 0.93), push(0, 1, 0, 0.3, 0.1)},
-      {"octopus (taper 0.93), mid-tentacle pushed 0.32 m", pdltest::octopus(1.2, 0.25, 0.93), push(0, 9, 0.1, 0.3, 0)},
-      {"rope 10, zeta 0.1, top pushed 0.1 m", pdltest::rope(10, 0.1, 0.1, 0.5), push(0, 0, 0.1, 0, 0)},
-      {"rope 10, zeta 0.1, top pushed 0.3 m", pdltest::rope(10, 0.1, 0.1, 0.5), push(0, 0, 0.3, 0, 0)},
-  };
-  std::printf("\n| scene (frames over 1.5 s) | coupling | worst excess at 30 Hz (rad) | at 60 Hz (rad) | worst at 60 Hz: joint, frame change / fine change (rad) |\n");
-  std::printf("|---|---|---|---|---|\n");
-  for (const Case& c : cases)
+  std::printf("\n| scene (frames over 1.5 s) | coupling | worst excess at 30 Hz (rad) | at 60 Hz (rad) | worst at 60 Hz: joint, frame change / fine change (rad) | largest error jump in a frame, 30 / 60 Hz (rad) |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (const Scene& s : pdltest::pop_scenes())
     for (int coupling : {PDL_COUPLING_TREE, PDL_COUPLING_JOINT}) {
-      Scene s;
-      s.trees.push_back(c.joints);
-      s.pushes.push_back(c.hit);
-      s.seconds = 1.5;
       const Result fine = measure(s, coupling, kFine, true);
       const Pop p30 = pdltest::worst_pop(measure(s, coupling, 30, true), fine);
       const Pop p60 = pdltest::worst_pop(measure(s, coupling, 60, true), fine);
-      std::printf("| %s | %s | %+.3f | %+.3f | %d, %.3f / %.3f |\n", c.name.c_str(), coupling_name(coupling), p30.excess,
-                  p60.excess, p60.joint, p60.coarse, p60.fine);
+      std::printf("| %s | %s | %+.3f | %+.3f | %d, %.3f / %.3f | %.2f / %.2f |\n", s.name.c_str(), coupling_name(coupling),
+                  p30.excess, p60.excess, p60.joint, p60.coarse, p60.fine, p30.jump, p60.jump);
     }
   std::fflush(stdout);
 }

@@ -190,6 +190,21 @@ inline V3 drag_bar(V3 bar, V3 move, float len) {
   return V3{float(-ux * cos1 + px * across), float(-uy * cos1 + py * across), float(-uz * cos1 + pz * across)};
 }
 
+// The swing error of a direction near the antipode of the target can be taken from either side:
+// (na, nb) with |n| = theta, or the opposite vector of length 2 pi - theta. A change of more than
+// pi from the error (ra, rb) it comes from would cross the antipode, which a bar under maxAngle
+// <= pi - 0.01 cannot reach moving continuously: then the other side is kept (and the limit holds
+// the bar on it).
+inline void keep_side(float ra, float rb, float* na, float* nb) {
+  const float da = *na - ra, db = *nb - rb;
+  if (da * da + db * db <= float(kPi * kPi)) return;
+  const float m = sqrt_f(*na * *na + *nb * *nb);
+  if (!(m > 0.f)) return;
+  const float k = (m - float(2.0 * kPi)) / m;  // the other side: length 2 pi - m, opposite
+  const float oa = *na * k - ra, ob = *nb * k - rb;
+  if (oa * oa + ob * ob < da * da + db * db) { *na *= k; *nb *= k; }
+}
+
 // A world vector in joint frame G (target frame f, rest axes `axes`), and back from G to F.
 inline V3 to_g(Q4 f, const float* axes, V3 v) {
   const V3 vf = qrot(qconj(f), v);
@@ -487,6 +502,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         if (dot(dg, dg) > 1e-12f * len * len) {
           float na, nb;
           swing_error(dg, &na, &nb);
+          if (coupled) keep_side(spread ? ma : a, spread ? mb : b, &na, &nb);
           if (spread) {
             // Only the anchor (or the root, with inertia) moved: it moved during this step, so
             // its effect is spread over it as a constant drift rather than a jump at its start.

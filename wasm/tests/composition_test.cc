@@ -553,4 +553,47 @@ TEST(Composition, SettleTimeForecastsTheTree) {
   }
 }
 
+// 13. No swing error jumps across the antipode: short bars under fast parents (the README's pop
+// scenes) at 30 and 60 Hz never change their error (a, b) by more than pi in a frame under
+// coupling 'tree'. Control: coupling 'joint' (which keeps ABI 7's geometry) does.
+TEST(Composition, NoSwingErrorCrossesTheAntipode) {
+  double joint_worst = 0;
+  for (const Scene& s : pdltest::pop_scenes())
+    for (double hz : {30.0, 60.0}) {
+      const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
+      const pdltest::Pop tree = pdltest::worst_pop(run(s, PDL_COUPLING_TREE, hz, true), fine);
+      const pdltest::Pop joint = pdltest::worst_pop(run(s, PDL_COUPLING_JOINT, hz, true), run(s, PDL_COUPLING_JOINT, kFine, true));
+      joint_worst = std::max(joint_worst, joint.jump);
+      std::printf("[ antipode ] %s, %.0f Hz: largest error change in a frame %.3f rad ('joint': %.3f)\n", s.name.c_str(), hz,
+                  tree.jump, joint.jump);
+      EXPECT_LE(tree.jump, kPi) << s.name << " at " << hz << " Hz";
+    }
+  EXPECT_GT(joint_worst, kPi) << "control: coupling 'joint' was expected to cross the antipode in some scene";
+
+  // A bar pushed up to 2.94 rad from its target (hanging down, now nearly up), then its anchor
+  // moved across under it: the held mass is seen past the antipode. 'tree' keeps the side (the
+  // limit holds the bar there); 'joint' flips to the other side, a 6 rad jump of its error.
+  for (int coupling : {PDL_COUPLING_TREE, PDL_COUPLING_JOINT}) {
+    pdl_WorldDef wd = pdltest::world_def();
+    wd.sleep = 0;
+    wd.coupling = coupling;
+    pendula::World w(wd);
+    const auto joints = pdltest::rope(2, 0.1, 0.3, 0.5);
+    pendula::Tree t = w.add_tree(joints.data(), 2);
+    ASSERT_TRUE(t);
+    w.step(1e-6);
+    ASSERT_EQ(t.perturb(1, 0.004, 0.2, 0), PDL_OK);
+    w.step(1.0 / 60);
+    const float a0 = t.errors()[2], b0 = t.errors()[3];
+    ASSERT_GT(std::hypot(a0, b0), 2.9) << "the set-up did not turn the bar near its antipode";
+    ASSERT_EQ(t.perturb(0, 0.04, 0, 0), PDL_OK);
+    w.step(1.0 / 60);
+    const double change = std::hypot(double(t.errors()[2]) - a0, double(t.errors()[3]) - b0);
+    std::printf("[ antipode ] bar near its antipode, anchor moved across: error change %.3f rad (coupling '%s')\n", change,
+                coupling == PDL_COUPLING_TREE ? "tree" : "joint");
+    if (coupling == PDL_COUPLING_TREE) EXPECT_LE(change, kPi);
+    else EXPECT_GT(change, kPi) << "control: coupling 'joint' was expected to flip across the antipode";
+  }
+}
+
 }  // namespace

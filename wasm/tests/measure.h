@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pendula/pendula.h"
+#include "scenes.h"
 
 namespace pdltest {
 
@@ -45,6 +46,7 @@ struct Result {
   std::vector<std::vector<float>> tails;  // per frame, every tree's tail positions
   std::vector<std::vector<float>> errors; // per frame, tree 0's signed errors a + b (one is 0 for a push in one plane)
   std::vector<std::vector<float>> rotations;  // per frame, tree 0's output rotations (4 per joint)
+  std::vector<std::vector<float>> swings;     // per frame, tree 0's errors (a, b per joint)
   std::string failure;                    // what went wrong in the harness itself (empty: nothing)
   double max_deadline() const { return *std::max_element(deadline.begin(), deadline.end()); }
 };
@@ -134,6 +136,7 @@ inline Result measure(const Scene& s, int coupling, double hz, bool record = fal
       r.errors.push_back(signed_errors);
       const float* q = pdl_Tree_GetView(ids[0], PDL_VIEW_OUTPUT_ROTATIONS);
       r.rotations.emplace_back(q, q + 4 * counts[0]);
+      r.swings.emplace_back(e0, e0 + 2 * counts[0]);
     }
     std::vector<double> fe(trees, 0.0);
     for (size_t k2 = 0; k2 < trees; ++k2) {
@@ -182,7 +185,9 @@ inline double rotation_angle(const float* a, const float* b) {
 // Pops (issue 12, point 4): over every coarse frame after the first and every joint of tree 0, how
 // far the frame's output rotation change exceeds 1.25 x the fine run's change over the same
 // interval plus 0.05 rad (negative: within), where it is worst. Both runs recorded.
-struct Pop { double excess = -1e9; int joint = -1; double time = 0, coarse = 0, fine = 0; };
+// jump: the largest change of a joint's swing error (a, b) in one frame, rad; more than pi would
+// cross the antipode (the error of the same direction taken from the other side).
+struct Pop { double excess = -1e9; int joint = -1; double time = 0, coarse = 0, fine = 0, jump = 0; };
 inline Pop worst_pop(const Result& coarse, const Result& fine) {
   Pop w;
   size_t f = 0, prev = 0;
@@ -195,12 +200,49 @@ inline Pop worst_pop(const Result& coarse, const Result& fine) {
         const double c = rotation_angle(&coarse.rotations[k][4 * i], &coarse.rotations[k - 1][4 * i]);
         const double g = rotation_angle(&fine.rotations[f][4 * i], &fine.rotations[prev][4 * i]);
         const double e = c - (1.25 * g + 0.05);
-        if (e > w.excess) w = Pop{e, int(i), coarse.times[k], c, g};
+        if (e > w.excess) w = Pop{e, int(i), coarse.times[k], c, g, w.jump};
+        const float* s1 = &coarse.swings[k][2 * i];
+        const float* s0 = &coarse.swings[k - 1][2 * i];
+        w.jump = std::max(w.jump, std::hypot(double(s1[0]) - s0[0], double(s1[1]) - s0[1]));
       }
     }
     prev = f;
   }
   return w;
+}
+
+// A 10 cm bar hanging down with a 2 cm bar folded back up at its end (zeta 0.3, Ts 0.3 s): pushing
+// the first one up moves the second's anchor past its mass, toward its target's antipode.
+inline std::vector<pdl_JointDef> folded() {
+  std::vector<pdl_JointDef> j = rope(2, 0.1, 0.3, 0.3);
+  j[1].tail[1] = 0.02;
+  return j;
+}
+
+// Short bars under fast parents (issue 12, point 4), 1.5 s each: the skeleton's free fingers under a
+// hand or forearm push, the octopus's tapering tentacles, an underdamped rope pushed at its top.
+inline std::vector<Scene> pop_scenes() {
+  struct Case { const char* name; std::vector<pdl_JointDef> joints; Push hit; };
+  const Case cases[] = {
+      {"skeleton 54 (fingers free), hand pushed 0.22 m", skeleton(false), push(0, 19, 0, 0.1, 0.2)},
+      {"skeleton 54 (fingers free), hand pushed 0.40 m", skeleton(false), push(0, 19, 0, 0.2, 0.35)},
+      {"skeleton 54 (fingers free), forearm pushed 0.32 m", skeleton(false), push(0, 18, 0, 0.1, 0.3)},
+      {"octopus (taper 0.93), tentacle base pushed 0.32 m", octopus(1.2, 0.25, 0.93), push(0, 1, 0, 0.3, 0.1)},
+      {"octopus (taper 0.93), mid-tentacle pushed 0.32 m", octopus(1.2, 0.25, 0.93), push(0, 9, 0.1, 0.3, 0)},
+      {"rope 10, zeta 0.1, top pushed 0.1 m", rope(10, 0.1, 0.1, 0.5), push(0, 0, 0.1, 0, 0)},
+      {"rope 10, zeta 0.1, top pushed 0.3 m", rope(10, 0.1, 0.1, 0.5), push(0, 0, 0.3, 0, 0)},
+      {"2 cm bar folded back on a 10 cm bar, pushed 0.25 m up past it", folded(), push(0, 0, 0.05, 0.25, 0.02)},
+  };
+  std::vector<Scene> out;
+  for (const Case& c : cases) {
+    Scene s;
+    s.name = c.name;
+    s.trees.push_back(c.joints);
+    s.pushes.push_back(c.hit);
+    s.seconds = 1.5;
+    out.push_back(s);
+  }
+  return out;
 }
 
 // Frame times drawn uniformly from [lo, hi] s, each a whole number of kFine steps (so that the fine
