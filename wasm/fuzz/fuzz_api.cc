@@ -21,8 +21,10 @@ struct Input {
   int32_t small(int32_t n) { return n > 0 ? int32_t(byte() % uint32_t(n)) : 0; }
   // Mostly interesting values, sometimes raw bits.
   double number() {
+    // (with the edges of the parameter ranges and the stiff Verlet cases of issue 16: zeta 300 or
+    // 1000 with settling times of 5-20 ms, maxStep 0.8)
     static const double table[] = {0.0, -0.0, 1.0, -1.0, 0.5, 1e-7, 1e-3, 0.05, 0.3, 3.2, 1e3, 1e6, 2e6,
-                                   1e300, NAN, INFINITY, -INFINITY, 1.0 / 60, 0.7, 2.0};
+                                   1e300, NAN, INFINITY, -INFINITY, 1.0 / 60, 0.7, 2.0, 300.0, 0.005, 0.02, 0.8};
     const uint8_t k = byte();
     if (k < 200) return table[k % (sizeof(table) / sizeof(table[0]))] * (k & 0x40 ? -1.0 : 1.0);
     uint32_t bits = 0;

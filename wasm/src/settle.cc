@@ -9,6 +9,7 @@ namespace {
 // the response from the current state is inside the band (then it stays inside for good).
 double joint_settle_time(double w0, double zeta, double ts, const float* e, const float* v, double band) {
   double a = e[0], b = e[1], va = v[0], vb = v[1];
+  if (!is_finite(a + b + va + vb)) return kInf;  // a broken state never settles
   if (a == 0.0 && b == 0.0 && va == 0.0 && vb == 0.0) return 0.0;
   if (!(band > 0.0)) return kInf;
   double step = ts / 400.0;
@@ -44,7 +45,7 @@ double free_settle_time(const Tree* t, int32_t joint, double band) {
     if (t->params[i].kinematic) continue;
     const double s = joint_settle_time(t->w0[i], t->params[i].damping_ratio, t->params[i].settling_time,
                                        t->err + 2 * i, t->rate + 2 * i, band);
-    if (s > worst) worst = s;
+    if (!(s <= worst)) worst = s;  // (NaN wins)
   }
   return worst;
 }
@@ -69,7 +70,20 @@ bool any_driven(const Tree* t) {
 
 }  // namespace
 
+namespace {
+
+// Every error, rate, driven part and the peak are finite.
+bool finite_state(const Tree* t) {
+  if (!is_finite(t->peak)) return false;
+  for (int32_t i = 0; i < 2 * t->count; ++i)  // (a sum of four floats in double cannot overflow)
+    if (!is_finite(double(t->err[i]) + t->rate[i] + t->drv[i] + t->drv_rate[i])) return false;
+  return true;
+}
+
+}  // namespace
+
 double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
+  if (!finite_state(t)) return kInf;  // a broken state never settles (nor reports it has)
   const bool push_pending = tree_has_pushes(t);
   if (wd.coupling == PDL_COUPLING_JOINT || (!push_pending && !any_driven(t))) {
     if (push_pending) return kInf;  // a push is still to come

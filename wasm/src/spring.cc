@@ -159,7 +159,7 @@ int verlet_substeps(double w0, double zeta, double h) {
   const double by_frequency = w0 * h / 0.5, by_damping = 2.0 * zeta * w0 * h;
   const double n = by_frequency > by_damping ? by_frequency : by_damping;
   if (!(n > 1.0)) return 1;
-  if (n > 1e6) return 1000000;
+  if (n > double(kMaxVerletSubsteps)) return 0;
   const double c = floor_d(n);
   return int(c < n ? c + 1.0 : c);
 }

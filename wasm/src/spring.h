@@ -37,7 +37,10 @@ double response_bound(double w0, double zeta, double x, double v);
 // damper needs): x1 = 2 x - x_prev + h^2 a, v = (x - x_prev) / h, substepped so that
 // w0 h <= 0.5 (its stability needs w0 h < 2 undamped; 0.5 keeps the damping honest) and
 // 2 zeta w0 h <= 1 (the explicit damper diverges beyond c h = 2: a property test found it at
-// zeta = 2.25 with w0 h = 0.5).
+// zeta = 2.25 with w0 h = 0.5). 0 when that takes more than kMaxVerletSubsteps: the step then
+// integrates the joint exactly (the explicit scheme has no stable step that cheap; past a cap it
+// would diverge to NaN, as it did at the former cap of 1e6 for zeta 1000 and Ts 0.02 s).
+constexpr int kMaxVerletSubsteps = 10000;
 int verlet_substeps(double w0, double zeta, double h);
 // force: a constant acceleration of the error over the step (wind), rad/s^2.
 void verlet_step(float w0, float zeta, float h, int substeps, float force, float* x, float* v);

@@ -68,7 +68,15 @@ constexpr float kMinDriftStep = 1e-9f;
 inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float fa, float fb,
                       float ra, float rb, float* a, float* b, float* va, float* vb) {
   const pdl_JointParams& p = t->params[i];
-  if (wd.integrator == PDL_INTEGRATOR_EXACT) {
+  bool exact = wd.integrator == PDL_INTEGRATOR_EXACT;
+  if (!exact) {
+    if (t->verlet_h[i] != h) {
+      t->verlet_n[i] = verlet_substeps(t->w0[i], p.damping_ratio, h);
+      t->verlet_h[i] = h;
+    }
+    exact = t->verlet_n[i] == 0;  // too stiff for the explicit scheme over this step: exactly instead
+  }
+  if (exact) {
     if (t->phi_h[i] != h) {
       t->phi[i] = exact_transition(t->w0[i], p.damping_ratio, h);
       t->phi_h[i] = h;
@@ -81,10 +89,6 @@ inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float
     const float vb1 = m.p10 * *b + m.p11 * *vb + m.d1 * rb + m.f1 * fb;
     *a = a1; *va = va1; *b = b1; *vb = vb1;
   } else {
-    if (t->verlet_h[i] != h) {
-      t->verlet_n[i] = verlet_substeps(t->w0[i], p.damping_ratio, h);
-      t->verlet_h[i] = h;
-    }
     // The paper's scheme takes the pursuit as a jump at the start of the step.
     *a += ra * h;
     *b += rb * h;
@@ -627,8 +631,9 @@ bool try_sleep(Tree* t) {
     const float lim = kSleepAngle * float(t->w0[i]);
     const float* e = t->err + 2 * i;
     const float* v = t->rate + 2 * i;
-    if (e[0] * e[0] + e[1] * e[1] > kSleepAngle * kSleepAngle) return false;
-    if (v[0] * v[0] + v[1] * v[1] > lim * lim) return false;
+    // (Written so that NaN compares as not settled: a broken state must never snap to rest.)
+    if (!(e[0] * e[0] + e[1] * e[1] <= kSleepAngle * kSleepAngle)) return false;
+    if (!(v[0] * v[0] + v[1] * v[1] <= lim * lim)) return false;
   }
   memset(t->err, 0, sizeof(float) * 2 * size_t(t->count));
   memset(t->rate, 0, sizeof(float) * 2 * size_t(t->count));

@@ -1,0 +1,88 @@
+// Reliability, second pass (issue 16): each test here failed on the main it was filed against.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core.h"
+#include "scenes.h"
+#include "testing.h"
+
+namespace {
+
+// Every output view of the tree is finite; returns the count of non-finite values.
+int non_finite(const pendula::Tree& t, int n) {
+  int bad = 0;
+  for (int v : {PDL_VIEW_OUTPUT_ROTATIONS, PDL_VIEW_TAIL_POSITIONS, PDL_VIEW_JOINT_POSITIONS, PDL_VIEW_ERRORS, PDL_VIEW_RATES}) {
+    const int per = v == PDL_VIEW_OUTPUT_ROTATIONS ? 4 : v == PDL_VIEW_ERRORS || v == PDL_VIEW_RATES ? 2 : 3;
+    const float* x = pdl_Tree_GetView(t.id(), v);
+    for (int i = 0; i < per * n; ++i) bad += std::isfinite(x[i]) ? 0 : 1;
+  }
+  return bad;
+}
+
+// 1. Verlet at the edges of the accepted parameters: a joint so stiff that the explicit scheme
+// would need more than kMaxVerletSubsteps substeps in a step is integrated exactly, never to NaN.
+// (Filed: 29 of 120 frames NaN for the first case; the former cap of 1e6 substeps diverged.)
+TEST(Reliability, VerletStaysFiniteAtItsEdges) {
+  struct Case { std::string name; double ts, zeta, max_step, dt; int frames; };
+  const Case cases[] = {
+      {"joint 2: Ts 0.02 s, zeta 1000, 60 Hz", 0.02, 1000, 1.0 / 30, 1.0 / 60, 120},
+      {"joint 2: Ts 5 ms, zeta 300, 60 Hz", 0.005, 300, 1.0 / 30, 1.0 / 60, 120},
+      {"joint 2: Ts 1 ms, zeta 1e-3, maxStep 1 s, 1 s steps", 1e-3, 1e-3, 1.0, 1.0, 20},
+      {"joint 2: Ts 1 ms, zeta 1e-3, maxStep 0.8 s, 0.8 s steps", 1e-3, 1e-3, 0.8, 0.8, 20},
+  };
+  for (const Case& c : cases) {
+    pdl_WorldDef wd = pdltest::world_def(PDL_INTEGRATOR_VERLET);
+    wd.max_step = c.max_step;
+    pendula::World w(wd);
+    auto joints = pdltest::rope(4, 0.1, 0.5, 0.5);
+    joints[2].params.settling_time = c.ts;
+    joints[2].params.damping_ratio = c.zeta;
+    pendula::Tree t = w.add_tree(joints.data(), 4);
+    ASSERT_TRUE(t) << c.name;
+    ASSERT_EQ(t.perturb(3, 0.2, 0, 0, 0.5), PDL_OK) << c.name;
+    int bad_frames = 0;
+    double largest = 0;
+    for (int f = 0; f < c.frames; ++f) {
+      w.step(c.dt);
+      if (non_finite(t, 4)) ++bad_frames;
+      for (int j = 0; j < 4; ++j) largest = std::max(largest, pdltest::swing_angle(t, j));
+    }
+    std::printf("[ verlet   ] %s: %d non-finite frames of %d, largest swing %.3f rad\n", c.name.c_str(), bad_frames,
+                c.frames, largest);
+    EXPECT_EQ(bad_frames, 0) << c.name;
+    EXPECT_GT(largest, 0.01) << c.name << ": the push moved nothing, the check is vacuous";
+  }
+  // Ordinary joints keep the paper's scheme: a few substeps, not the fallback.
+  EXPECT_EQ(pdl::verlet_substeps(100.0, 0.5, 1.0 / 30), 7);
+  EXPECT_EQ(pdl::verlet_substeps(1e6, 1000.0, 1.0 / 60), 0);  // past kMaxVerletSubsteps: exactly
+}
+
+// 2. NaN is never "settled": not by the sleep test (which snapped the tree to rest, hiding it), not
+// by settleTime() / isSettled() (0, settled, for a NaN tree). A NaN state cannot come from an accepted input any more,
+// so it is planted in the core's storage.
+TEST(Reliability, NaNIsNeverSettled) {
+  for (int coupling : {PDL_COUPLING_TREE, PDL_COUPLING_JOINT}) {
+    pdl_WorldDef wd = pdltest::world_def();
+    wd.coupling = coupling;
+    pendula::World w(wd);
+    auto joints = pdltest::rope(3, 0.1, 0.5, 0.5);
+    pendula::Tree t = w.add_tree(joints.data(), 3);
+    ASSERT_TRUE(t);
+    w.step(1.0 / 60);
+    pdl::Tree* core = pdl::get_tree(t.id());
+    ASSERT_NE(core, nullptr);
+    core->err[2] = std::numeric_limits<float>::quiet_NaN();  // joint 1's error
+    core->awake = 1;
+    EXPECT_EQ(t.settle_time(), std::numeric_limits<double>::infinity()) << "coupling " << coupling;
+    EXPECT_EQ(t.settle_time(1), std::numeric_limits<double>::infinity()) << "coupling " << coupling;
+    w.step(1.0 / 60);  // every other joint at rest: the sleep test used to pass NaN as "below"
+    EXPECT_EQ(pdl_Tree_IsSleeping(t.id()), 0) << "coupling " << coupling << ": a NaN tree went to sleep";
+  }
+}
+
+}  // namespace
