@@ -42,6 +42,26 @@ pdl_WorldId worlds[kWorlds];
 pdl_TreeId trees[kTrees];
 pdl_ClothId cloths[kCloths];
 
+// Recomputes a snapshot's checksum as snapshot.cc does (FNV-1a over 32-bit words of [0, 16) and
+// [24, n), then an avalanche), so that a mutated buffer reaches the checks of its values.
+void reseal(unsigned char* b, int32_t n) {
+  uint64_t h = 14695981039346656037ull;
+  auto words = [&](size_t from, size_t to) {
+    for (size_t i = from; i + 4 <= to; i += 4) {
+      uint32_t w;
+      memcpy(&w, b + i, 4);
+      h ^= w;
+      h *= 1099511628211ull;
+    }
+  };
+  words(0, 16);
+  words(24, size_t(n));
+  h ^= h >> 33; h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33; h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  memcpy(b + 16, &h, 8);
+}
+
 void check_tree(pdl_TreeId t) {
   const int32_t n = pdl_Tree_JointCount(t);
   if (n < 0) return;  // destroyed (by its world, say): fine
@@ -176,11 +196,17 @@ void run(Input& in) {
         if (n > 0 && n <= int32_t(sizeof snap) && pdl_World_Snapshot(w, snap, n) == PDL_OK) snap_bytes = n;
         break;
       }
-      case 14: {  // restore it into any world, at times with a bit flipped or cut short: refused,
-                  // or every tree finite and within its limits
+      case 14: {  // restore it into any world, at times with a bit flipped or cut short (and its
+                  // checksum recomputed, so that the field checks are reached): refused, or every
+                  // tree finite and within its limits
         int32_t n = snap_bytes;
         const uint8_t how = in.byte();
         if ((how & 1) && n > 0) snap[(in.byte() * 97) % n] ^= uint8_t(1u << (in.byte() & 7));
+        if ((how & 4) && n >= 24) {  // a word set to an interesting value, anywhere
+          const float f = float(in.number());
+          memcpy(snap + 4 * ((size_t(in.byte()) * 251 + in.byte()) % size_t(n / 4)), &f, 4);
+        }
+        if (how & 12) reseal(snap, n);
         if (how & 2) n = in.small(n + 1);
         pdl_World_Restore(worlds[in.small(kWorlds)], snap, n);
         for (auto t : trees) check_tree(t);

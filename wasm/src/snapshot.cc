@@ -45,6 +45,8 @@ enum Kind : uint8_t {
   kRotation,  // finite, unit length within kUnitSlack (products of normalised rotations)
 };
 constexpr double kValueLimit = 1e15;  // m, rad: far beyond any pose, far below a float square's overflow
+constexpr double kRootLimit = 1e6;  // m, a root position as pdl_Tree_SetRootTransform takes it
+constexpr double kPushLimit = 1e6;  // m, a push under way as pdl_Tree_Perturb sums it
 constexpr double kUnitSlack = 0.5;  // rounding drifts by ~1e-7 per product; 0.5 still rules out overflow
 struct FloatArray {
   float* Tree::*member;
@@ -140,8 +142,8 @@ pdl_Status bad_state(int32_t tree, int32_t joint) {
   return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_STATE, joint, tree);
 }
 
-bool values_ok(const double* v, int n) {
-  for (int c = 0; c < n; ++c) if (!is_finite(v[c]) || abs_d(v[c]) > kValueLimit) return false;
+bool values_ok(const double* v, int n, double limit) {
+  for (int c = 0; c < n; ++c) if (!is_finite(v[c]) || abs_d(v[c]) > limit) return false;
   return true;
 }
 float float_at(const unsigned char* p, size_t i) {
@@ -168,6 +170,7 @@ struct TreeScalars {
   int32_t iterations, aggregate, awake, integrated;
   float peak, quiet;
   int32_t fresh;
+  uint32_t reserved;
 };
 
 TreeScalars read_scalars(Reader& r) {
@@ -183,7 +186,7 @@ TreeScalars read_scalars(Reader& r) {
   s.peak = r.get<float>();
   s.quiet = r.get<float>();
   s.fresh = r.get<int32_t>();
-  r.get<uint32_t>();  // reserved
+  s.reserved = r.get<uint32_t>();
   return s;
 }
 
@@ -210,11 +213,14 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
   if (bytes < int32_t(kHeaderBytes))
     return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, bytes, kHeaderBytes, kHeaderBytes);
   const uint32_t total = r.get<uint32_t>();
-  if (total > uint32_t(bytes)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, bytes, total, total);
+  // Exactly the snapshot: a shorter buffer is truncated, a longer one has bytes nobody wrote.
+  if (total != uint32_t(bytes)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, bytes, total, total);
   if (total < kHeaderBytes || total % 4 != 0) return bad_state(-1, -1);
+  const uint32_t reserved = r.get<uint32_t>();
   uint64_t stored;
   memcpy(&stored, in + 16, 8);
   if (stored != checksum(in, total)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_CHECKSUM);
+  if (reserved != 0) return bad_state(-1, -1);
 
   r.p = in + 24;
   const uint32_t source = r.get<uint32_t>();
@@ -228,7 +234,8 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
   for (float& d : dir) d = r.get<float>();
   r.get<uint32_t>();  // seed: any
   const double strength = r.get<double>(), gustiness = r.get<double>(), frequency = r.get<double>();
-  r.take(16);  // stats: any
+  int32_t stats[4];
+  for (int32_t& v : stats) v = r.get<int32_t>();
 
   // The directory: the same trees, in the same order (by id too within the source world).
   size_t expected = kHeaderBytes + kDirectoryBytes * size_t(trees);
@@ -247,14 +254,22 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
   if (expected != total) return bad_state(-1, -1);
   if (!same_def(def, w->def)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_WORLD);
 
-  // The values: what the core could have produced (the checksum only says they were not damaged).
-  if (!is_finite(time) || !is_finite(double(dir[0]) + dir[1] + dir[2]) || !(strength >= 0.0 && strength <= 1e3) ||
-      !(gustiness >= 0.0 && gustiness <= 1.0) || !(frequency >= 0.0 && frequency <= 100.0))
+  // The values: what the core could have produced (the checksum only says they were not damaged),
+  // within the ranges the API enforces. The wind: no strength and no direction, or a strength of
+  // at most 1e3 m/s^2 along a unit direction (as pdl_World_SetWind stores them).
+  const double dir2 = double(dir[0]) * dir[0] + double(dir[1]) * dir[1] + double(dir[2]) * dir[2];
+  const bool calm = strength == 0.0 && dir2 == 0.0, windy = strength > 0.0 && strength <= 1e3 && abs_d(dir2 - 1.0) <= 1e-5;
+  if (!(time >= 0.0 && is_finite(time)) || !(calm || windy) || !(gustiness >= 0.0 && gustiness <= 1.0) ||
+      !(frequency >= 0.0 && frequency <= 100.0))
+    return bad_state(-1, -1);
+  // The last step's counts: joints integrated, trees awake and asleep, substeps.
+  if (stats[0] < 0 || stats[1] < 0 || stats[2] < 0 || stats[3] < 0 || stats[1] > trees || stats[2] > trees)
     return bad_state(-1, -1);
   for (int32_t k = 0; k < trees; ++k) {
     const int32_t n = get_tree(w->trees[k])->count;
     const TreeScalars s = read_scalars(r);
-    if (!values_ok(s.root_position, 3) || !values_ok(s.prev_root_position, 3) || !rotation_ok(s.root_rotation) ||
+    if (!values_ok(s.root_position, 3, kRootLimit) || !values_ok(s.prev_root_position, 3, kRootLimit) ||
+        !rotation_ok(s.root_rotation) || s.reserved != 0 ||
         !rotation_ok(s.prev_root_rotation) || !(s.iterations == -1 || (s.iterations >= 1 && s.iterations <= 16)) ||
         s.aggregate < -1 || s.aggregate > PDL_AGGREGATE_WEIGHT || (s.awake != 0 && s.awake != 1) ||
         s.integrated < 0 || !(s.peak >= 0.f && s.peak <= 4.f) || !(s.quiet >= 0.f && s.quiet <= 1e3f) ||
@@ -287,6 +302,9 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
           if (sqrt_d(ea * ea + eb * eb) > p.max_angle + 1e-4) return bad_state(k, j);
         }
         if (a.member == &Tree::push_time && !(float_at(at, 0) >= 0.f && float_at(at, 0) <= 60.f)) return bad_state(k, j);
+        if (a.member == &Tree::push_left)
+          for (int c = 0; c < 3; ++c)
+            if (abs_d(double(float_at(at, size_t(c)))) > kPushLimit) return bad_state(k, j);
       }
     }
   }

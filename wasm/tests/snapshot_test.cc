@@ -261,9 +261,14 @@ TEST(Snapshot, SizesAndHeader) {
   EXPECT_EQ(pdl_World_Snapshot(w.id(), nullptr, 1 << 20), PDL_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(pdl_World_SnapshotSize(0), -1);
   EXPECT_EQ(pdl_World_Restore(0, b.data(), int32_t(b.size())), PDL_ERR_INVALID_HANDLE);
-  // A larger buffer is fine; the rest is ignored.
+  // A larger buffer is refused: its trailing bytes are not the snapshot's (issue 16).
+  const size_t exact = b.size();
   b.resize(b.size() + 64, 0xab);
-  EXPECT_EQ(pdl_World_Restore(w.id(), b.data(), int32_t(b.size())), PDL_OK);
+  EXPECT_EQ(pdl_World_Restore(w.id(), b.data(), int32_t(b.size())), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(err().field, PDL_FIELD_SNAPSHOT);
+  EXPECT_EQ(err().value, double(exact + 64));
+  EXPECT_EQ(err().min, double(exact));
+  EXPECT_EQ(pdl_World_Restore(w.id(), b.data(), int32_t(exact)), PDL_OK);
 }
 
 // The snapshot's checksum, as snapshot.cc computes it (to forge buffers whose checksum matches).
@@ -329,12 +334,12 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
     b[at] ^= 0x10;
     rejects(b, PDL_FIELD_SNAPSHOT_CHECKSUM);
   }
-  // A damaged size: larger than the buffer reads as truncated, smaller fails the checksum.
+  // A damaged size: not the buffer's, larger or smaller.
   for (int32_t delta : {4, -4}) {
     b = good;
     const uint32_t total = uint32_t(int32_t(good.size()) + delta);
     std::memcpy(b.data() + 8, &total, 4);
-    rejects(b, delta > 0 ? PDL_FIELD_SNAPSHOT : PDL_FIELD_SNAPSHOT_CHECKSUM);
+    rejects(b, PDL_FIELD_SNAPSHOT);
   }
   // Forged with a matching checksum: values no step produces.
   b = good;
@@ -363,6 +368,38 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   std::memcpy(b.data() + 28, &trees, 4);
   forge_checksum(b);
   rejects(b, PDL_FIELD_SNAPSHOT_STATE);
+  // Forged with a matching checksum, values out of the API's ranges (issue 16): each refused and the
+  // world left as it was. (A wind of [3e38, 3e38, 3e38] or [1e6, 0, 0] was accepted, and the next
+  // step was NaN in every tree.)
+  auto forged = [&](size_t at, const void* value, size_t size, const char* what) {
+    std::vector<unsigned char> f = good;
+    std::memcpy(f.data() + at, value, size);
+    forge_checksum(f);
+    SCOPED_TRACE(what);
+    rejects(f, PDL_FIELD_SNAPSHOT_STATE);
+  };
+  const float huge_wind[3] = {3e38f, 3e38f, 3e38f}, long_wind[3] = {1e6f, 0.f, 0.f}, half_wind[3] = {0.5f, 0.f, 0.f},
+              no_wind[3] = {0.f, 0.f, 0.f};
+  forged(80, huge_wind, 12, "wind direction [3e38, 3e38, 3e38]");
+  forged(80, long_wind, 12, "wind direction [1e6, 0, 0]");
+  forged(80, half_wind, 12, "wind direction of length 0.5");
+  forged(80, no_wind, 12, "a wind strength with no direction");
+  const double no_time = -1.0;
+  forged(72, &no_time, 8, "time -1 s");
+  const int32_t minus = -1, many = 8;
+  forged(120, &minus, 4, "stats: -1 joints integrated");
+  forged(124, &many, 4, "stats: 8 trees awake of 7");
+  const uint32_t one = 1;
+  forged(12, &one, 4, "the header's reserved word");
+  const size_t tree0 = 136 + 16 * 7;  // the first tree's scalars
+  forged(tree0 + 108, &one, 4, "the first tree's reserved word");
+  const double far = 2e6;
+  forged(tree0, &far, 8, "a root 2e6 m away");
+  forged(tree0 + 24, &far, 8, "a previous root 2e6 m away");
+  const size_t joints = 54;  // the first tree's (Scene(def, true): the skeleton first)
+  const size_t floats = tree0 + 112 + joints * (64 + 8);
+  const float push = 2e6f;
+  forged(floats + 4 * joints * (2 + 2 + 2 + 2), &push, 4, "a push under way of 2e6 m");
   // The good one still restores.
   EXPECT_EQ(pdl_World_Restore(a.world, good.data(), int32_t(good.size())), PDL_OK);
 }
