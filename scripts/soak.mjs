@@ -4,6 +4,9 @@
 //
 //   node scripts/soak.mjs [--steps N] [--seconds S] [--seed K] [--dt H]
 //
+// --seconds S stops the run after S seconds of wall clock (default: no limit); a run that stops
+// before its --steps (1,000,000 by default) fails, saying how many steps it ran.
+//
 // The world: three ropes (createRope, two under a swinging anchor, one still), a cloth
 // (world.addCloth) and two character-like trees of 54 joints (a branching skeleton rigged
 // directly with world.addTree) whose animation, a rotating sway, is written every frame; one of
@@ -15,13 +18,13 @@
 //     localRotations bit for bit;
 //   - the WASM heap is flat after the warm-up: pendula.heapBytes() and the memory's size do not
 //     change.
-// Prints a summary; exits with 1 on any failure (after the first 20 are reported).
+// Prints a summary; exits with 1 on any failure (after the first 20 are reported) or a short run.
 import { skeleton54 } from '../tests/scenes/skeleton.mjs';
 import { loadPendula } from '../packages/core/dist/index.js';
 import { createRope } from '../packages/three/dist/index.js';
 
 function parseArgs(argv) {
-  const opts = { steps: 1_000_000, seconds: 600, seed: 1, dt: 1 / 60 };
+  const opts = { steps: 1_000_000, seconds: Infinity, seed: 1, dt: 1 / 60 };
   for (let i = 0; i < argv.length; i++) {
     const key = argv[i].replace(/^--/, '');
     if (!(key in opts) || i + 1 >= argv.length) {
@@ -216,11 +219,14 @@ console.log([
     `(the skeletons: ${sleptCharacters.join(' and ')})`,
   `  heap: ${heapAtStart.toLocaleString('en')} bytes before the world, ${heapAfterWarmup.toLocaleString('en')} after the warm-up, ` +
     `${heapAtEnd.toLocaleString('en')} at the end; memory ${pendula.memory.buffer.byteLength.toLocaleString('en')} bytes`,
-  failures.length ? `  FAILED: ${failures.length} failure${failures.length === 1 ? '' : 's'}` : '  ok',
+  failures.length ? `  FAILED: ${failures.length} failure${failures.length === 1 ? '' : 's'}`
+    : step < opts.steps ? `  FAILED: ran ${step.toLocaleString('en')} of the ${opts.steps.toLocaleString('en')} steps asked` +
+      (stoppedByTime ? ` (stopped by --seconds ${opts.seconds})` : '')
+    : `  ok: ${step.toLocaleString('en')} of ${opts.steps.toLocaleString('en')} steps`,
 ].join('\n'));
 world.dispose();
 if (pendula.heapBytes() !== heapAtStart) {
   console.error(`soak: the heap did not return to its start after world.dispose(): ${heapAtStart} -> ${pendula.heapBytes()}`);
   process.exit(1);
 }
-process.exit(failures.length ? 1 : 0);
+process.exit(failures.length || step < opts.steps ? 1 : 0);

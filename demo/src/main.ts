@@ -5,7 +5,7 @@
  */
 import './ui/status.js'; // window.__pendula and the error listeners, before anything can fail
 import { run, type SceneDef } from './app.js';
-import { reportError } from './ui/status.js';
+import { reportError, status } from './ui/status.js';
 
 const scenes: Record<string, { label: string; load: () => Promise<{ default: SceneDef }> }> = {
   characters: { label: 'characters', load: () => import('./scenes/characters.js') },
@@ -17,7 +17,9 @@ const scenes: Record<string, { label: string; load: () => Promise<{ default: Sce
 };
 
 const requested = new URLSearchParams(location.search).get('scene');
-const current = requested !== null && requested in scenes ? requested : 'characters';
+// An own key only: 'toString', 'constructor' or '__proto__' are in every object, not scenes.
+const known = requested !== null && Object.prototype.hasOwnProperty.call(scenes, requested);
+const current = known ? requested : 'characters';
 
 const nav = document.querySelector<HTMLElement>('#scenes')!;
 for (const [name, { label }] of Object.entries(scenes)) {
@@ -26,6 +28,16 @@ for (const [name, { label }] of Object.entries(scenes)) {
   link.textContent = label;
   if (name === current) link.setAttribute('aria-current', 'page');
   nav.append(link);
+}
+
+if (requested !== null && !known) {
+  const names = Object.keys(scenes).join(', ');
+  status.notice = `There is no scene '${requested}' (the scenes: ${names}): showing ${current}.`;
+  const note = document.createElement('p');
+  note.className = 'notice';
+  note.setAttribute('role', 'status');
+  note.textContent = status.notice;
+  nav.after(note);
 }
 
 scenes[current]!.load()

@@ -22,6 +22,13 @@ describe('bad input', () => {
       [{ joints: [joint, { ...joint, parent: 7 }] }, 'INVALID_STRUCTURE', /^joints\[1\]\.parent is 7, which is not a joint of this tree/],
       [{ joints: [{ ...joint, parent: -2 }] }, 'INVALID_STRUCTURE', /^joints\[0\]\.parent must be -1 \(a root\) or the index of an earlier joint, got -2$/],
       [{ joints: [{ ...joint, parent: 0.5 }] }, 'INVALID_ARGUMENT', /^joints\[0\]\.parent must be an integer/],
+      // Integers past int32 are named as given, not wrapped (2^32 - 1 read as -1, 2^32 + 1 as 1).
+      [{ joints: [{ ...joint, parent: 2 ** 32 - 1 }] }, 'INVALID_STRUCTURE', /^joints\[0\]\.parent is 4294967295, which is not a joint of this tree/],
+      [{ joints: [joint, { ...joint, parent: 2 ** 32 }] }, 'INVALID_STRUCTURE', /^joints\[1\]\.parent is 4294967296, which is not a joint/],
+      [{ joints: [joint, { ...joint, parent: 2 ** 32 + 1 }] }, 'INVALID_STRUCTURE', /^joints\[1\]\.parent is 4294967297, which is not a joint/],
+      [{ joints: [{ ...joint, parent: -(2 ** 32) - 1 }] }, 'INVALID_STRUCTURE', /^joints\[0\]\.parent must be -1 \(a root\) or the index of an earlier joint, got -4294967297$/],
+      [{ joints: [{ ...joint, parent: 2 ** 31 }] }, 'INVALID_STRUCTURE', /^joints\[0\]\.parent is 2147483648, which is not a joint/],
+      [{ joints: [{ ...joint, parent: 1e21 }] }, 'INVALID_STRUCTURE', /^joints\[0\]\.parent is 1e\+21, which is not a joint/],
       [{ joints: [joint, { ...joint, parent: 0, tail: [0, 0, 0] }] }, 'OUT_OF_RANGE', /^joints\[1\]\.tail must have a length of at least 0\.000001 m, got 0$/],
       [{ joints: [{ ...joint, tail: [0, -1] }] }, 'INVALID_ARGUMENT', /^joints\[0\]\.tail must be an array of 3 numbers, got \[0, -1\]$/],
       [{ joints: [{ ...joint, offset: [0, NaN, 0] }] }, 'INVALID_ARGUMENT', /^joints\[0\]\.offset\[1\] must be a finite number, got NaN$/],

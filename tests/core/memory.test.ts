@@ -182,6 +182,22 @@ describe('traps', () => {
     w.dispose();
   });
 
+  it("an exception from the caller's own code (a RangeError from valueOf) is not a trap", async () => {
+    // Issue 16: any RangeError was taken for a core trap (a stack overflow is one), so this marked
+    // the instance dead and every later call threw ABORTED.
+    const p = await loadPendula();
+    const world = p.createWorld();
+    const tree = world.addTree(chain(3));
+    const hostile = { valueOf(): number { throw new RangeError('from user code'); } };
+    expect(() => world.step(hostile as unknown as number)).toThrow(/^from user code$/);
+    expect(() => world.step(hostile as unknown as number)).toThrow(RangeError);
+    world.step(1 / 60);  // alive
+    tree.perturb(2, [0.1, 0, 0]);
+    world.step(1 / 60);
+    expect(tree.settleTime()).toBeGreaterThan(0);
+    expect(() => p.createWorld()).not.toThrow();
+  });
+
   it('a trap inside world.step is caught the same way', async () => {
     const p = await loadPendula();
     const world = p.createWorld();

@@ -20,7 +20,7 @@ if (!haveChromium) console.warn(`e2e: skipped, no Chromium at ${CHROMIUM} (apt-g
 interface Status {
   scene: string; ready: boolean; frames: number; errors: string[]; joints: number; activeJoints: number;
   stepMicros: number; settlingTime: number; maxDeviation: number; hits: number; lastHitAt: number | null;
-  targets: Record<string, [number, number] | null>; deviation?: Record<string, number>;
+  targets: Record<string, [number, number] | null>; deviation?: Record<string, number>; notice: string | null;
 }
 
 const TYPES: Record<string, string> = {
@@ -115,6 +115,21 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
       await page.close();
     }, 90_000);
   }
+
+  it('an unknown ?scene= (also a name every object has: toString, __proto__) shows the menu, a notice and the default scene', async () => {
+    // Issue 16: ?scene=toString threw an uncaught TypeError and left a blank page.
+    for (const name of ['toString', '__proto__', 'constructor', 'hasOwnProperty', 'nope']) {
+      const { page, logs } = await open(name);
+      const s = await status(page);
+      expect(s.scene).toBe('characters');
+      expect(s.errors).toEqual([]);
+      expect(logs).toEqual([]);
+      expect(s.notice).toBe(`There is no scene '${name}' (the scenes: characters, mocap, octopus, cloth, pendulums, ropes): showing characters.`);
+      expect(await page.locator('#scenes a').count()).toBe(6);
+      expect(await page.locator('p.notice').textContent()).toBe(s.notice);
+      await page.close();
+    }
+  }, 180_000);
 
   it('the golden scenarios hash in Chromium to the native constants (bit-identical WASM)', async () => {
     const golden = JSON.parse(readFileSync(join(root, 'tests/golden/scenarios.json'), 'utf8')) as Record<string, string | number>;

@@ -30,6 +30,8 @@ export interface PendulaStatus {
   lastHitAt: number | null;
   /** Screen positions (CSS px from the canvas's top-left) of named points, updated each frame. */
   targets: Record<string, [number, number] | null>;
+  /** What the page told the user about the request, e.g. an unknown `?scene=` (null: nothing). */
+  notice: string | null;
   /** The characters scene only: the largest |swing error| over each rig's pendulums now, rad. */
   deviation?: Record<string, number>;
 }
@@ -48,6 +50,7 @@ export const status: PendulaStatus = {
   hits: 0,
   lastHitAt: null,
   targets: {},
+  notice: null,
 };
 
 declare global {

@@ -131,6 +131,9 @@ function guardExports(raw: Exports, heap: Heap): Exports {
 }
 
 function guard(f: Fn, name: string, heap: Heap): Fn {
+  // The arguments are made numbers before the call (unary plus, as the call itself would), so that
+  // whatever a caller's valueOf throws (a RangeError too) comes out before the core runs and is
+  // not taken for a trap: only an exception from inside the call kills the instance.
   switch (f.length) {
     case 0:
       return () => {
@@ -140,32 +143,38 @@ function guard(f: Fn, name: string, heap: Heap): Fn {
     case 1:
       return (a: number) => {
         if (heap.dead) throw heap.abortedError();
-        try { return f(a); } catch (e) { throw heap.trapped(e, name); }
+        const x = +a;
+        try { return f(x); } catch (e) { throw heap.trapped(e, name); }
       };
     case 2:
       return (a: number, b: number) => {
         if (heap.dead) throw heap.abortedError();
-        try { return f(a, b); } catch (e) { throw heap.trapped(e, name); }
+        const x = +a, y = +b;
+        try { return f(x, y); } catch (e) { throw heap.trapped(e, name); }
       };
     case 3:
       return (a: number, b: number, c: number) => {
         if (heap.dead) throw heap.abortedError();
-        try { return f(a, b, c); } catch (e) { throw heap.trapped(e, name); }
+        const x = +a, y = +b, z = +c;
+        try { return f(x, y, z); } catch (e) { throw heap.trapped(e, name); }
       };
     case 4:
       return (a: number, b: number, c: number, d: number) => {
         if (heap.dead) throw heap.abortedError();
-        try { return f(a, b, c, d); } catch (e) { throw heap.trapped(e, name); }
+        const x = +a, y = +b, z = +c, w = +d;
+        try { return f(x, y, z, w); } catch (e) { throw heap.trapped(e, name); }
       };
     case 5:
       return (a: number, b: number, c: number, d: number, e: number) => {
         if (heap.dead) throw heap.abortedError();
-        try { return f(a, b, c, d, e); } catch (x) { throw heap.trapped(x, name); }
+        const x = +a, y = +b, z = +c, w = +d, v = +e;
+        try { return f(x, y, z, w, v); } catch (err) { throw heap.trapped(err, name); }
       };
     default:
       return (...args: number[]) => {
         if (heap.dead) throw heap.abortedError();
-        try { return f(...args); } catch (e) { throw heap.trapped(e, name); }
+        const xs = args.map((a) => +a);
+        try { return f(...xs); } catch (e) { throw heap.trapped(e, name); }
       };
   }
 }

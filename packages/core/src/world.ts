@@ -87,6 +87,13 @@ export class World {
       if (typeof joint.parent !== 'number' || !Number.isInteger(joint.parent)) {
         throw invalidArgument(`${path}.parent`, 'an integer: -1 for a root or the index of an earlier joint', joint.parent);
       }
+      // Checked here, before it is written as an int32 (which would wrap 2^32 - 1 to -1).
+      if (joint.parent < -1) {
+        throw new PendulaError('INVALID_STRUCTURE', `${path}.parent must be -1 (a root) or the index of an earlier joint, got ${joint.parent}`, `${path}.parent`, joint.parent);
+      }
+      if (joint.parent >= count) {
+        throw new PendulaError('INVALID_STRUCTURE', `${path}.parent is ${joint.parent}, which is not a joint of this tree (give -1 for a root or an earlier joint's index)`, `${path}.parent`, joint.parent);
+      }
       if (joint.offset !== undefined) checkVector(joint.offset, 3, `${path}.offset`);
       checkVector(joint.tail, 3, `${path}.tail`);
     }
