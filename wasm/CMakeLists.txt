@@ -13,6 +13,12 @@ endif()
 # Same float semantics as the WASM build: no contraction into FMA, no fast-math, IEEE SSE2.
 set(PENDULA_FLAGS -ffp-contract=off -fno-fast-math -fno-math-errno -fno-exceptions -fno-rtti
     -Wall -Wextra -Wpedantic)
+# GCC's vectorisers emit fused multiply-adds when the target has FMA (-mfma, -march=native), even
+# under -ffp-contract=off (issue 16: the hash changed with GCC 12 and -mfma): keep them out, so that
+# any target flags give the same bits as the WASM build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND PENDULA_FLAGS -fno-tree-slp-vectorize)
+endif()
 
 set(PENDULA_SOURCES src/support.cc src/spring.cc src/tree.cc src/step.cc src/settle.cc src/wind.cc src/cloth.cc src/snapshot.cc src/c_api.cc)
 add_library(pendula STATIC ${PENDULA_SOURCES})
