@@ -129,4 +129,35 @@ describe('memory', () => {
     world.dispose();
     expect(p.heapBytes()).toBe(base);
   });
+
+  it('cloth.poke is all or nothing: a refused poke pushes no chain', async () => {
+    // Issue 16: poke([1, 1.25, 0], [1.2e6, 0, 0], 3) threw OUT_OF_RANGE after 9 of the 16 chains
+    // already had a push pending (and named "joint 9", not the chain); a NaN point returned 0.
+    const p = await pendula();
+    const make = (): [World, ReturnType<World['addCloth']>] => {
+      const world = p.createWorld();
+      const cloth = world.addCloth({});
+      world.step(1 / 60);
+      return [world, cloth];
+    };
+    const [world, cloth] = make();
+    const [twin, twinCloth] = make();
+    const cases: [() => unknown, string, RegExp][] = [
+      [() => cloth.poke([1, 1.25, 0], [1.2e6, 0, 0], 3), 'OUT_OF_RANGE', /^displacement\[0\] must be in \[-1000000, 1000000\] m, got 1200000$/],
+      [() => cloth.poke([NaN, 1.25, 0], [0.1, 0, 0], 3), 'INVALID_ARGUMENT', /^point\[0\] must be a finite number of m, got NaN$/],
+      [() => cloth.poke([0, 1.25, 0], [0.1, Infinity, 0], 3), 'INVALID_ARGUMENT', /^displacement\[1\] must be a finite number of m, got Infinity$/],
+      [() => cloth.poke([0, 1.25, 0], [0.1, 0, 0], 3, 61), 'OUT_OF_RANGE', /^duration must be in \[0, 60\] s, got 61$/],
+      [() => cloth.poke([0, 1.25, 0], [0.1, 0, 0], 3, NaN), 'INVALID_ARGUMENT', /^duration must be in \[0, 60\] s, got NaN$/],
+    ];
+    for (const [call, code, message] of cases) {
+      const e = thrown(call);
+      expect(e.code).toBe(code);
+      expect(e.message).toMatch(message);
+    }
+    for (let k = 0; k < 30; k++) { world.step(1 / 60); twin.step(1 / 60); }
+    expect(cloth.trees.flatMap(state)).toEqual(twinCloth.trees.flatMap(state));  // no chain was pushed
+    expect(cloth.poke([0, 1.25, 0], [0.1, 0, 0], 3)).toBe(16);  // the control: a good one pushes all 16
+    world.dispose();
+    twin.dispose();
+  });
 });

@@ -201,6 +201,10 @@ describe('playback and hits', () => {
     const own = rig.raycast(new Raycaster(new Vector3(0, 0.7, 5), new Vector3(0, 0, -1)))[0]!;
     expect(() => rig.hit(own, new Vector3(0, 0, 0), 0.1)).toThrow(/direction must be a finite non-zero vector/);
     expect(() => rig.hit(own, new Vector3(1, 0, 0), Number.NaN)).toThrow(/strength must be a finite number/);
+    // All or nothing (issue 16): refused before any bone is pushed.
+    expect(() => rig.hit(own, new Vector3(1, 0, 0), 2e6)).toThrow(/^strength must be at most 1000000 m, got 2000000$/);
+    expect(() => rig.hit(own, new Vector3(1, 0, 0), 0.1, { duration: 61 })).toThrow(/^duration must be in \[0, 60\] s, got 61$/);
+    expect(() => rig.hit(own, new Vector3(1, 0, 0), 0.1, { duration: Number.NaN })).toThrow(/^duration must be in \[0, 60\] s, got NaN$/);
     expect(() => rig.hitBone(other.bones[1]!, [1, 0, 0])).toThrow(/is not part of this rig/);
     expect(rig.trees[0]!.settleTime()).toBe(0);  // nothing was pushed
     void bones;

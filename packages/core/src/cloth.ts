@@ -1,5 +1,5 @@
 import { CLOTH_DEF } from './abi.js';
-import { invalidArgument, PendulaError } from './errors.js';
+import { describe, invalidArgument, PendulaError } from './errors.js';
 import type { Quat, Vec3 } from './types.js';
 import { checkOptions, checkVector } from './validate.js';
 import type { Tree, World } from './world.js';
@@ -151,6 +151,20 @@ export class Cloth {
     if (displacement?.length !== 3) checkVector(displacement, 3, 'displacement');
     if (typeof radius !== 'number' || !(radius > 0) || !Number.isFinite(radius)) {
       throw new PendulaError('OUT_OF_RANGE', `radius must be a finite number > 0 m, got ${radius}`, 'radius', radius);
+    }
+    // Everything the chains' perturb would refuse, checked before the first one is pushed (a poke
+    // is all or nothing: a refusal half-way used to leave some chains pushed).
+    for (let i = 0; i < 3; i++) {
+      const x = point[i], d = displacement[i];
+      if (typeof x !== 'number' || !Number.isFinite(x)) throw invalidArgument(`point[${i}]`, 'a finite number of m', x);
+      if (typeof d !== 'number' || !Number.isFinite(d)) throw invalidArgument(`displacement[${i}]`, 'a finite number of m', d);
+      if (Math.abs(d) > 1e6) {
+        throw new PendulaError('OUT_OF_RANGE', `displacement[${i}] must be in [-1000000, 1000000] m, got ${d}`, `displacement[${i}]`, d);
+      }
+    }
+    if (typeof duration !== 'number' || !(duration >= 0 && duration <= 60)) {
+      throw new PendulaError(typeof duration === 'number' && !Number.isNaN(duration) ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT',
+        `duration must be in [0, 60] s, got ${typeof duration === 'number' ? duration : describe(duration)}`, 'duration', duration);
     }
     let poked = 0;
     const px = point[0]!, py = point[1]!, pz = point[2]!;

@@ -471,6 +471,14 @@ export class PendulumRig {
    */
   hit(intersection: Intersection, direction: Vector3, strength: number, options?: PerturbOptions): number {
     if (!(strength >= 0) || !Number.isFinite(strength)) throw rigError(`strength must be a finite number >= 0, got ${strength}`, 'strength', strength);
+    // What every bone's push must pass, checked before the first is pushed (a hit is all or
+    // nothing): a share of the strength along a unit direction, so at most the strength itself.
+    if (strength > 1e6) throw new PendulaError('OUT_OF_RANGE', `strength must be at most 1000000 m, got ${strength}`, 'strength', strength);
+    const duration = options?.duration;
+    if (duration !== undefined && (typeof duration !== 'number' || !(duration >= 0 && duration <= 60))) {
+      throw new PendulaError(typeof duration === 'number' && !Number.isNaN(duration) ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT',
+        `duration must be in [0, 60] s, got ${String(duration)}`, 'duration', duration);
+    }
     if (direction.lengthSq() === 0 || !Number.isFinite(direction.lengthSq())) {
       throw rigError(`direction must be a finite non-zero vector, got (${direction.x}, ${direction.y}, ${direction.z})`, 'direction', direction.toArray());
     }
