@@ -160,4 +160,50 @@ describe('memory', () => {
     world.dispose();
     twin.dispose();
   });
+
+  it('numbers must be numbers, and a wrong type is a PendulaError naming the field, not a TypeError', async () => {
+    // Issue 16: step('0.1' | true | [0.1] | { valueOf }) ran; ['0.1', 0, 0], [null, 0, 0] and
+    // [true, 0, 0] passed perturb, setRootTransform and cloth.poke; perturb(0, v, null),
+    // stats(null | 5 | 's'), windAcceleration(null | 5 | 'abc' | a frozen array) and step(1n | Symbol())
+    // threw TypeErrors; windAcceleration(new Float32Array(1)) wrote one component.
+    const p = await pendula();
+    const make = (): [World, Tree, ReturnType<World['addCloth']>] => {
+      const world = p.createWorld();
+      const tree = world.addTree({ joints: [joint, { ...joint, parent: 0 }] });
+      const cloth = world.addCloth({ columns: 4, rows: 4 });
+      world.step(1 / 60);
+      return [world, tree, cloth];
+    };
+    const [world, tree, cloth] = make();
+    const [twin, twinTree] = make();
+    const bad = (call: () => unknown, field: string) => {
+      const e = thrown(call);
+      expect(e).toBeInstanceOf(PendulaError);
+      expect(e.code).toBe('INVALID_ARGUMENT');
+      expect(e.field).toBe(field);
+    };
+    const asNumber = (v: unknown) => v as number;
+    for (const dt of ['0.1', true, [0.1], { valueOf: () => 0.1 }, 1n, Symbol('dt'), null]) bad(() => world.step(asNumber(dt)), 'dt');
+    for (const x of ['0.1', null, true, 1n, { valueOf: () => 0.1 }]) {
+      bad(() => tree.perturb(1, [asNumber(x), 0, 0]), 'displacement[0]');
+      bad(() => tree.setRootTransform([0, asNumber(x), 0], [0, 0, 0, 1]), 'position[1]');
+      bad(() => tree.setRootTransform([0, 0, 0], [0, 0, asNumber(x), 1]), 'rotation[2]');
+      bad(() => cloth.poke([asNumber(x), 0, 0], [0.1, 0, 0], 1), 'point[0]');
+      bad(() => cloth.poke([0, 0, 0], [0, 0, asNumber(x)], 1), 'displacement[2]');
+    }
+    bad(() => tree.perturb(1, [0.1, 0, 0], null as never), 'options');
+    bad(() => tree.perturb(1, [0.1, 0, 0], 5 as never), 'options');
+    bad(() => tree.perturb(1, [0.1, 0, 0], { duration: 0.1, durration: 1 } as never), 'options.durration');
+    for (const target of [null, 5, 's']) bad(() => world.stats(target as never), 'target');
+    bad(() => world.stats(Object.freeze({ integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0 })), 'target');
+    for (const target of [null, 5, 'abc', Object.freeze([0, 0, 0]), new Float32Array(1), [0, 0]]) {
+      bad(() => world.windAcceleration(target as never), 'target');
+    }
+    expect(Array.from(world.windAcceleration(new Float64Array(3)))).toEqual([0, 0, 0]);  // the control
+    world.step(1 / 60);
+    twin.step(1 / 60);
+    expect(state(tree)).toEqual(state(twinTree));
+    world.dispose();
+    twin.dispose();
+  });
 });

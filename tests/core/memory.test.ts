@@ -189,8 +189,13 @@ describe('traps', () => {
     const world = p.createWorld();
     const tree = world.addTree(chain(3));
     const hostile = { valueOf(): number { throw new RangeError('from user code'); } };
-    expect(() => world.step(hostile as unknown as number)).toThrow(/^from user code$/);
-    expect(() => world.step(hostile as unknown as number)).toThrow(RangeError);
+    // The public API refuses a non-number first; a value reaching an export's guard (any path that
+    // would not check) throws its own RangeError there, before the core runs.
+    expect(thrown(() => world.step(hostile as unknown as number)).code).toBe('INVALID_ARGUMENT');
+    const exports = (world as unknown as { heap: { exports: { pdl_World_Step(id: number, dt: number): number } } }).heap.exports;
+    const id = (world as unknown as { id: number }).id;
+    expect(() => exports.pdl_World_Step(id, hostile as unknown as number)).toThrow(RangeError);
+    expect(() => exports.pdl_World_Step(id, hostile as unknown as number)).toThrow(/^from user code$/);
     world.step(1 / 60);  // alive
     tree.perturb(2, [0.1, 0, 0]);
     world.step(1 / 60);

@@ -147,8 +147,8 @@ export class Cloth {
    */
   poke(point: Vec3, displacement: Vec3, radius: number, duration = 0): number {
     this.alive();
-    if (point?.length !== 3) checkVector(point, 3, 'point');
-    if (displacement?.length !== 3) checkVector(displacement, 3, 'displacement');
+    checkVector(point, 3, 'point');
+    checkVector(displacement, 3, 'displacement');
     if (typeof radius !== 'number' || !(radius > 0) || !Number.isFinite(radius)) {
       throw new PendulaError('OUT_OF_RANGE', `radius must be a finite number > 0 m, got ${radius}`, 'radius', radius);
     }

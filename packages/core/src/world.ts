@@ -143,6 +143,7 @@ export class World {
    */
   step(dt: number): void {
     const id = this.alive();
+    if (typeof dt !== 'number') throw invalidArgument('dt', 'a number of seconds in (0, 1]', dt);
     const status = this.heap.exports.pdl_World_Step(id, dt);
     if (status !== 0) throw this.heap.lastError();
   }
@@ -210,6 +211,10 @@ export class World {
   /** The wind's acceleration now (m/s², world space), written into `target`. */
   windAcceleration(target: number[] | Float64Array = [0, 0, 0]): number[] | Float64Array {
     const id = this.alive();
+    const t = target as unknown;
+    if (t === null || typeof t !== 'object' || (t as ArrayLike<unknown>).length !== 3 || Object.isFrozen(t)) {
+      throw invalidArgument('target', 'a writable array of 3 numbers', target);
+    }
     const heap = this.heap;
     heap.check(heap.exports.pdl_World_GetWindAcceleration(id, heap.scratch));
     const f64 = heap.f64, at = heap.scratch >> 3;
@@ -223,6 +228,9 @@ export class World {
    */
   stats(target: StepStats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0 }): StepStats {
     const id = this.alive();
+    if (target === null || typeof target !== 'object' || Object.isFrozen(target)) {
+      throw invalidArgument('target', 'a writable object of step stats', target);
+    }
     const heap = this.heap;
     heap.check(heap.exports.pdl_World_GetStats(id, heap.scratch));
     const i32 = heap.i32, at = heap.scratch >> 2;
@@ -382,8 +390,8 @@ export class Tree {
   setRootTransform(position: Vec3, rotation: Quat): void {
     const id = this.alive();
     const heap = this.world.heap;
-    if (position?.length !== 3) checkVector(position, 3, 'position');
-    if (rotation?.length !== 4) checkVector(rotation, 4, 'rotation');
+    checkVector(position, 3, 'position');
+    checkVector(rotation, 4, 'rotation');
     const pos = heap.scratch, rot = pos + 24;
     heap.writeF64(pos, position, 3);
     heap.writeF64(rot, rotation, 4);
@@ -400,13 +408,14 @@ export class Tree {
   perturb(joint: number, displacement: Vec3, options?: PerturbOptions): void {
     const id = this.alive();
     checkJointIndex(joint, this.jointCount);
-    if (displacement?.length !== 3) checkVector(displacement, 3, 'displacement');
+    checkVector(displacement, 3, 'displacement');
     let duration = 0;
     if (options !== undefined) {
+      if (options === null || typeof options !== 'object') throw invalidArgument('options', 'an object { duration }', options);
+      for (const key in options) if (key !== 'duration') checkOptions(options, PERTURB_KEYS, 'options');  // (no allocation)
       const d = options.duration;
-      if (d === undefined) checkOptions(options, PERTURB_KEYS, 'options');  // a typo? (not per frame)
-      else if (typeof d !== 'number') throw invalidArgument('duration', 'a number of seconds', d);
-      else duration = d;
+      if (d !== undefined && typeof d !== 'number') throw invalidArgument('duration', 'a number of seconds', d);
+      if (d !== undefined) duration = d;
     }
     const heap = this.world.heap;
     heap.writeF64(heap.scratch, displacement, 3);
