@@ -191,6 +191,7 @@ describe('memory', () => {
       bad(() => cloth.poke([asNumber(x), 0, 0], [0.1, 0, 0], 1), 'point[0]');
       bad(() => cloth.poke([0, 0, 0], [0, 0, asNumber(x)], 1), 'displacement[2]');
     }
+    bad(() => world.addCloth(null as never), 'cloth');
     bad(() => tree.perturb(1, [0.1, 0, 0], null as never), 'options');
     bad(() => tree.perturb(1, [0.1, 0, 0], 5 as never), 'options');
     bad(() => tree.perturb(1, [0.1, 0, 0], { duration: 0.1, durration: 1 } as never), 'options.durration');

@@ -40,6 +40,21 @@ describe('loadPendula', () => {
     expect((missing as PendulaError).message).toContain('/nonexistent/pendula.wasm');
   });
 
+  it('refuses options that are not options, and a module that is not the core, as PendulaErrors', async () => {
+    // Issue 16: loadPendula(null) and another valid WebAssembly module threw TypeErrors.
+    const code = async (options: unknown) => ((await loadPendula(options as never).catch((x: unknown) => x)) as PendulaError);
+    for (const options of [null, 5, 'pendula.wasm']) {
+      const e = await code(options);
+      expect(e).toBeInstanceOf(PendulaError);
+      expect(e.code).toBe('INVALID_ARGUMENT');
+      expect(e.message).toMatch(/^options must be an object \{ wasm\? \}, got /);
+    }
+    expect((await code({ module: new Uint8Array(bytes) })).message).toBe("options has an unknown field 'module' (known: wasm)");
+    const other = await code({ wasm: new WebAssembly.Module(new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0])) });
+    expect(other.code).toBe('ABI_MISMATCH');
+    expect(other.message).toBe('the WebAssembly module is not the Pendula core: it has no pdl_AbiVersion and pdl_SizeOf exports');
+  });
+
   it('gives every instance its own memory', async () => {
     const a = await loadPendula(), b = await loadPendula();
     expect(a.memory).not.toBe(b.memory);

@@ -71,5 +71,6 @@ function decodeBase64(text: string): Uint8Array<ArrayBuffer> {
  *   `ABI_MISMATCH` when it is not the version this package was built for.
  */
 export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
-  return loadFrom(options.wasm === undefined ? { ...options, wasm: decodeBase64(wasmBase64) } : options);
+  const given = options !== null && typeof options === 'object';  // (else loadFrom names the error)
+  return loadFrom(given && options.wasm === undefined ? { ...options, wasm: decodeBase64(wasmBase64) } : options);
 }

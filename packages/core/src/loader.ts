@@ -1,7 +1,8 @@
 import { ABI_VERSION, CLOTH_DEF, ERROR_INFO, JOINT_DEF, JOINT_PARAMS, WIND_DEF, WORLD_DEF, type Exports } from './abi.js';
-import { PendulaError } from './errors.js';
+import { invalidArgument, PendulaError } from './errors.js';
 import { CoreExit } from './heap.js';
 import { Pendula } from './pendula.js';
+import { checkOptions } from './validate.js';
 
 /** Where the module comes from. */
 export type WasmSource =
@@ -63,6 +64,8 @@ async function compile(source: WasmSource): Promise<WebAssembly.Module> {
  *   `ABI_MISMATCH` when it is not the version this package was built for.
  */
 export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
+  if (options === null || typeof options !== 'object') throw invalidArgument('options', 'an object { wasm? }', options);
+  checkOptions(options, ['wasm'], 'options');
   let module: WebAssembly.Module;
   const source = options.wasm ?? defaultUrl();
   try {
@@ -96,6 +99,9 @@ export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
     throw new PendulaError('LOAD_FAILED', `could not instantiate the Pendula WebAssembly module: ${(cause as Error).message}`);
   }
   const exports = instance.exports as unknown as Exports;
+  if (typeof exports.pdl_AbiVersion !== 'function' || typeof exports.pdl_SizeOf !== 'function') {
+    throw new PendulaError('ABI_MISMATCH', 'the WebAssembly module is not the Pendula core: it has no pdl_AbiVersion and pdl_SizeOf exports');
+  }
   exports._initialize?.();
   const version = exports.pdl_AbiVersion();
   const sizes = [WORLD_DEF.size, JOINT_PARAMS.size, JOINT_DEF.size, ERROR_INFO.size, CLOTH_DEF.size, WIND_DEF.size];

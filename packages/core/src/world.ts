@@ -154,6 +154,7 @@ export class World {
    */
   addCloth(options: ClothOptions = {}): Cloth {
     const worldId = this.alive();
+    if (options === null || typeof options !== 'object') throw invalidArgument('cloth', 'an object of cloth options', options);
     const heap = this.heap;
     const columns = options.columns ?? 16;
     const block = heap.exports.pdl_Alloc(160 + 4 * Math.max(2, Math.min(256, Number(columns) | 0)));

@@ -154,6 +154,9 @@ export class PendulumRig {
       throw rigError(`PendulumRig: updateMatrices must be a boolean, got ${String(options.updateMatrices)}`, 'updateMatrices', options.updateMatrices);
     }
     this.updateMatrices = options.updateMatrices ?? true;
+    if (target === null || typeof target !== 'object') {
+      throw rigError(`PendulumRig: target must be a SkinnedMesh, a Skeleton or a root Bone, got ${String(target)}`, 'target', target);
+    }
     let bones: Object3D[];
     let skeleton: Skeleton | null = null;
     if ((target as SkinnedMesh).isSkinnedMesh) {
@@ -399,8 +402,12 @@ export class PendulumRig {
 
   /** Pushes the mass point of `bone`'s pendulum by `displacement` (world units). */
   hitBone(bone: Object3D, displacement: Vector3 | ArrayLike<number>, options?: PerturbOptions): void {
+    if (bone === null || typeof bone !== 'object') throw rigError(`bone must be a bone of this rig, got ${String(bone)}`, 'bone', bone);
     const j = this.jointOfBone.get(bone);
     if (j === undefined) throw rigError(`bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
+    if (displacement === null || typeof displacement !== 'object') {
+      throw rigError(`displacement must be a Vector3 or an array of 3 numbers, got ${String(displacement)}`, 'displacement', displacement);
+    }
     const d = displacement as Vector3;
     if (d.isVector3) { _displacement[0] = d.x; _displacement[1] = d.y; _displacement[2] = d.z; }
     else { const a = displacement as ArrayLike<number>; _displacement[0] = a[0]!; _displacement[1] = a[1]!; _displacement[2] = a[2]!; }
