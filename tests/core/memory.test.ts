@@ -143,6 +143,26 @@ describe('heap', () => {
   });
 });
 
+describe('limits', () => {
+  it('65,535 live worlds per instance: the next one is LIMIT_REACHED, naming the limit', async () => {
+    // Issue 16: it was OUT_OF_MEMORY, "the WebAssembly heap could not grow", at 74 MB of heap.
+    const p = await loadPendula();
+    const worlds: World[] = [];
+    let error: unknown;
+    try {
+      for (;;) worlds.push(p.createWorld());
+    } catch (e) {
+      error = e;
+    }
+    expect(worlds.length).toBe(65535);
+    expect((error as PendulaError).code).toBe('LIMIT_REACHED');
+    expect((error as PendulaError).message).toBe('at most 65535 worlds can be alive at once in one instance (their ids hold a 16-bit index): dispose some, or load another instance (nothing was changed)');
+    worlds.pop()!.dispose();
+    worlds.push(p.createWorld());  // room again
+    for (const w of worlds) w.dispose();
+  }, 60_000);
+});
+
 describe('traps', () => {
   const aborted = /^the Pendula core trapped \(RuntimeError: memory access out of bounds in pdl_DefaultWorldDef\) and this instance is dead; load a new instance with loadPendula\(\)$/;
 

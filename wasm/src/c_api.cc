@@ -140,6 +140,7 @@ PDL_EXPORT(pdl_World_Create) pdl_WorldId pdl_World_Create(const pdl_WorldDef* de
   pdl_DefaultWorldDef(&d);
   if (def) d = *def;
   if (check_world_def(d)) return 0;
+  if (g_worlds.full()) { fail(PDL_ERR_LIMIT_REACHED, PDL_FIELD_WORLD, -1, -1, SlotTable::kLimit); return 0; }
   World* w = static_cast<World*>(mem_alloc(sizeof(World)));
   if (!w) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_WORLD); return 0; }
   w->def = d;
@@ -257,6 +258,7 @@ pdl_TreeId pdl_World_AddTree(pdl_WorldId id, const pdl_JointDef* joints, int32_t
     w->trees = grown;
     w->tree_capacity = cap;
   }
+  if (g_trees.full()) { fail(PDL_ERR_LIMIT_REACHED, PDL_FIELD_TREE, -1, -1, SlotTable::kLimit); return 0; }
   Tree* t = tree_create(w->def, joints, count);
   if (!t) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_TREE); return 0; }
   const uint32_t tid = g_trees.insert(t);

@@ -135,6 +135,7 @@ pdl_ClothId pdl_World_AddCloth(pdl_WorldId world, const pdl_ClothDef* def, pdl_T
   if (!get_world(world)) return 0;
   if (!def) { fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_CLOTH); return 0; }
   if (check_cloth_def(*def)) return 0;
+  if (g_cloths.full()) { fail(PDL_ERR_LIMIT_REACHED, PDL_FIELD_CLOTH, -1, -1, SlotTable::kLimit); return 0; }
   const int32_t C = def->columns, R = def->rows, m = def->per_side;
   Cloth* cl = static_cast<Cloth*>(mem_alloc(sizeof(Cloth)));
   if (!cl) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_CLOTH); return 0; }

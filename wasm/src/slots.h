@@ -10,8 +10,11 @@ namespace pdl {
 struct Slot { void* ptr; uint16_t generation; int32_t next_free; };  // 16 bytes
 
 struct SlotTable {
+  static constexpr int32_t kLimit = 0xffff;  // live entries: indices fit the id's 16 bits
   Slot* slots = nullptr;
   int32_t count = 0, capacity = 0, free_head = -1;
+
+  bool full() const { return free_head < 0 && count >= kLimit; }
 
   uint32_t insert(void* ptr) {
     int32_t index = free_head;
@@ -20,7 +23,7 @@ struct SlotTable {
     } else {
       if (count == capacity) {
         int32_t cap = capacity ? capacity * 2 : 16;
-        if (cap > 0xffff) cap = 0xffff;  // indices fit the id's 16 bits
+        if (cap > kLimit) cap = kLimit;
         if (cap <= count) return 0;
         Slot* grown = static_cast<Slot*>(mem_alloc(sizeof(Slot) * size_t(cap)));
         if (!grown) return 0;

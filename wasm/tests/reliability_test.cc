@@ -86,3 +86,36 @@ TEST(Reliability, NaNIsNeverSettled) {
 }
 
 }  // namespace
+
+namespace {
+
+// 9. The id tables hold 65,535 live entries (a 16-bit index): the next creation fails with its own
+// status, naming the limit, instead of OUT_OF_MEMORY; a freed slot makes room again.
+TEST(Reliability, IdTablesReportTheirLimit) {
+  std::vector<pdl_WorldId> worlds;
+  for (;;) {
+    const pdl_WorldId w = pdl_World_Create(nullptr);
+    if (!w) break;
+    worlds.push_back(w);
+    ASSERT_LE(worlds.size(), 70000u);
+  }
+  EXPECT_EQ(pdl_LastError()->status, PDL_ERR_LIMIT_REACHED);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_WORLD);
+  EXPECT_EQ(pdl_LastError()->value, 65535);
+  EXPECT_EQ(worlds.size(), 65535u);  // (no other test's world is alive: each destroys its own)
+  ASSERT_EQ(pdl_World_Destroy(worlds.back()), PDL_OK);
+  worlds.back() = pdl_World_Create(nullptr);
+  EXPECT_NE(worlds.back(), 0u) << "a freed slot makes room again";
+  for (pdl_WorldId w : worlds) pdl_World_Destroy(w);
+
+  const pdl_WorldId w = pdl_World_Create(nullptr);
+  const pdl_JointDef j = pdltest::pendulum(0.5, 0.5);
+  int trees = 0;
+  while (pdl_World_AddTree(w, &j, 1, nullptr, nullptr)) ASSERT_LE(++trees, 70000);
+  EXPECT_EQ(pdl_LastError()->status, PDL_ERR_LIMIT_REACHED);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_TREE);
+  EXPECT_EQ(trees, 65535);
+  pdl_World_Destroy(w);
+}
+
+}  // namespace

@@ -16,6 +16,7 @@ export enum Status {
   InvalidHandle = 4,
   OutOfMemory = 5,
   UnknownJoint = 6,
+  LimitReached = 7,
 }
 
 /** Fields (`pdl_Field`), in the order of the header. */

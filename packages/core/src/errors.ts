@@ -14,6 +14,8 @@ export type PendulaErrorCode =
   | 'DISPOSED'
   /** The WASM heap could not grow; nothing was changed. */
   | 'OUT_OF_MEMORY'
+  /** 65,535 live worlds, trees or cloths in this instance already; nothing was changed. */
+  | 'LIMIT_REACHED'
   /** The module could not be fetched, compiled or instantiated. */
   | 'LOAD_FAILED'
   /** The module's ABI version or struct layout is not the one this package was built for. */
@@ -50,6 +52,7 @@ const CODES: Record<number, PendulaErrorCode> = {
   [Status.InvalidStructure]: 'INVALID_STRUCTURE',
   [Status.InvalidHandle]: 'INVALID_HANDLE',
   [Status.OutOfMemory]: 'OUT_OF_MEMORY',
+  [Status.LimitReached]: 'LIMIT_REACHED',
   [Status.UnknownJoint]: 'UNKNOWN_JOINT',
 };
 
@@ -106,6 +109,8 @@ export function errorFromCore(view: DataView, ptr: number, ctx: ErrorContext = {
     message = `joints must hold ${min} to ${max} joints, got ${value}`;
   } else if (status === Status.InvalidHandle) {
     message = `invalid ${name} handle ${value}: it was destroyed`;
+  } else if (status === Status.LimitReached) {
+    message = `at most ${value} ${name}s can be alive at once in one instance (their ids hold a 16-bit index): dispose some, or load another instance (nothing was changed)`;
   } else if (status === Status.OutOfMemory) {
     message = `out of memory while creating a ${name}: the WebAssembly heap could not grow (nothing was changed)`;
   } else if (status === Status.InvalidArgument && Number.isNaN(value)) {

@@ -35,7 +35,9 @@ typedef enum pdl_Status {
   PDL_ERR_INVALID_STRUCTURE = 3,/* a tree whose parents are not given first, a cycle, no joints */
   PDL_ERR_INVALID_HANDLE = 4,   /* a null, disposed or stale world or tree id */
   PDL_ERR_OUT_OF_MEMORY = 5,    /* the allocator refused; nothing was changed */
-  PDL_ERR_UNKNOWN_JOINT = 6     /* a joint index outside [0, jointCount) */
+  PDL_ERR_UNKNOWN_JOINT = 6,    /* a joint index outside [0, jointCount) */
+  PDL_ERR_LIMIT_REACHED = 7     /* 65,535 live worlds, trees or cloths already (ids hold a 16-bit
+                                   index): the value is the limit; nothing was changed */
 } pdl_Status;
 
 /* Which input a failure is about (pdl_ErrorInfo.field). The TypeScript layer names them. */
