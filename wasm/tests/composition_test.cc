@@ -369,25 +369,15 @@ TEST(Composition, ConvergesAtSecondOrderForShortChains) {
   }
 }
 
-// 8. A moving root with inertia: the frame rate hardly changes the motion, at second order.
-TEST(Composition, RootMotionWithInertiaConverges) {
+// A 10-joint rope with inertia 0.5 under a root moving 0.3 m at 1 Hz, 3 s (no push).
+Scene moving_root() {
   Scene s;
   auto r = pdltest::rope(10, 0.1, 0.5, 0.5);
   for (auto& d : r) d.params.inertia = 0.5;
   s.trees.push_back(r);
   s.root_amplitude = 0.3;
   s.seconds = 3;
-  const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
-  const double d30 = checked_distance(run(s, PDL_COUPLING_TREE, 30, true), fine);
-  const double d60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), fine);
-  const double d120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), fine);
-  const double order = std::log2(d60 / d120);
-  std::printf("[ root     ] rope 10, inertia 0.5, root 0.3 m at 1 Hz: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm, at 120 Hz %.3f mm (order 60/120 %.2f)\n",
-              d30 * 1e3, d60 * 1e3, d120 * 1e3, order);
-  EXPECT_LE(d60, 10e-3) << "60 Hz is " << d60 * 1e3 << " mm from the 7200 Hz run";
-  EXPECT_LE(d30, 4 * d60) << "30 Hz is " << d30 * 1e3 << " mm from the 7200 Hz run, more than 4x the 60 Hz "
-                          << d60 * 1e3 << " mm";
-  EXPECT_GE(order, 1.8) << "log2(d60 / d120) = log2(" << d60 * 1e3 << " mm / " << d120 * 1e3 << " mm)";
+  return s;
 }
 
 // The 54-joint skeleton (fingers free) hit at the hand, as in the README's table.
@@ -398,20 +388,39 @@ Scene hand_hit() {
   return s;
 }
 
+// The scene's largest mass-point distance from its 7,200 Hz run at 30, 60 and 120 Hz, printed.
+struct Rates { double d30, d60, d120, order; };
+Rates rates(const Scene& s, const char* tag) {
+  const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
+  Rates r{};
+  r.d30 = checked_distance(run(s, PDL_COUPLING_TREE, 30, true), fine);
+  r.d60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), fine);
+  r.d120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), fine);
+  r.order = std::log2(r.d60 / r.d120);
+  std::printf("[ %-8s ] %s: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm, at 120 Hz %.3f mm (order 60/120 %.2f)\n",
+              tag, s.name.c_str(), r.d30 * 1e3, r.d60 * 1e3, r.d120 * 1e3, r.order);
+  return r;
+}
+
+// 8. A moving root with inertia: the frame rate hardly changes the motion, at second order.
+TEST(Composition, RootMotionWithInertiaConverges) {
+  Scene s = moving_root();
+  s.name = "rope 10, inertia 0.5, root 0.3 m at 1 Hz";
+  const Rates r = rates(s, "root");
+  EXPECT_LE(r.d60, 10e-3) << "60 Hz is " << r.d60 * 1e3 << " mm from the 7200 Hz run";
+  EXPECT_LE(r.d30, 4 * r.d60) << "30 Hz is " << r.d30 * 1e3 << " mm, more than 4x the 60 Hz " << r.d60 * 1e3 << " mm";
+  EXPECT_GE(r.order, 1.8) << "log2(d60 / d120) = log2(" << r.d60 * 1e3 << " mm / " << r.d120 * 1e3 << " mm)";
+}
+
 // 9. A branching tree: the skeleton's hand hit (short fingers under a fast hand) converges at
 // second order and is within 5 mm of the fine motion at 60 Hz.
 TEST(Composition, SkeletonHandHitConverges) {
-  const Scene s = hand_hit();
-  const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
-  const double d30 = checked_distance(run(s, PDL_COUPLING_TREE, 30, true), fine);
-  const double d60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), fine);
-  const double d120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), fine);
-  const double order = std::log2(d60 / d120);
-  std::printf("[ hand     ] skeleton 54, hand hit: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm, at 120 Hz %.3f mm (order 60/120 %.2f)\n",
-              d30 * 1e3, d60 * 1e3, d120 * 1e3, order);
-  EXPECT_LE(d60, 5e-3) << "60 Hz is " << d60 * 1e3 << " mm from the 7200 Hz run";
-  EXPECT_LE(d30, 4 * 5e-3) << "30 Hz is " << d30 * 1e3 << " mm from the 7200 Hz run";
-  EXPECT_GE(order, 1.8) << "log2(d60 / d120) = log2(" << d60 * 1e3 << " mm / " << d120 * 1e3 << " mm)";
+  Scene s = hand_hit();
+  s.name = "skeleton 54, hand hit";
+  const Rates r = rates(s, "hand");
+  EXPECT_LE(r.d60, 5e-3) << "60 Hz is " << r.d60 * 1e3 << " mm from the 7200 Hz run";
+  EXPECT_LE(r.d30, 4 * 5e-3) << "30 Hz is " << r.d30 * 1e3 << " mm from the 7200 Hz run";
+  EXPECT_GE(r.order, 1.8) << "log2(d60 / d120) = log2(" << r.d60 * 1e3 << " mm / " << r.d120 * 1e3 << " mm)";
 }
 
 // 10. Frame times that vary (uniform in 8-50 ms: a mean of 29 ms, and frames over maxStep take two
@@ -430,15 +439,7 @@ TEST(Composition, VaryingFrameTimes) {
     cases.push_back({"rope 10, tip hit", s, 2e-3});
   }
   cases.push_back({"skeleton 54, hand hit", hand_hit(), 5e-3});
-  {
-    Scene s;
-    auto r = pdltest::rope(10, 0.1, 0.5, 0.5);
-    for (auto& d : r) d.params.inertia = 0.5;
-    s.trees.push_back(r);
-    s.root_amplitude = 0.3;
-    s.seconds = 3;
-    cases.push_back({"rope 10, inertia 0.5, moving root", s, 10e-3});
-  }
+  cases.push_back({"rope 10, inertia 0.5, moving root", moving_root(), 10e-3});
   for (const Case& c : cases) {
     const Result fine = run(c.scene, PDL_COUPLING_TREE, kFine, true);
     const double d60 = checked_distance(run(c.scene, PDL_COUPLING_TREE, 60, true), fine);
