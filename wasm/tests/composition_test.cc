@@ -597,4 +597,23 @@ TEST(Composition, NoSwingErrorCrossesTheAntipode) {
   }
 }
 
+// 14. No pops where the bound is met today: the octopus's tapering tentacles, pushed at a base or in
+// the middle, turn no joint more in a 60 Hz frame than 1.25x the fine motion's turn plus 0.05 rad
+// (2.9 rad over it before father pursuit went to second order). The fingers and the underdamped
+// rope of pop_scenes() still exceed it (README, "Pops"), so they are printed, not held.
+TEST(Composition, OctopusTipsDoNotPopAt60Hz) {
+  int held = 0;
+  for (const Scene& s : pdltest::pop_scenes()) {
+    const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
+    const pdltest::Pop pop = pdltest::worst_pop(run(s, PDL_COUPLING_TREE, 60, true), fine);
+    const bool octopus = s.name.rfind("octopus", 0) == 0;
+    std::printf("[ pops     ] %s, 60 Hz: worst excess %+.3f rad (joint %d at %.3f s: %.3f against %.3f)%s\n", s.name.c_str(),
+                pop.excess, pop.joint, pop.time, pop.coarse, pop.fine, octopus ? "" : " (not held)");
+    if (!octopus) continue;
+    ++held;
+    EXPECT_LE(pop.excess, 0.0) << s.name << ": joint " << pop.joint << " turned " << pop.coarse << " rad in a frame where the fine motion turned " << pop.fine;
+  }
+  EXPECT_EQ(held, 2);
+}
+
 }  // namespace
