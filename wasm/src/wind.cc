@@ -18,7 +18,12 @@ uint32_t hash32(uint32_t x, uint32_t seed) {
 double value_noise(double x, uint32_t seed) {
   const double k = floor_d(x);
   const double f = x - k;
-  const uint32_t i = uint32_t(int64_t(k));
+  // The knot's index modulo 2^32, in double: exactly int64_t(k) wrapped for |k| < 2^53, and defined
+  // for any k (a restored world time can be huge: int64_t(k) past 2^63 was undefined, found by the
+  // fuzzer through a resealed snapshot). Past 2^53 every double is a knot, so any index will do.
+  double r = k - 4294967296.0 * floor_d(k * (1.0 / 4294967296.0));
+  if (!(r >= 0.0 && r < 4294967296.0)) r = 0.0;
+  const uint32_t i = uint32_t(r);
   const double a = double(hash32(i, seed)) * (2.0 / 4294967295.0) - 1.0;
   const double b = double(hash32(i + 1u, seed)) * (2.0 / 4294967295.0) - 1.0;
   const double s = f * f * (3.0 - 2.0 * f);

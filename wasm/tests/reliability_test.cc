@@ -119,3 +119,20 @@ TEST(Reliability, IdTablesReportTheirLimit) {
 }
 
 }  // namespace
+
+namespace {
+
+// The wind at any world time (a restored snapshot may hold a huge one): finite, within its bounds,
+// and the same as before for ordinary times. (The fuzzer found int64_t(floor(t f)) undefined past
+// 2^63 through a resealed snapshot; the corpus keeps that input.)
+TEST(Reliability, WindIsDefinedAtAnyTime) {
+  pdl::Wind w{{1.f, 0.f, 0.f}, 2.0, 0.5, 100.0, 7u};
+  for (double t : {0.0, 1.5, 1e6, 1e12, 1.9e23, 1e25, 1e300, -1e25}) {
+    const pdl::V3 a = pdl::wind_at(w, t);
+    EXPECT_TRUE(std::isfinite(a.x)) << "t = " << t;
+    EXPECT_LE(std::abs(a.x), 2.0 * 1.5 + 1e-6) << "t = " << t;
+    EXPECT_GE(a.x, 2.0 * 0.5 - 1e-6) << "t = " << t;  // strength (1 + gustiness n), n in [-1, 1]
+  }
+}
+
+}  // namespace
