@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "core.h"  // (pdl::snapshot_checksum)
 #include "pendula/pendula.h"
 
 namespace {
@@ -42,23 +43,10 @@ pdl_WorldId worlds[kWorlds];
 pdl_TreeId trees[kTrees];
 pdl_ClothId cloths[kCloths];
 
-// Recomputes a snapshot's checksum as snapshot.cc does (FNV-1a over 32-bit words of [0, 16) and
-// [24, n), then an avalanche), so that a mutated buffer reaches the checks of its values.
+// Recomputes a snapshot's checksum, so that a mutated buffer reaches the checks of its values.
 void reseal(unsigned char* b, int32_t n) {
-  uint64_t h = 14695981039346656037ull;
-  auto words = [&](size_t from, size_t to) {
-    for (size_t i = from; i + 4 <= to; i += 4) {
-      uint32_t w;
-      memcpy(&w, b + i, 4);
-      h ^= w;
-      h *= 1099511628211ull;
-    }
-  };
-  words(0, 16);
-  words(24, size_t(n));
-  h ^= h >> 33; h *= 0xff51afd7ed558ccdull;
-  h ^= h >> 33; h *= 0xc4ceb9fe1a85ec53ull;
-  h ^= h >> 33;
+  if (n < 24) return;  // no checksum to write
+  const uint64_t h = pdl::snapshot_checksum(b, size_t(n));
   memcpy(b + 16, &h, 8);
 }
 

@@ -32,7 +32,7 @@ Q4 to_rotation(const double* q) {
 // Validates a root transform: position (3, m) and rotation (4, unit quaternion).
 pdl_Status check_root_transform(const double* position, const double* rotation) {
   pdl_Status s;
-  if ((s = check_vector(position, 3, PDL_FIELD_ROOT_POSITION, -1, 1e6))) return s;
+  if ((s = check_vector(position, 3, PDL_FIELD_ROOT_POSITION, -1, kLengthLimit))) return s;
   return check_rotation(rotation, PDL_FIELD_ROOT_ROTATION, -1);
 }
 
@@ -246,7 +246,7 @@ pdl_TreeId pdl_World_AddTree(pdl_WorldId id, const pdl_JointDef* joints, int32_t
   World* w = get_world(id);
   if (!w) return 0;
   if (tree_validate(joints, count)) return 0;
-  if (root_position && check_vector(root_position, 3, PDL_FIELD_ROOT_POSITION, -1, 1e6)) return 0;
+  if (root_position && check_vector(root_position, 3, PDL_FIELD_ROOT_POSITION, -1, kLengthLimit)) return 0;
   if (root_rotation && check_rotation(root_rotation, PDL_FIELD_ROOT_ROTATION, -1)) return 0;
   // Grow the world's list first: if a later allocation fails, a larger list changes nothing.
   if (w->tree_count == w->tree_capacity) {
@@ -306,7 +306,7 @@ pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displace
   if (joint < 0 || joint >= t->count)
     return fail(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, joint, -1, joint, 0, t->count - 1);
   pdl_Status s;
-  if ((s = check_vector(displacement, 3, PDL_FIELD_DISPLACEMENT, joint, 1e6))) return s;
+  if ((s = check_vector(displacement, 3, PDL_FIELD_DISPLACEMENT, joint, kLengthLimit))) return s;
   if (!is_finite(duration)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
   if (duration < 0.0 || duration > 60.0)
     return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
@@ -314,7 +314,7 @@ pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displace
   float* left = t->push_left + 3 * joint;
   double sum[3];
   for (int c = 0; c < 3; ++c) sum[c] = double(left[c]) + displacement[c];
-  if ((s = check_vector(sum, 3, PDL_FIELD_DISPLACEMENT, joint, 1e6))) return s;
+  if ((s = check_vector(sum, 3, PDL_FIELD_DISPLACEMENT, joint, kLengthLimit))) return s;
   for (int c = 0; c < 3; ++c) left[c] = float(sum[c]);
   t->pushing = 1;
   if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);

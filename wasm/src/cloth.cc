@@ -44,7 +44,7 @@ void anchor_of(const Cloth& cl, double u, double* x, double* y) {
 
 pdl_Status check_cloth_def(const pdl_ClothDef& d) {
   pdl_Status s;
-  if ((s = check_vector(d.position, 3, PDL_FIELD_POSITION, -1, 1e6))) return s;
+  if ((s = check_vector(d.position, 3, PDL_FIELD_POSITION, -1, kLengthLimit))) return s;
   if ((s = check_rotation(d.rotation, PDL_FIELD_ROTATION, -1))) return s;
   if ((s = check_range(d.width, 1e-3, 1e3, PDL_FIELD_WIDTH, -1))) return s;
   if ((s = check_range(d.height, 1e-3, 1e3, PDL_FIELD_HEIGHT, -1))) return s;
@@ -257,7 +257,7 @@ pdl_Status pdl_Cloth_SetTransform(pdl_ClothId id, const double* position, const 
   Cloth* cl = get_cloth(id);
   if (!cl) return PDL_ERR_INVALID_HANDLE;
   pdl_Status s;
-  if ((s = check_vector(position, 3, PDL_FIELD_POSITION, -1, 1e6))) return s;
+  if ((s = check_vector(position, 3, PDL_FIELD_POSITION, -1, kLengthLimit))) return s;
   if ((s = check_rotation(rotation, PDL_FIELD_ROTATION, -1))) return s;
   for (int c = 0; c < 3; ++c) cl->position[c] = position[c];
   cl->rotation = qnormalize(Q4{float(rotation[0]), float(rotation[1]), float(rotation[2]), float(rotation[3])});

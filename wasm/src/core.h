@@ -30,6 +30,9 @@ pdl_Status ok();
 const pdl_ErrorInfo* last_error();
 
 // ---- validation of defs, shared by creation and run-time changes ----
+// m: the largest coordinate the API takes for a position (root, cloth), a push or a push under way,
+// and what a snapshot may hold of them.
+constexpr double kLengthLimit = 1e6;
 pdl_Status check_range(double v, double min, double max, pdl_Field field, int32_t joint);
 pdl_Status check_world_def(const pdl_WorldDef& def);
 pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
@@ -187,6 +190,8 @@ void tree_pose(Tree* tree);  // outputs of the current state and animation, with
 void tree_teleport(Tree* tree, const double* position, Q4 rotation);
 void tree_reexpress(Tree* tree, int32_t joint, const pdl_JointParams& next);
 double tree_settle_time(const Tree* tree, const pdl_WorldDef& world_def, int32_t joint);
+// The checksum a snapshot of `total` >= 24 bytes stores at byte 16 (over [0, 16) and [24, total)).
+uint64_t snapshot_checksum(const unsigned char* bytes, size_t total);
 float* tree_view(Tree* tree, int32_t view);
 
 }  // namespace pdl

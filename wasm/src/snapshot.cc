@@ -45,8 +45,6 @@ enum Kind : uint8_t {
   kRotation,  // finite, unit length within kUnitSlack (products of normalised rotations)
 };
 constexpr double kValueLimit = 1e15;  // m, rad: far beyond any pose, far below a float square's overflow
-constexpr double kRootLimit = 1e6;  // m, a root position as pdl_Tree_SetRootTransform takes it
-constexpr double kPushLimit = 1e6;  // m, a push under way as pdl_Tree_Perturb sums it
 constexpr double kUnitSlack = 0.5;  // rounding drifts by ~1e-7 per product; 0.5 still rules out overflow
 struct FloatArray {
   float* Tree::*member;
@@ -268,7 +266,7 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
   for (int32_t k = 0; k < trees; ++k) {
     const int32_t n = get_tree(w->trees[k])->count;
     const TreeScalars s = read_scalars(r);
-    if (!values_ok(s.root_position, 3, kRootLimit) || !values_ok(s.prev_root_position, 3, kRootLimit) ||
+    if (!values_ok(s.root_position, 3, kLengthLimit) || !values_ok(s.prev_root_position, 3, kLengthLimit) ||
         !rotation_ok(s.root_rotation) || s.reserved != 0 ||
         !rotation_ok(s.prev_root_rotation) || !(s.iterations == -1 || (s.iterations >= 1 && s.iterations <= 16)) ||
         s.aggregate < -1 || s.aggregate > PDL_AGGREGATE_WEIGHT || (s.awake != 0 && s.awake != 1) ||
@@ -304,7 +302,7 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
         if (a.member == &Tree::push_time && !(float_at(at, 0) >= 0.f && float_at(at, 0) <= 60.f)) return bad_state(k, j);
         if (a.member == &Tree::push_left)
           for (int c = 0; c < 3; ++c)
-            if (abs_d(double(float_at(at, size_t(c)))) > kPushLimit) return bad_state(k, j);
+            if (abs_d(double(float_at(at, size_t(c)))) > kLengthLimit) return bad_state(k, j);
       }
     }
   }
@@ -312,6 +310,8 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
 }
 
 }  // namespace
+
+uint64_t snapshot_checksum(const unsigned char* bytes, size_t total) { return checksum(bytes, total); }
 
 }  // namespace pdl
 

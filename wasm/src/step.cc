@@ -62,6 +62,23 @@ constexpr float kSleepAngle = 1e-4f;
 // The shortest substep over which father pursuit is spread as a drift, s.
 constexpr float kMinDriftStep = 1e-9f;
 
+// Joint i's exact transition over h, own (its w0 and zeta) and of its driven part (wf, critical),
+// from the caches, rebuilt when h changed.
+inline const Transition& own_transition(Tree* t, int32_t i, float h) {
+  if (t->phi_h[i] != h) {
+    t->phi[i] = exact_transition(t->w0[i], t->params[i].damping_ratio, h);
+    t->phi_h[i] = h;
+  }
+  return t->phi[i];
+}
+inline const Transition& follow_transition(Tree* t, int32_t i, float h) {
+  if (t->phif_h[i] != h) {
+    t->phif[i] = exact_transition(t->wf[i], 1.0, h);
+    t->phif_h[i] = h;
+  }
+  return t->phif[i];
+}
+
 // fa, fb: a constant forcing of each error component over the step (wind), rad/s^2.
 // ra, rb: a constant drift of each error over the step, rad/s: father pursuit spread over the
 // step in which the anchor moved, instead of a jump at its start (see forward_pass).
@@ -77,12 +94,8 @@ inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float
     exact = t->verlet_n[i] == 0;  // too stiff for the explicit scheme over this step: exactly instead
   }
   if (exact) {
-    if (t->phi_h[i] != h) {
-      t->phi[i] = exact_transition(t->w0[i], p.damping_ratio, h);
-      t->phi_h[i] = h;
-    }
     // [e, v] <- P [e, v] + D r + F f: exact for inputs constant over the step (spring.h).
-    const Transition m = t->phi[i];
+    const Transition m = own_transition(t, i, h);
     const float a1 = m.p00 * *a + m.p01 * *va + m.d0 * ra + m.f0 * fa;
     const float va1 = m.p10 * *a + m.p11 * *va + m.d1 * ra + m.f1 * fa;
     const float b1 = m.p00 * *b + m.p01 * *vb + m.d0 * rb + m.f0 * fb;
@@ -110,12 +123,8 @@ inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h
   float oa = *a - d[0], ob = *b - d[1], ova = *va - dv[0], ovb = *vb - dv[1];
   if (oa != 0.f || ob != 0.f || ova != 0.f || ovb != 0.f || fa != 0.f || fb != 0.f)
     integrate(t, wd, i, h, fa, fb, 0.f, 0.f, &oa, &ob, &ova, &ovb);
-  if (t->phif_h[i] != h) {
-    t->phif[i] = exact_transition(t->wf[i], 1.0, h);
-    t->phif_h[i] = h;
-  }
   // The fade in two halves about the integration (Strang splitting: second order in h).
-  const Transition m = t->phif[i];
+  const Transition m = follow_transition(t, i, h);
   const float r[2] = {ra, rb};
   for (int c = 0; c < 2; ++c) {
     const float x = d[c] * fade[0], v = dv[c] * fade[0];
@@ -128,24 +137,15 @@ inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h
 constexpr float kNoFade[2] = {1.f, 1.f};
 
 // Coupling 'tree', exact integrator: where joint i's error would be after h with no input (no
-// drift, no wind), from (a, b) and its rate; d and dv (or null): its driven part. The caches of
-// the transitions are brought up to date for h, as the integration then finds them.
+// drift, no wind), from (a, b) and its rate; d and dv (or null): its driven part.
 inline void free_end(Tree* t, int32_t i, float h, const float* e, const float* v, const float* d,
                      const float* dv, float* out) {
-  if (t->phi_h[i] != h) {
-    t->phi[i] = exact_transition(t->w0[i], t->params[i].damping_ratio, h);
-    t->phi_h[i] = h;
-  }
-  const Transition m = t->phi[i];
+  const Transition m = own_transition(t, i, h);
   if (!d) {
     for (int c = 0; c < 2; ++c) out[c] = m.p00 * e[c] + m.p01 * v[c];
     return;
   }
-  if (t->phif_h[i] != h) {
-    t->phif[i] = exact_transition(t->wf[i], 1.0, h);
-    t->phif_h[i] = h;
-  }
-  const Transition f = t->phif[i];
+  const Transition f = follow_transition(t, i, h);
   for (int c = 0; c < 2; ++c) out[c] = m.p00 * (e[c] - d[c]) + m.p01 * (v[c] - dv[c]) + f.p00 * d[c] + f.p01 * dv[c];
 }
 

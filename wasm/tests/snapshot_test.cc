@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "core.h"  // (pdl::snapshot_checksum)
 #include "scenes.h"
 #include "testing.h"
 
@@ -271,23 +272,9 @@ TEST(Snapshot, SizesAndHeader) {
   EXPECT_EQ(pdl_World_Restore(w.id(), b.data(), int32_t(exact)), PDL_OK);
 }
 
-// The snapshot's checksum, as snapshot.cc computes it (to forge buffers whose checksum matches).
+// Writes the checksum a buffer of these bytes would have (to forge buffers whose checksum matches).
 uint64_t forge_checksum(std::vector<unsigned char>& b) {
-  uint64_t h = 14695981039346656037ull;
-  auto words = [&](size_t from, size_t to) {
-    for (size_t i = from; i + 4 <= to; i += 4) {
-      uint32_t w;
-      std::memcpy(&w, b.data() + i, 4);
-      h ^= w;
-      h *= 1099511628211ull;
-    }
-  };
-  words(0, 16);
-  words(24, b.size());
-  uint64_t x = h;
-  x ^= x >> 33; x *= 0xff51afd7ed558ccdull;
-  x ^= x >> 33; x *= 0xc4ceb9fe1a85ec53ull;
-  x ^= x >> 33;
+  const uint64_t x = pdl::snapshot_checksum(b.data(), b.size());
   std::memcpy(b.data() + 16, &x, 8);
   return x;
 }

@@ -154,10 +154,10 @@ export class Cloth {
     }
     // Everything the chains' perturb would refuse, checked before the first one is pushed (a poke
     // is all or nothing: a refusal half-way used to leave some chains pushed).
-    for (let i = 0; i < 3; i++) {
-      const x = point[i], d = displacement[i];
-      if (typeof x !== 'number' || !Number.isFinite(x)) throw invalidArgument(`point[${i}]`, 'a finite number of m', x);
-      if (typeof d !== 'number' || !Number.isFinite(d)) throw invalidArgument(`displacement[${i}]`, 'a finite number of m', d);
+    for (let i = 0; i < 3; i++) {  // (numbers already: checkVector)
+      const x = point[i]!, d = displacement[i]!;
+      if (!Number.isFinite(x)) throw invalidArgument(`point[${i}]`, 'a finite number of m', x);
+      if (!Number.isFinite(d)) throw invalidArgument(`displacement[${i}]`, 'a finite number of m', d);
       if (Math.abs(d) > 1e6) {
         throw new PendulaError('OUT_OF_RANGE', `displacement[${i}] must be in [-1000000, 1000000] m, got ${d}`, `displacement[${i}]`, d);
       }
