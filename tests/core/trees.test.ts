@@ -517,6 +517,8 @@ describe('bad input specific to trees', () => {
       [{ iterations: 0 }, 'OUT_OF_RANGE', /^iterations must be in \[1, 16\], got 0$/],
       [{ iterations: 17 }, 'OUT_OF_RANGE', /^iterations must be in \[1, 16\], got 17$/],
       [{ iterations: 1.5 }, 'INVALID_ARGUMENT', /^iterations must be an integer in \[1, 16\], got 1\.5$/],
+      // Checked before it is written as an int32, which wrapped it to 1 (issue 16, point 5's class).
+      [{ iterations: 2 ** 32 + 1 }, 'OUT_OF_RANGE', /^iterations must be in \[1, 16\], got 4294967297$/],
     ];
     for (const [bad, code, message] of cases) {
       const w = thrown(() => p.createWorld(bad as WorldOptions));
@@ -526,6 +528,40 @@ describe('bad input specific to trees', () => {
       expect(world.treeCount).toBe(0);
     }
     world.dispose();
+  });
+
+  it('bounds the substeps of one step by maxSubsteps, reports it in the stats, and validates it', async () => {
+    // Issue 16, point 14: a 100,000-joint chain with maxStep 1e-4 took 28 s for one step(0.01).
+    const p = await pendula();
+    const joints = chain(straight(10));
+    const bounded = p.createWorld({ maxStep: 1e-4, sleep: false });
+    const same = p.createWorld({ maxStep: 0.01 / 64, maxSubsteps: 10000, sleep: false });
+    expect(bounded.options.maxSubsteps).toBe(64);
+    expect(same.options.maxSubsteps).toBe(10000);
+    const a = bounded.addTree({ joints }), b = same.addTree({ joints });
+    a.perturb(9, [0.05, 0, 0]);
+    b.perturb(9, [0.05, 0, 0]);
+    for (let k = 0; k < 10; k++) {
+      bounded.step(0.01);
+      same.step(0.01);
+      // Bounded: 64 substeps of 0.01/64 s, bit for bit the world whose maxStep is that substep.
+      expect(Array.from(a.tailPositions)).toEqual(Array.from(b.tailPositions));
+    }
+    expect(bounded.stats()).toMatchObject({ substeps: 64, requestedSubsteps: 100, integratedJoints: 640 });
+    expect(same.stats()).toMatchObject({ substeps: 64, requestedSubsteps: 64 });
+    const cases: [unknown, string, string][] = [
+      [0, 'OUT_OF_RANGE', 'maxSubsteps must be in [1, 10000], got 0'],
+      [10001, 'OUT_OF_RANGE', 'maxSubsteps must be in [1, 10000], got 10001'],
+      [2 ** 32 + 64, 'OUT_OF_RANGE', 'maxSubsteps must be in [1, 10000], got 4294967360'],
+      [2.5, 'INVALID_ARGUMENT', 'maxSubsteps must be an integer in [1, 10000], got 2.5'],
+      ['64', 'INVALID_ARGUMENT', "maxSubsteps must be an integer in [1, 10000], got '64'"],
+    ];
+    for (const [value, code, message] of cases) {
+      const e = thrown(() => p.createWorld({ maxSubsteps: value as number }));
+      expect([e.code, e.message, e.field]).toEqual([code, message, 'maxSubsteps']);
+    }
+    bounded.dispose();
+    same.dispose();
   });
 
   it('rejects a bad push duration and a zero teleport rotation, changing nothing', async () => {

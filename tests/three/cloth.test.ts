@@ -94,6 +94,10 @@ describe('PendulumCloth', () => {
     const world = (await pendula()).createWorld();
     const bad = (o: unknown): PendulaError => { try { new PendulumCloth(world, o as never); } catch (e) { return e as PendulaError; } throw new Error('no error'); };
     expect(bad({ columns: 1 }).message).toBe('columns must be in [2, 256], got 1');
+    // Checked before the int32 write, which wrapped 2^32 + 4 to 4 (issue 16, point 5's class).
+    expect(bad({ columns: 2 ** 32 + 4 }).message).toBe('columns must be in [2, 256], got 4294967300');
+    expect(bad({ rows: -(2 ** 32) + 3 }).message).toBe('rows must be in [1, 256], got -4294967293');
+    expect(bad({ perSide: 1.5 }).message).toBe('perSide must be an integer in [1, 8], got 1.5');
     expect(bad({ width: 0 }).message).toBe('width must be in [0.001, 1000], got 0');
     expect(bad({ pin: 'top' }).message).toBe("pin must be 'edge' or 'corners', got 'top'");
     expect(bad({ settlingTime: [0.5, -1] }).message).toBe('settlingTime must be in [0.001, 1000] s, got -1');

@@ -182,12 +182,13 @@ inline bool Bool(const Reader& r, const char* key, const char* value) {
 
 // WorldOptions (packages/core/src/pendula.ts createWorld).
 inline void ParseWorld(Reader& r, pdl_WorldDef* w) {
-  r.KeyValues(1, "world", "integrator, settling, tolerance, maxStep, iterations, aggregate, sleep, coupling",
+  r.KeyValues(1, "world", "integrator, settling, tolerance, maxStep, maxSubsteps, iterations, aggregate, sleep, coupling",
               [&](const char* k, char* v) {
     if (!std::strcmp(k, "integrator")) w->integrator = r.Enum(k, v, {"exact", "verlet"});
     else if (!std::strcmp(k, "settling")) w->settling = r.Enum(k, v, {"exact", "paper"});
     else if (!std::strcmp(k, "tolerance")) w->tolerance = r.Num(v, k);
     else if (!std::strcmp(k, "maxStep")) w->max_step = r.Num(v, k);
+    else if (!std::strcmp(k, "maxSubsteps")) w->max_substeps = r.Int(v, k, INT32_MIN, INT32_MAX);
     else if (!std::strcmp(k, "iterations")) w->iterations = r.Int(v, k, INT32_MIN, INT32_MAX);
     else if (!std::strcmp(k, "aggregate")) w->aggregate = r.Enum(k, v, {"sum", "average", "mass", "weight"});
     else if (!std::strcmp(k, "sleep")) w->sleep = Bool(r, k, v) ? 1 : 0;

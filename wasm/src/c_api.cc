@@ -88,6 +88,8 @@ PDL_EXPORT(pdl_DefaultWorldDef) void pdl_DefaultWorldDef(pdl_WorldDef* d) {
   d->aggregate = PDL_AGGREGATE_SUM;
   d->sleep = 1;
   d->coupling = PDL_COUPLING_TREE;
+  d->max_substeps = 64;
+  d->reserved_ = 0;
 }
 
 PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* p) {
@@ -181,7 +183,7 @@ PDL_EXPORT(pdl_World_GetStats) pdl_Status pdl_World_GetStats(pdl_WorldId id, int
   World* w = get_world(id);
   if (!w) return PDL_ERR_INVALID_HANDLE;
   if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_NONE);
-  for (int k = 0; k < 4; ++k) out[k] = w->stats[k];
+  for (int k = 0; k < kStatCount; ++k) out[k] = w->stats[k];
   return ok();
 }
 
@@ -223,7 +225,8 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   if (!w) return PDL_ERR_INVALID_HANDLE;
   if (!is_finite(dt)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_DT, -1, -1, dt, 0.0, 1.0);
   if (!(dt > 0.0) || dt > 1.0) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DT, -1, -1, dt, 0.0, 1.0);
-  const int32_t n = substep_count(dt, w->def.max_step);
+  const int32_t wanted = substep_count(dt, w->def.max_step);
+  const int32_t n = wanted < w->def.max_substeps ? wanted : w->def.max_substeps;
   const float h = float(dt / double(n));
   int32_t integrated = 0, awake = 0;
   for (int32_t k = 0; k < w->tree_count; ++k) {
@@ -236,6 +239,7 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   w->stats[1] = awake;
   w->stats[2] = w->tree_count - awake;
   w->stats[3] = n;
+  w->stats[4] = wanted;
   w->time += double(h) * double(n);
   return ok();
 }

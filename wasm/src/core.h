@@ -33,6 +33,10 @@ const pdl_ErrorInfo* last_error();
 // m: the largest coordinate the API takes for a position (root, cloth), a push or a push under way,
 // and what a snapshot may hold of them.
 constexpr double kLengthLimit = 1e6;
+// The largest max_substeps: dt <= 1 s over max_step >= 1e-4 s never asks for more.
+constexpr int32_t kMaxSubsteps = 10000;
+// Values of pdl_World_GetStats.
+constexpr int kStatCount = 5;
 pdl_Status check_range(double v, double min, double max, pdl_Field field, int32_t joint);
 pdl_Status check_world_def(const pdl_WorldDef& def);
 pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
@@ -162,7 +166,7 @@ struct World {
   uint32_t* trees;          // ids of the trees, in creation order
   int32_t tree_count;
   int32_t tree_capacity;
-  int32_t stats[4];         // of the last step, see pdl_World_GetStats
+  int32_t stats[kStatCount];  // of the last step, see pdl_World_GetStats
 };
 
 // Destroys the cloths of a world that is being destroyed (cloth.cc).

@@ -8,12 +8,12 @@
 //
 // Layout (little-endian, as WASM and x86-64 are; every field 4-byte aligned in the buffer, read
 // and written through memcpy so the buffer itself needs no alignment):
-//   header, 136 bytes
+//   header, 148 bytes
 //     0  u32 magic 'PDLS'          4  u32 PDL_ABI_VERSION      8  u32 total bytes   12 u32 0
 //     16 u64 checksum of bytes [0, 16) and [24, total)
 //     24 u32 world id (the source)  28 i32 tree count
-//     32 pdl_WorldDef (40)  72 f64 time  80 f32 wind direction[3]  92 u32 wind seed
-//     96 f64 wind strength, gustiness, gust frequency  120 i32 stats[4]
+//     32 pdl_WorldDef (48)  80 f64 time  88 f32 wind direction[3]  100 u32 wind seed
+//     104 f64 wind strength, gustiness, gust frequency  128 i32 stats[5]
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
 //   per tree: 112 bytes of scalars (root and previous root transforms, iterations, aggregate,
 //     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (64), w0 (8)
@@ -30,7 +30,7 @@ namespace pdl {
 namespace {
 
 constexpr uint32_t kMagic = 0x534c4450u;  // "PDLS" in memory order
-constexpr size_t kHeaderBytes = 136;
+constexpr size_t kHeaderBytes = 148;
 constexpr size_t kDirectoryBytes = 16;   // per tree
 constexpr size_t kTreeScalarBytes = 112;
 constexpr int32_t kMaxTrees = 0xffff;     // ids hold 16-bit indices
@@ -68,7 +68,7 @@ constexpr size_t kFloatsPerJoint = floats_per_joint();
 static_assert(kFloatsPerJoint == 44, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
 static_assert(sizeof(pdl_JointParams) == 64, "the snapshot stores pdl_JointParams raw");
-static_assert(sizeof(pdl_WorldDef) == 40, "the snapshot stores pdl_WorldDef raw");
+static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
 
 size_t tree_bytes(int32_t joints) { return kTreeScalarBytes + size_t(joints) * kJointBytes; }
 
@@ -191,7 +191,8 @@ TreeScalars read_scalars(Reader& r) {
 bool same_def(const pdl_WorldDef& a, const pdl_WorldDef& b) {
   return a.tolerance == b.tolerance && a.max_step == b.max_step && a.integrator == b.integrator &&
          a.settling == b.settling && a.iterations == b.iterations && a.aggregate == b.aggregate &&
-         a.sleep == b.sleep && a.coupling == b.coupling;
+         a.sleep == b.sleep && a.coupling == b.coupling && a.max_substeps == b.max_substeps &&
+         a.reserved_ == b.reserved_;
 }
 
 // Everything restore checks, before it changes anything. On success the world's trees match the
@@ -232,7 +233,7 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
   for (float& d : dir) d = r.get<float>();
   r.get<uint32_t>();  // seed: any
   const double strength = r.get<double>(), gustiness = r.get<double>(), frequency = r.get<double>();
-  int32_t stats[4];
+  int32_t stats[kStatCount];
   for (int32_t& v : stats) v = r.get<int32_t>();
 
   // The directory: the same trees, in the same order (by id too within the source world).
@@ -260,8 +261,9 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
   if (!(time >= 0.0 && is_finite(time)) || !(calm || windy) || !(gustiness >= 0.0 && gustiness <= 1.0) ||
       !(frequency >= 0.0 && frequency <= 100.0))
     return bad_state(-1, -1);
-  // The last step's counts: joints integrated, trees awake and asleep, substeps.
-  if (stats[0] < 0 || stats[1] < 0 || stats[2] < 0 || stats[3] < 0 || stats[1] > trees || stats[2] > trees)
+  // The last step's counts: joints integrated, trees awake and asleep, substeps taken and asked for.
+  if (stats[0] < 0 || stats[1] < 0 || stats[2] < 0 || stats[3] < 0 || stats[1] > trees || stats[2] > trees ||
+      stats[3] > def.max_substeps || stats[4] < stats[3] || stats[4] > kMaxSubsteps)
     return bad_state(-1, -1);
   for (int32_t k = 0; k < trees; ++k) {
     const int32_t n = get_tree(w->trees[k])->count;

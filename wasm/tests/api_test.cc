@@ -34,7 +34,7 @@ TEST(Api, AbiVersionAndSizes) {
   EXPECT_EQ(pdl_SizeOf(2), int32_t(sizeof(pdl_JointDef)));
   EXPECT_EQ(sizeof(pdl_JointDef), 120u);  // the TypeScript layer writes this layout
   EXPECT_EQ(sizeof(pdl_JointParams), 64u);
-  EXPECT_EQ(sizeof(pdl_WorldDef), 40u);
+  EXPECT_EQ(sizeof(pdl_WorldDef), 48u);
   EXPECT_EQ(sizeof(pdl_ErrorInfo), 40u);
   EXPECT_EQ(sizeof(pdl_ClothDef), 152u);
   EXPECT_EQ(sizeof(pdl_WindDef), 48u);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -132,6 +133,199 @@ TEST(Reliability, WindIsDefinedAtAnyTime) {
     EXPECT_TRUE(std::isfinite(a.x)) << "t = " << t;
     EXPECT_LE(std::abs(a.x), 2.0 * 1.5 + 1e-6) << "t = " << t;
     EXPECT_GE(a.x, 2.0 * 0.5 - 1e-6) << "t = " << t;  // strength (1 + gustiness n), n in [-1, 1]
+  }
+}
+
+// 14. A bound on the substeps of one step, so that a small max_step cannot make a step block for
+// minutes (filed: a 100,000-joint chain with max_step 1e-4 took 28 s for one step of 0.01 s).
+// Past the bound the step takes max_substeps longer substeps: the same trajectory as a world whose
+// max_step is that substep, bit for bit, and the stats say how many substeps max_step asked for.
+TEST(Reliability, SubstepsPerStepAreBounded) {
+  pdl_WorldDef d = pdltest::world_def();
+  EXPECT_EQ(d.max_substeps, 64);
+  d.max_step = 1e-4;
+  const std::vector<pdl_JointDef> joints = pdltest::rope(10, 0.1, 0.3, 0.5);
+  pendula::World bounded(d);
+  pdl_WorldDef fine = d;
+  fine.max_step = 0.01 / 64;
+  fine.max_substeps = 10000;
+  pendula::World same(fine);
+  pendula::Tree a = bounded.add_tree(joints.data(), 10), b = same.add_tree(joints.data(), 10);
+  ASSERT_EQ(a.perturb(9, 0.05, 0.0, 0.0), PDL_OK);
+  ASSERT_EQ(b.perturb(9, 0.05, 0.0, 0.0), PDL_OK);
+  int32_t stats[5];
+  for (int frame = 0; frame < 30; ++frame) {
+    ASSERT_EQ(pdl_World_Step(bounded.id(), 0.01), PDL_OK);
+    ASSERT_EQ(pdl_World_Step(same.id(), 0.01), PDL_OK);
+    ASSERT_EQ(pdl_World_GetStats(bounded.id(), stats), PDL_OK);
+    EXPECT_EQ(stats[3], 64);   // taken
+    EXPECT_EQ(stats[4], 100);  // asked for by max_step
+    EXPECT_LE(stats[0], 64 * 10);
+    const pendula::FloatSpan x = a.tail_positions(), y = b.tail_positions();
+    for (size_t i = 0; i < x.size; ++i) ASSERT_EQ(x.data[i], y.data[i]) << "frame " << frame << ", value " << i;
+  }
+  ASSERT_EQ(pdl_World_GetStats(same.id(), stats), PDL_OK);
+  EXPECT_EQ(stats[3], 64);
+  EXPECT_EQ(stats[4], 64);  // not bounded
+  // The default max_step never reaches the default bound: dt <= 1 s is at most 30 substeps.
+  pendula::World plain;
+  pendula::Tree c = plain.add_tree(joints.data(), 10);
+  ASSERT_EQ(pdl_World_Step(plain.id(), 1.0), PDL_OK);
+  ASSERT_EQ(pdl_World_GetStats(plain.id(), stats), PDL_OK);
+  EXPECT_EQ(stats[3], 30);
+  EXPECT_EQ(stats[4], 30);
+  // Out of [1, 10000], and a reserved word that is not 0: refused, naming the field and value.
+  for (int32_t bad : {0, -1, 10001}) {
+    pdl_WorldDef e = pdltest::world_def();
+    e.max_substeps = bad;
+    EXPECT_EQ(pdl_World_Create(&e), 0u);
+    EXPECT_EQ(pdl_LastError()->status, PDL_ERR_OUT_OF_RANGE);
+    EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_MAX_SUBSTEPS);
+    EXPECT_EQ(pdl_LastError()->value, bad);
+    EXPECT_EQ(pdl_LastError()->max, 10000);
+  }
+  pdl_WorldDef e = pdltest::world_def();
+  e.reserved_ = 3;
+  EXPECT_EQ(pdl_World_Create(&e), 0u);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_WORLD);
+}
+
+}  // namespace
+
+namespace {
+
+// 9. The id tables hold 65,535 live entries (a 16-bit index): the next creation fails with its own
+// status, naming the limit, instead of OUT_OF_MEMORY; a freed slot makes room again.
+TEST(Reliability, IdTablesReportTheirLimit) {
+  std::vector<pdl_WorldId> worlds;
+  for (;;) {
+    const pdl_WorldId w = pdl_World_Create(nullptr);
+    if (!w) break;
+    worlds.push_back(w);
+    ASSERT_LE(worlds.size(), 70000u);
+  }
+  EXPECT_EQ(pdl_LastError()->status, PDL_ERR_LIMIT_REACHED);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_WORLD);
+  EXPECT_EQ(pdl_LastError()->value, 65535);
+  EXPECT_EQ(worlds.size(), 65535u);  // (no other test's world is alive: each destroys its own)
+  ASSERT_EQ(pdl_World_Destroy(worlds.back()), PDL_OK);
+  worlds.back() = pdl_World_Create(nullptr);
+  EXPECT_NE(worlds.back(), 0u) << "a freed slot makes room again";
+  for (pdl_WorldId w : worlds) pdl_World_Destroy(w);
+
+  const pdl_WorldId w = pdl_World_Create(nullptr);
+  const pdl_JointDef j = pdltest::pendulum(0.5, 0.5);
+  int trees = 0;
+  while (pdl_World_AddTree(w, &j, 1, nullptr, nullptr)) ASSERT_LE(++trees, 70000);
+  EXPECT_EQ(pdl_LastError()->status, PDL_ERR_LIMIT_REACHED);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_TREE);
+  EXPECT_EQ(trees, 65535);
+  pdl_World_Destroy(w);
+}
+
+}  // namespace
+
+namespace {
+
+// The wind at any world time (a restored snapshot may hold a huge one): finite, within its bounds,
+// and the same as before for ordinary times. (The fuzzer found int64_t(floor(t f)) undefined past
+// 2^63 through a resealed snapshot; the corpus keeps that input.)
+TEST(Reliability, WindIsDefinedAtAnyTime) {
+  pdl::Wind w{{1.f, 0.f, 0.f}, 2.0, 0.5, 100.0, 7u};
+  for (double t : {0.0, 1.5, 1e6, 1e12, 1.9e23, 1e25, 1e300, -1e25}) {
+    const pdl::V3 a = pdl::wind_at(w, t);
+    EXPECT_TRUE(std::isfinite(a.x)) << "t = " << t;
+    EXPECT_LE(std::abs(a.x), 2.0 * 1.5 + 1e-6) << "t = " << t;
+    EXPECT_GE(a.x, 2.0 * 0.5 - 1e-6) << "t = " << t;  // strength (1 + gustiness n), n in [-1, 1]
+  }
+}
+
+// 14. A bound on the substeps of one step, so that a small max_step cannot make a step block for
+// minutes (filed: a 100,000-joint chain with max_step 1e-4 took 28 s for one step of 0.01 s).
+// Past the bound the step takes max_substeps longer substeps: the same trajectory as a world whose
+// max_step is that substep, bit for bit, and the stats say how many substeps max_step asked for.
+TEST(Reliability, SubstepsPerStepAreBounded) {
+  pdl_WorldDef d = pdltest::world_def();
+  EXPECT_EQ(d.max_substeps, 64);
+  d.max_step = 1e-4;
+  const std::vector<pdl_JointDef> joints = pdltest::rope(10, 0.1, 0.3, 0.5);
+  pendula::World bounded(d);
+  pdl_WorldDef fine = d;
+  fine.max_step = 0.01 / 64;
+  fine.max_substeps = 10000;
+  pendula::World same(fine);
+  pendula::Tree a = bounded.add_tree(joints.data(), 10), b = same.add_tree(joints.data(), 10);
+  ASSERT_EQ(a.perturb(9, 0.05, 0.0, 0.0), PDL_OK);
+  ASSERT_EQ(b.perturb(9, 0.05, 0.0, 0.0), PDL_OK);
+  int32_t stats[5];
+  for (int frame = 0; frame < 30; ++frame) {
+    ASSERT_EQ(pdl_World_Step(bounded.id(), 0.01), PDL_OK);
+    ASSERT_EQ(pdl_World_Step(same.id(), 0.01), PDL_OK);
+    ASSERT_EQ(pdl_World_GetStats(bounded.id(), stats), PDL_OK);
+    EXPECT_EQ(stats[3], 64);   // taken
+    EXPECT_EQ(stats[4], 100);  // asked for by max_step
+    EXPECT_LE(stats[0], 64 * 10);
+    const pendula::FloatSpan x = a.tail_positions(), y = b.tail_positions();
+    for (size_t i = 0; i < x.size; ++i) ASSERT_EQ(x.data[i], y.data[i]) << "frame " << frame << ", value " << i;
+  }
+  ASSERT_EQ(pdl_World_GetStats(same.id(), stats), PDL_OK);
+  EXPECT_EQ(stats[3], 64);
+  EXPECT_EQ(stats[4], 64);  // not bounded
+  // The default max_step never reaches the default bound: dt <= 1 s is at most 30 substeps.
+  pendula::World plain;
+  pendula::Tree c = plain.add_tree(joints.data(), 10);
+  ASSERT_EQ(pdl_World_Step(plain.id(), 1.0), PDL_OK);
+  ASSERT_EQ(pdl_World_GetStats(plain.id(), stats), PDL_OK);
+  EXPECT_EQ(stats[3], 30);
+  EXPECT_EQ(stats[4], 30);
+  // Out of [1, 10000], and a reserved word that is not 0: refused, naming the field and value.
+  for (int32_t bad : {0, -1, 10001}) {
+    pdl_WorldDef e = pdltest::world_def();
+    e.max_substeps = bad;
+    EXPECT_EQ(pdl_World_Create(&e), 0u);
+    EXPECT_EQ(pdl_LastError()->status, PDL_ERR_OUT_OF_RANGE);
+    EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_MAX_SUBSTEPS);
+    EXPECT_EQ(pdl_LastError()->value, bad);
+    EXPECT_EQ(pdl_LastError()->max, 10000);
+  }
+  pdl_WorldDef e = pdltest::world_def();
+  e.reserved_ = 3;
+  EXPECT_EQ(pdl_World_Create(&e), 0u);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_WORLD);
+}
+
+// A restored driven part far beyond any swing (its checksum recomputed, as the fuzzer's resealed
+// snapshots do; the fuzzer's was 3,067 rad) once put the drag's start at 50 rad, where the swing polynomials do not hold:
+// the bar came out 1e16 m long and the next step was NaN. The drag now starts no farther than
+// maxAngle, as the error itself. (Found by the fuzzer on a cloth's horizontals; corpus seed
+// restore-huge-driven-part.)
+TEST(Reliability, AHugeRestoredDrivenPartStaysFinite) {
+  pendula::World world;
+  const std::vector<pdl_JointDef> joints = pdltest::rope(3, 0.25, 0.45, 0.6);
+  pendula::Tree t = world.add_tree(joints.data(), 3);
+  ASSERT_EQ(t.perturb(1, 0.1, 0.0, 0.0), PDL_OK);
+  double pos[3] = {0, 0, 0};
+  const double rot[4] = {0, 0, 0, 1};
+  for (int k = 0; k < 5; ++k) {
+    pos[0] = 0.01 * k;
+    ASSERT_EQ(pdl_Tree_SetRootTransform(t.id(), pos, rot), PDL_OK);
+    ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+  }
+  std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(world.id())));
+  ASSERT_EQ(pdl_World_Snapshot(world.id(), b.data(), int32_t(b.size())), PDL_OK);
+  // The tree's floats follow its 112 bytes of scalars, 3 params (64) and 3 w0 (8): err (2n),
+  // rate (2n), then drv (2n). Joint 2's second component:
+  const size_t n = 3, floats = 148 + 16 + 112 + n * 72;
+  const float huge = 8600.f;  // puts the drag's start at 50 rad, as in the fuzzer's input
+  std::memcpy(b.data() + floats + 4 * (4 * n + 2 * 2 + 1), &huge, 4);
+  const uint64_t sum = pdl::snapshot_checksum(b.data(), b.size());
+  std::memcpy(b.data() + 16, &sum, 8);
+  ASSERT_EQ(pdl_World_Restore(world.id(), b.data(), int32_t(b.size())), PDL_OK);
+  for (int k = 5; k < 60; ++k) {
+    pos[0] = 0.01 * k;
+    ASSERT_EQ(pdl_Tree_SetRootTransform(t.id(), pos, rot), PDL_OK);
+    ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 155), PDL_OK);
+    ASSERT_EQ(non_finite(t, 3), 0) << "step " << k;
   }
 }
 

@@ -13,6 +13,8 @@
 
 namespace {
 
+constexpr size_t kHeader = 148;  // bytes of a snapshot's header (snapshot.cc)
+
 const pdl_ErrorInfo& err() { return *pdl_LastError(); }
 pdl_ErrorInfo g_saved;  // the failure a helper checked, before its later calls cleared it
 const pdl_ErrorInfo& saved() { return g_saved; }
@@ -237,16 +239,16 @@ TEST(Snapshot, ParametersComeBackWithTheirGains) {
 
 TEST(Snapshot, SizesAndHeader) {
   pendula::World w;
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), 136);  // an empty world: the header
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader);  // an empty world: the header
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), 136 + 16 + 112 + 54 * 248);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 248);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), 136 + 16 * (16 + 112) + 1520 * 248);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 248);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);
@@ -301,7 +303,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
     rejects(good, PDL_FIELD_SNAPSHOT, cut);
     EXPECT_EQ(saved().value, cut);
   }
-  EXPECT_EQ(saved().min, 136);
+  EXPECT_EQ(saved().min, kHeader);
   rejects(good, PDL_FIELD_SNAPSHOT, int32_t(good.size()) - 4);
   EXPECT_EQ(saved().min, double(good.size()));
   EXPECT_EQ(pdl_World_Restore(a.world, nullptr, 100), PDL_ERR_INVALID_ARGUMENT);
@@ -330,7 +332,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   }
   // Forged with a matching checksum: values no step produces.
   b = good;
-  const size_t params = 136 + 16 * 7 + 112;  // the first tree's first joint's params
+  const size_t params = kHeader + 16 * 7 + 112;  // the first tree's first joint's params
   const double nan = NAN;
   std::memcpy(b.data() + params + 8, &nan, 8);  // damping ratio
   forge_checksum(b);
@@ -347,7 +349,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   EXPECT_EQ(saved().joint, 0);
   b = good;
   const int32_t iterations = 99;
-  std::memcpy(b.data() + 136 + 16 * 7 + 80, &iterations, 4);
+  std::memcpy(b.data() + kHeader + 16 * 7 + 80, &iterations, 4);
   forge_checksum(b);
   rejects(b, PDL_FIELD_SNAPSHOT_STATE);
   b = good;
@@ -367,18 +369,21 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   };
   const float huge_wind[3] = {3e38f, 3e38f, 3e38f}, long_wind[3] = {1e6f, 0.f, 0.f}, half_wind[3] = {0.5f, 0.f, 0.f},
               no_wind[3] = {0.f, 0.f, 0.f};
-  forged(80, huge_wind, 12, "wind direction [3e38, 3e38, 3e38]");
-  forged(80, long_wind, 12, "wind direction [1e6, 0, 0]");
-  forged(80, half_wind, 12, "wind direction of length 0.5");
-  forged(80, no_wind, 12, "a wind strength with no direction");
+  forged(88, huge_wind, 12, "wind direction [3e38, 3e38, 3e38]");
+  forged(88, long_wind, 12, "wind direction [1e6, 0, 0]");
+  forged(88, half_wind, 12, "wind direction of length 0.5");
+  forged(88, no_wind, 12, "a wind strength with no direction");
   const double no_time = -1.0;
-  forged(72, &no_time, 8, "time -1 s");
+  forged(80, &no_time, 8, "time -1 s");
   const int32_t minus = -1, many = 8;
-  forged(120, &minus, 4, "stats: -1 joints integrated");
-  forged(124, &many, 4, "stats: 8 trees awake of 7");
+  forged(128, &minus, 4, "stats: -1 joints integrated");
+  forged(132, &many, 4, "stats: 8 trees awake of 7");
+  const int32_t past_bound[2] = {65, 65}, fewer = 0;
+  forged(140, past_bound, 8, "stats: 65 substeps taken under a bound of 64");
+  forged(144, &fewer, 4, "stats: fewer substeps asked for than taken");
   const uint32_t one = 1;
   forged(12, &one, 4, "the header's reserved word");
-  const size_t tree0 = 136 + 16 * 7;  // the first tree's scalars
+  const size_t tree0 = kHeader + 16 * 7;  // the first tree's scalars
   forged(tree0 + 108, &one, 4, "the first tree's reserved word");
   const double far = 2e6;
   forged(tree0, &far, 8, "a root 2e6 m away");

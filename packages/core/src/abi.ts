@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 8;
+export const ABI_VERSION = 9;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -29,6 +29,7 @@ export const FIELD_NAMES = [
   'height', 'blend', 'sag', 'pin', 'position', 'rotation', 'horizontals',
   'snapshot', 'snapshot.magic', 'snapshot.version', 'snapshot.checksum', 'snapshot.trees', 'snapshot.treeId',
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
+  'maxSubsteps',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -44,7 +45,8 @@ export enum View {
 
 /** Byte layouts, checked against `pdl_SizeOf` at load. */
 export const WORLD_DEF = {
-  size: 40, tolerance: 0, maxStep: 8, integrator: 16, settling: 20, iterations: 24, aggregate: 28, sleep: 32, coupling: 36,
+  size: 48, tolerance: 0, maxStep: 8, integrator: 16, settling: 20, iterations: 24, aggregate: 28, sleep: 32, coupling: 36,
+  maxSubsteps: 40,
 } as const;
 export const JOINT_PARAMS = {
   size: 64, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,

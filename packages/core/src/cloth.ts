@@ -1,7 +1,7 @@
 import { CLOTH_DEF } from './abi.js';
 import { describe, invalidArgument, PendulaError } from './errors.js';
 import type { Quat, Vec3 } from './types.js';
-import { checkOptions, checkVector } from './validate.js';
+import { checkOptions, checkVector, integerInRange } from './validate.js';
 import type { Tree, World } from './world.js';
 
 /** Options of `world.addCloth()`: the paper's cloth (section 4.2). */
@@ -208,10 +208,9 @@ export function writeClothDef(f64: Float64Array, i32: Int32Array, def: number, o
     if (typeof v !== 'number') throw invalidArgument(key, 'a number', v);
     f64[(def + at) >> 3] = v;
   };
-  const int = (key: string, v: unknown, at: number): void => {
+  const int = (key: string, v: unknown, at: number, min: number, max: number): void => {
     if (v === undefined) return;
-    if (typeof v !== 'number' || !Number.isInteger(v)) throw invalidArgument(key, 'an integer', v);
-    i32[(def + at) >> 2] = v;
+    i32[(def + at) >> 2] = integerInRange(v, key, min, max);  // before int32 could wrap it
   };
   const pair = (key: string, v: number | readonly [number, number] | undefined, at: number): void => {
     if (v === undefined) return;
@@ -229,9 +228,9 @@ export function writeClothDef(f64: Float64Array, i32: Int32Array, def: number, o
   num('blend', o.blend, CLOTH_DEF.blend);
   num('sag', o.sag, CLOTH_DEF.sag);
   num('inertia', o.inertia, CLOTH_DEF.inertia);
-  int('columns', o.columns, CLOTH_DEF.columns);
-  int('rows', o.rows, CLOTH_DEF.rows);
-  int('perSide', o.perSide, CLOTH_DEF.perSide);
+  int('columns', o.columns, CLOTH_DEF.columns, 2, 256);  // the core's ranges (cloth.cc)
+  int('rows', o.rows, CLOTH_DEF.rows, 1, 256);
+  int('perSide', o.perSide, CLOTH_DEF.perSide, 1, 8);
   if (o.horizontals !== undefined) {
     const code = ['pendulum', 'rigid'].indexOf(o.horizontals);
     if (code < 0) throw invalidArgument('horizontals', "'rigid' or 'pendulum'", o.horizontals);

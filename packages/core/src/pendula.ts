@@ -1,12 +1,12 @@
 import { WORLD_DEF, type Exports } from './abi.js';
 import { invalidArgument } from './errors.js';
 import { Heap } from './heap.js';
-import { aggregateCode, checkOptions, iterationsValue, settlingCode } from './validate.js';
+import { aggregateCode, checkOptions, integerInRange, iterationsValue, settlingCode } from './validate.js';
 import type { Gains, GainsOptions, WorldOptions } from './types.js';
 import { World } from './world.js';
 
 const GAINS_KEYS = ['settling', 'tolerance'] as const;
-const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'iterations', 'aggregate', 'sleep', 'coupling'] as const;
+const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'maxSubsteps', 'iterations', 'aggregate', 'sleep', 'coupling'] as const;
 
 let warnedHeapInUse = false;
 
@@ -60,6 +60,9 @@ export class Pendula {
     if (options.maxStep !== undefined) {
       if (typeof options.maxStep !== 'number') throw invalidArgument('maxStep', 'a number', options.maxStep);
       f64[(def + WORLD_DEF.maxStep) >> 3] = options.maxStep;
+    }
+    if (options.maxSubsteps !== undefined) {
+      i32[(def + WORLD_DEF.maxSubsteps) >> 2] = integerInRange(options.maxSubsteps, 'maxSubsteps', 1, 10000);
     }
     if (options.integrator !== undefined) {
       const code = ['exact', 'verlet'].indexOf(options.integrator);

@@ -46,6 +46,14 @@ export interface WorldOptions {
    */
   maxStep?: number;
   /**
+   * The most substeps one `step(dt)` takes, in [1, 10000]: a bound on its cost (about joints x
+   * substeps). A step that `maxStep` would split into more takes this many longer substeps instead:
+   * less accurate, still stable, and `world.stats()` reports it (`requestedSubsteps > substeps`).
+   * The default is never reached with the default `maxStep` (dt ≤ 1 s is at most 30 substeps).
+   * @default 64
+   */
+  maxSubsteps?: number;
+  /**
    * Son-pursuit passes per substep, in [1, 16]: 1 is the paper (one backward FABRIK pass); more
    * bring a pushed mass point closer to where the push aims. Trees may override it.
    * @default 1
@@ -113,6 +121,11 @@ export interface StepStats {
   sleepingTrees: number;
   /** Substeps the step was split into. */
   substeps: number;
+  /**
+   * Substeps `maxStep` asked for. More than `substeps` when the world's `maxSubsteps` bounded the
+   * step: its substeps were longer than `maxStep`.
+   */
+  requestedSubsteps: number;
 }
 
 /** Parameters of one joint; every field may change at run time with `tree.setJointParams`. */
@@ -210,6 +223,7 @@ export const DEFAULT_WORLD_OPTIONS: Readonly<Required<WorldOptions>> = Object.fr
   settling: 'exact',
   tolerance: 0.05,
   maxStep: 1 / 30,
+  maxSubsteps: 64,
   iterations: 1,
   aggregate: 'sum',
   sleep: true,

@@ -33,9 +33,19 @@ export function aggregateCode(value: unknown, path: string): number {
   return code;
 }
 
-export function iterationsValue(value: unknown, path: string): number {
-  if (typeof value !== 'number' || !Number.isInteger(value)) throw invalidArgument(path, 'an integer in [1, 16]', value);
+/**
+ * An integer option in [min, max], checked here because it is written as an int32 (which would
+ * wrap 2^32 + 1 to 1): the message is the core's.
+ */
+export function integerInRange(value: unknown, path: string, min: number, max: number): number {
+  if (typeof value !== 'number' || !Number.isInteger(value)) throw invalidArgument(path, `an integer in [${min}, ${max}]`, value);
+  if (value < min || value > max) throw new PendulaError('OUT_OF_RANGE', `${path} must be in [${min}, ${max}], got ${value}`, path, value);
   return value;
+}
+
+/** Son-pursuit passes, in [1, 16]. */
+export function iterationsValue(value: unknown, path: string): number {
+  return integerInRange(value, path, 1, 16);
 }
 
 /** Throws unless v is an array-like of n numbers (NaN is left for the core to name). */

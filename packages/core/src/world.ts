@@ -43,6 +43,7 @@ export class World {
       settling: (['exact', 'paper'] as const)[i32[(def + WORLD_DEF.settling) >> 2]!] as SettlingMode,
       tolerance: f64[(def + WORLD_DEF.tolerance) >> 3]!,
       maxStep: f64[(def + WORLD_DEF.maxStep) >> 3]!,
+      maxSubsteps: i32[(def + WORLD_DEF.maxSubsteps) >> 2]!,
       iterations: i32[(def + WORLD_DEF.iterations) >> 2]!,
       aggregate: AGGREGATES[i32[(def + WORLD_DEF.aggregate) >> 2]!] as Aggregate,
       sleep: i32[(def + WORLD_DEF.sleep) >> 2] === 1,
@@ -227,7 +228,7 @@ export class World {
    * The work of the last step (a sleeping tree integrates nothing). Pass `target` to reuse an
    * object instead of allocating one.
    */
-  stats(target: StepStats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0 }): StepStats {
+  stats(target: StepStats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0 }): StepStats {
     const id = this.alive();
     if (target === null || typeof target !== 'object' || Object.isFrozen(target)) {
       throw invalidArgument('target', 'a writable object of step stats', target);
@@ -239,6 +240,7 @@ export class World {
     target.awakeTrees = i32[at + 1]!;
     target.sleepingTrees = i32[at + 2]!;
     target.substeps = i32[at + 3]!;
+    target.requestedSubsteps = i32[at + 4]!;
     return target;
   }
 

@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 8
+#define PDL_ABI_VERSION 9
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -103,6 +103,7 @@ typedef enum pdl_Field {
   PDL_FIELD_SNAPSHOT_STATE = 55,       /* a value no step produces (tree `component`, `joint`; -1: the world),
                                           in a buffer whose checksum matches: it was not made by pdl_World_Snapshot */
   PDL_FIELD_COUPLING = 56,
+  PDL_FIELD_MAX_SUBSTEPS = 57,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -149,7 +150,7 @@ typedef enum pdl_Coupling {
                             underdamped chains resonate and settle many settling times late */
 } pdl_Coupling;
 
-/* World settings. Fill with pdl_DefaultWorldDef() and change what you need. 40 bytes. */
+/* World settings. Fill with pdl_DefaultWorldDef() and change what you need. 48 bytes. */
 typedef struct pdl_WorldDef {
   double tolerance;   /* settling band as a fraction of the peak error, in [1e-4, 0.5]. Default 0.05. */
   double max_step;    /* s, in [1e-4, 1]: dt is split into equal substeps of at most this. Default 1/30. */
@@ -159,6 +160,11 @@ typedef struct pdl_WorldDef {
   int32_t aggregate;  /* pdl_Aggregate. Default PDL_AGGREGATE_SUM. */
   int32_t sleep;      /* 0 or 1: settled trees sleep (their output is the animation). Default 1. */
   int32_t coupling;   /* pdl_Coupling. Default PDL_COUPLING_TREE. */
+  int32_t max_substeps; /* in [1, 10000]: the most substeps one pdl_World_Step takes, which bounds its
+                           cost. A step that max_step would split into more takes this many longer
+                           substeps instead (less accurate, still stable) and reports it in the
+                           stats. Default 64 (never reached with the default max_step). */
+  int32_t reserved_;  /* 0; set by pdl_DefaultWorldDef */
 } pdl_WorldDef;
 
 /* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 64 bytes. */
@@ -270,8 +276,9 @@ double pdl_Cloth_Stretch(pdl_ClothId cloth);
 /* 0: vertices (3 per vertex, m, world), 1: normals (3 per vertex), row-major from the top-left. */
 float* pdl_Cloth_GetView(pdl_ClothId cloth, int32_t view);
 
-/* Work of the last step: out[0] joints integrated (summed over substeps), out[1] trees awake,
- * out[2] trees asleep, out[3] substeps. For tests and profiling. */
+/* Work of the last step, 5 values: out[0] joints integrated (summed over substeps), out[1] trees
+ * awake, out[2] trees asleep, out[3] substeps taken, out[4] substeps max_step asked for (more than
+ * out[3] when max_substeps bounded the step). For tests and profiling. */
 pdl_Status pdl_World_GetStats(pdl_WorldId world, int32_t* out);
 
 /* A tree of count joints, parents first. root_position (3) and root_rotation (4) may be null
