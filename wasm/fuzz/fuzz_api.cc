@@ -42,6 +42,7 @@ int32_t snap_bytes = 0;
 pdl_WorldId worlds[kWorlds];
 pdl_TreeId trees[kTrees];
 pdl_ClothId cloths[kCloths];
+pdl_TreeId cloth_trees[kCloths][8];  // each cloth's chains (columns < 8 here)
 
 // Recomputes a snapshot's checksum, so that a mutated buffer reaches the checks of its values.
 void reseal(unsigned char* b, int32_t n) {
@@ -75,6 +76,7 @@ void run(Input& in) {
   for (auto& w : worlds) w = 0;
   for (auto& t : trees) t = 0;
   for (auto& c : cloths) c = 0;
+  memset(cloth_trees, 0, sizeof cloth_trees);
   snap_bytes = 0;
   double v[8];
   pdl_JointDef joints[24];
@@ -157,8 +159,10 @@ void run(Input& in) {
       case 10: {  // step, then check every live tree
         const pdl_WorldId w = worlds[in.small(kWorlds)];
         const double dt = in.byte() & 1 ? in.number() : 1.0 / (1 + in.small(200));
-        if (pdl_World_Step(w, dt) == PDL_OK)
+        if (pdl_World_Step(w, dt) == PDL_OK) {
           for (int k = 0; k < kTrees; ++k) check_tree(trees[k]);
+          for (auto& chains : cloth_trees) for (pdl_TreeId t : chains) check_tree(t);
+        }
         break;
       }
       case 11: {
@@ -176,7 +180,11 @@ void run(Input& in) {
         if (in.byte() & 1) d.width = in.number();
         if (in.byte() & 1) d.sag = in.number();
         d.rigid_horizontals = in.small(3);
-        cloths[in.small(kCloths)] = pdl_World_AddCloth(worlds[in.small(kWorlds)], &d, nullptr);
+        pdl_TreeId ids[8] = {};
+        const pdl_WorldId w = worlds[in.small(kWorlds)];
+        const int32_t slot = in.small(kCloths);
+        cloths[slot] = pdl_World_AddCloth(w, &d, ids);
+        memcpy(cloth_trees[slot], ids, sizeof ids);
         break;
       }
       case 13: {  // snapshot a world
@@ -199,6 +207,7 @@ void run(Input& in) {
         if (how & 2) n = in.small(n + 1);
         pdl_World_Restore(worlds[in.small(kWorlds)], snap, n);
         for (auto t : trees) check_tree(t);
+        for (auto& chains : cloth_trees) for (pdl_TreeId t : chains) check_tree(t);
         break;
       }
       default: {

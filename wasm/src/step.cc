@@ -488,6 +488,11 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
             free_end(t, i, h, e0, v0, driven ? drv : nullptr, driven ? drv_rate : nullptr, e1);
             ma = 0.5f * (a + e1[0]);
             mb = 0.5f * (b + e1[1]);
+            // No farther than the step lets the error go (swing_bar_f is accurate up to pi; a
+            // restored driven part of 3,000 rad put this at 50 rad and the bar at 1e16 m: found
+            // by the fuzzer's resealed snapshots).
+            float dva = 0.f, dvb = 0.f;
+            clamp_swing(prm.max_angle, &ma, &mb, &dva, &dvb);
           }
           // The held bar from the pre-pose's anchor, len long, from the pre-pose's G to this one's
           // (F turns with the parent's deviation in 'parent' space).
