@@ -47,9 +47,9 @@ describe('loadPendula', () => {
       const e = await code(options);
       expect(e).toBeInstanceOf(PendulaError);
       expect(e.code).toBe('INVALID_ARGUMENT');
-      expect(e.message).toMatch(/^options must be an object \{ wasm\? \}, got /);
+      expect(e.message).toMatch(/^options must be an object \{ wasm\?, debug\? \}, got /);
     }
-    expect((await code({ module: new Uint8Array(bytes) })).message).toBe("options has an unknown field 'module' (known: wasm)");
+    expect((await code({ module: new Uint8Array(bytes) })).message).toBe("options has an unknown field 'module' (known: wasm, debug)");
     const other = await code({ wasm: new WebAssembly.Module(new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0])) });
     expect(other.code).toBe('ABI_MISMATCH');
     expect(other.message).toBe('the WebAssembly module is not the Pendula core: it has no pdl_AbiVersion and pdl_SizeOf exports');

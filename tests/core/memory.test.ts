@@ -143,6 +143,57 @@ describe('heap', () => {
   });
 });
 
+describe('the stale-view guard (loadPendula({ debug: true }))', () => {
+  // Issue 16, point 13: a view kept after dispose() silently wrote into the next tree that reused
+  // its memory. With the guard, the freed memory is poisoned (NaN) and held back from reuse.
+  const state = (t: Tree): number[] =>
+    [t.localRotations, t.outputRotations, t.tailPositions, t.errors, t.rates].flatMap((v) => Array.from(v));
+
+  it('a kept view reads NaN, never aliases a newer tree, and writing it throws STALE_VIEW at the next step', async () => {
+    for (const debug of [false, true]) {
+      const p = await loadPendula({ debug });
+      const world = p.createWorld({ sleep: false }), twin = p.createWorld({ sleep: false });
+      const old = world.addTree(chain(6));
+      const stale = old.localRotations, staleOut = old.tailPositions;
+      old.dispose();
+      const fresh = world.addTree(chain(6)), other = twin.addTree(chain(6));
+      fresh.perturb(5, [0.1, 0, 0]);
+      other.perturb(5, [0.1, 0, 0]);
+      const overlaps = (a: Float32Array, b: Float32Array): boolean =>
+        a.byteOffset < b.byteOffset + b.byteLength && b.byteOffset < a.byteOffset + a.byteLength;
+      const views = [fresh.localRotations, fresh.outputRotations, fresh.tailPositions, fresh.jointPositions, fresh.errors, fresh.rates];
+      if (!debug) {
+        // The hazard: without the guard the allocator hands the freed arrays to the next tree.
+        expect(views.some((v) => overlaps(v, stale) || overlaps(v, staleOut))).toBe(true);
+        world.dispose();
+        twin.dispose();
+        continue;
+      }
+      expect(views.some((v) => overlaps(v, stale) || overlaps(v, staleOut))).toBe(false);
+      expect(Array.from(stale).every(Number.isNaN)).toBe(true);
+      expect(Array.from(staleOut).every(Number.isNaN)).toBe(true);
+      world.step(1 / 60);
+      twin.step(1 / 60);
+      stale[1] = 0.5;  // a write through the kept view
+      const before = state(fresh);
+      const e = thrown(() => world.step(1 / 60));
+      expect(e).toBeInstanceOf(PendulaError);
+      expect(e.code).toBe('STALE_VIEW');
+      expect(e.message).toBe('a view kept after dispose() was written (1 freed block of memory changed): typed arrays of a tree or cloth die with it; read them again from a live object (nothing was stepped)');
+      expect(state(fresh)).toEqual(before);  // nothing was stepped
+      world.step(1 / 60);  // reported once
+      twin.step(1 / 60);
+      expect(state(fresh)).toEqual(state(other));  // the kept view never reached the new tree
+      world.dispose();
+      twin.dispose();
+    }
+  });
+
+  it('refuses a debug option that is not a boolean', async () => {
+    await expect(loadPendula({ debug: 'yes' as never })).rejects.toMatchObject({ code: 'INVALID_ARGUMENT', field: 'debug' });
+  });
+});
+
 describe('limits', () => {
   it('65,535 live worlds per instance: the next one is LIMIT_REACHED, naming the limit', async () => {
     // Issue 16: it was OUT_OF_MEMORY, "the WebAssembly heap could not grow", at 74 MB of heap.

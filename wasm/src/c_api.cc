@@ -77,6 +77,8 @@ PDL_EXPORT(pdl_Alloc) void* pdl_Alloc(int32_t bytes) {
 }
 PDL_EXPORT(pdl_Free) void pdl_Free(void* ptr) { mem_free(ptr); }
 PDL_EXPORT(pdl_HeapInUse) int32_t pdl_HeapInUse(void) { return int32_t(mem_in_use()); }
+PDL_EXPORT(pdl_SetDebug) void pdl_SetDebug(int32_t on) { set_debug(on != 0); }
+PDL_EXPORT(pdl_StaleWrites) int32_t pdl_StaleWrites(void) { return stale_writes(); }
 
 PDL_EXPORT(pdl_DefaultWorldDef) void pdl_DefaultWorldDef(pdl_WorldDef* d) {
   if (!d) return;

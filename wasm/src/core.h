@@ -21,6 +21,8 @@ namespace pdl {
 void* mem_alloc(size_t bytes);  // zeroed, 16-byte aligned; null when the allocator refuses
 void mem_free(void* p);
 size_t mem_in_use();
+void set_debug(bool on);  // the stale-view guard: freed blocks poisoned and held (pdl_SetDebug)
+int32_t stale_writes();   // quarantined blocks written since the last call (pdl_StaleWrites)
 
 // ---- errors: the last failure, for pdl_LastError ----
 pdl_Status fail(pdl_Status status, pdl_Field field, int32_t joint = -1, int32_t component = -1,

@@ -49,16 +49,86 @@ void* mem_alloc(size_t bytes) {
   return p + kHeader;
 }
 
+// ---- the stale-view guard (pdl_SetDebug) ----
+// With it on, a freed block is not given back at once: its bytes are poisoned (a NaN in every
+// float) and it waits in a FIFO of at most kQuarantineBytes (and kQuarantineBlocks) before it goes
+// back to the allocator. A view kept after dispose() then reads NaN, and what it writes lands in
+// quarantined memory, never in a newer object; pdl_StaleWrites finds those writes.
+namespace {
+constexpr uint32_t kPoison = 0x7fc0dead;  // a quiet NaN as a float, recognisable in a dump
+constexpr size_t kQuarantineBytes = size_t(16) << 20;
+constexpr int32_t kQuarantineBlocks = 1024;
+bool g_debug = false;
+unsigned char* g_held[kQuarantineBlocks];  // the blocks, with their headers, oldest at g_first
+int32_t g_first = 0, g_count = 0;
+size_t g_held_bytes = 0;
+int32_t g_stale = 0;  // blocks found written since the last pdl_StaleWrites
+
+size_t payload(const unsigned char* block) {
+  size_t bytes;
+  memcpy(&bytes, block, sizeof(bytes));
+  return bytes;
+}
+void poison(unsigned char* block) {
+  const size_t n = payload(block) / 4;
+  for (size_t k = 0; k < n; ++k) memcpy(block + kHeader + 4 * k, &kPoison, 4);
+}
+// True if the block still holds its poison (the tail of a size that is not a multiple of 4 is not
+// poisoned, so it is not checked).
+bool intact(const unsigned char* block) {
+  const size_t n = payload(block) / 4;
+  for (size_t k = 0; k < n; ++k) {
+    uint32_t w;
+    memcpy(&w, block + kHeader + 4 * k, 4);
+    if (w != kPoison) return false;
+  }
+  return true;
+}
+void release_oldest() {
+  unsigned char* block = g_held[g_first];
+  if (!intact(block)) ++g_stale;
+  g_held_bytes -= payload(block) + kHeader;
+  g_first = (g_first + 1) % kQuarantineBlocks;
+  --g_count;
+  free(block);
+}
+}  // namespace
+
 void mem_free(void* ptr) {
   if (!ptr) return;
   unsigned char* p = static_cast<unsigned char*>(ptr) - kHeader;
-  size_t bytes;
-  memcpy(&bytes, p, sizeof(bytes));
+  const size_t bytes = payload(p);
   g_in_use -= bytes;
-  free(p);
+  if (!g_debug || bytes + kHeader > kQuarantineBytes) {
+    free(p);
+    return;
+  }
+  poison(p);
+  while (g_count == kQuarantineBlocks || (g_count > 0 && g_held_bytes + bytes + kHeader > kQuarantineBytes)) release_oldest();
+  g_held[(g_first + g_count) % kQuarantineBlocks] = p;
+  ++g_count;
+  g_held_bytes += bytes + kHeader;
 }
 
 size_t mem_in_use() { return g_in_use; }
+
+void set_debug(bool on) {
+  if (!on) while (g_count > 0) release_oldest();
+  g_debug = on;
+}
+
+int32_t stale_writes() {
+  for (int32_t k = 0; k < g_count; ++k) {
+    unsigned char* block = g_held[(g_first + k) % kQuarantineBlocks];
+    if (!intact(block)) {
+      ++g_stale;
+      poison(block);  // each write is reported once
+    }
+  }
+  const int32_t found = g_stale;
+  g_stale = 0;
+  return found;
+}
 
 // ---- errors ----
 namespace {

@@ -225,4 +225,39 @@ TEST(Reliability, AHugeRestoredDrivenPartStaysFinite) {
   }
 }
 
+// 13. The stale-view guard: with pdl_SetDebug(1) a destroyed tree's arrays are poisoned with NaN
+// and held back, so a pointer kept past pdl_Tree_Destroy never reaches the next tree, and a write
+// through it is counted once by pdl_StaleWrites. Off, the held blocks are released.
+TEST(Reliability, StaleViewGuard) {
+  {  // the id tables grow once and are kept
+    pendula::World warm;
+    const pdl_JointDef one = pdltest::pendulum(0.5, 0.5);
+    warm.add_tree(&one, 1);
+  }
+  const int32_t heap = pdl_HeapInUse();
+  pdl_SetDebug(1);
+  {
+    pendula::World world;
+    const std::vector<pdl_JointDef> joints = pdltest::rope(6, 0.1, 0.4, 0.5);
+    pendula::Tree old = world.add_tree(joints.data(), 6);
+    float* stale = pdl_Tree_GetView(old.id(), PDL_VIEW_LOCAL_ROTATIONS);
+    old.reset();
+    for (int k = 0; k < 24; ++k) EXPECT_TRUE(std::isnan(stale[k])) << k;
+    pendula::Tree fresh = world.add_tree(joints.data(), 6);
+    for (int v : {PDL_VIEW_LOCAL_ROTATIONS, PDL_VIEW_OUTPUT_ROTATIONS, PDL_VIEW_TAIL_POSITIONS, PDL_VIEW_ERRORS}) {
+      const float* x = pdl_Tree_GetView(fresh.id(), pdl_View(v));
+      EXPECT_TRUE(x + 24 <= stale || x >= stale + 24) << "view " << v << " reuses the destroyed tree's memory";
+    }
+    EXPECT_EQ(pdl_StaleWrites(), 0);
+    stale[3] = 1.f;
+    stale[7] = 1.f;  // the same block: one report
+    EXPECT_EQ(pdl_StaleWrites(), 1);
+    EXPECT_EQ(pdl_StaleWrites(), 0);  // reported once
+    EXPECT_EQ(non_finite(fresh, 6), 0);
+  }
+  pdl_SetDebug(0);
+  EXPECT_EQ(pdl_StaleWrites(), 0);
+  EXPECT_EQ(pdl_HeapInUse(), heap);
+}
+
 }  // namespace

@@ -74,6 +74,8 @@ export interface Exports {
   pdl_Alloc(bytes: number): Ptr;
   pdl_Free(ptr: Ptr): void;
   pdl_HeapInUse(): number;
+  pdl_SetDebug(on: number): void;
+  pdl_StaleWrites(): number;
   pdl_DefaultWorldDef(def: Ptr): void;
   pdl_DefaultJointParams(params: Ptr): void;
   pdl_DefaultJointDef(def: Ptr): void;

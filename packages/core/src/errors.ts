@@ -20,6 +20,11 @@ export type PendulaErrorCode =
   | 'LOAD_FAILED'
   /** The module's ABI version or struct layout is not the one this package was built for. */
   | 'ABI_MISMATCH'
+  /**
+   * A view (a typed array) kept after its tree or cloth was disposed was written: found by the
+   * stale-view guard of `loadPendula({ debug: true })`, at the next `world.step()`.
+   */
+  | 'STALE_VIEW'
   /** The module trapped; this instance is dead, load a new one. */
   | 'ABORTED'
   /** An invalid handle reached the core (a bug of this package: please report it). */

@@ -33,6 +33,8 @@ export class Heap {
   readonly exports: Exports;
   readonly scratch: number;
   dead = false;
+  /** The stale-view guard is on (`loadPendula({ debug: true })`). */
+  debug = false;
   /** What killed the instance, for the messages of every later call. */
   private reason = '';
   private buffer: ArrayBuffer | null = null;
@@ -72,6 +74,19 @@ export class Heap {
 
   checkAlive(): void {
     if (this.dead) throw this.abortedError();
+  }
+
+  /** With the stale-view guard on: throws STALE_VIEW if a view of freed memory was written. */
+  checkStaleViews(): void {
+    if (!this.debug) return;
+    const written = this.exports.pdl_StaleWrites();
+    if (written > 0) {
+      throw new PendulaError(
+        'STALE_VIEW',
+        `a view kept after dispose() was written (${written} freed block${written === 1 ? '' : 's'} of memory changed): ` +
+          'typed arrays of a tree or cloth die with it; read them again from a live object (nothing was stepped)',
+      );
+    }
   }
 
   /** The error of every call into a dead instance. */

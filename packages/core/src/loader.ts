@@ -21,6 +21,16 @@ export interface LoadOptions {
    * @default the `pendula.wasm` shipped next to this package (`../wasm/pendula.wasm`)
    */
   wasm?: WasmSource;
+  /**
+   * The stale-view guard, for development: the memory of a disposed tree or cloth is filled with
+   * NaN and kept from reuse (up to 16 MB, oldest released first), so a typed array kept past
+   * `dispose()` reads NaN instead of another tree's state, and writing it makes the next
+   * `world.step()` throw `STALE_VIEW` instead of silently moving another tree. It costs memory
+   * and a scan of the held bytes per step: turn it on in development (`debug: import.meta.env.DEV`
+   * in Vite), not in production.
+   * @default false
+   */
+  debug?: boolean;
 }
 
 /** The shipped module, found relative to this file both in `src/` and in `dist/`. */
@@ -64,8 +74,9 @@ async function compile(source: WasmSource): Promise<WebAssembly.Module> {
  *   `ABI_MISMATCH` when it is not the version this package was built for.
  */
 export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
-  if (options === null || typeof options !== 'object') throw invalidArgument('options', 'an object { wasm? }', options);
-  checkOptions(options, ['wasm'], 'options');
+  if (options === null || typeof options !== 'object') throw invalidArgument('options', 'an object { wasm?, debug? }', options);
+  checkOptions(options, ['wasm', 'debug'], 'options');
+  if (options.debug !== undefined && typeof options.debug !== 'boolean') throw invalidArgument('debug', 'a boolean', options.debug);
   let module: WebAssembly.Module;
   const source = options.wasm ?? defaultUrl();
   try {
@@ -114,5 +125,9 @@ export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
     );
   }
   pendula = new Pendula(exports);
+  if (options.debug) {
+    exports.pdl_SetDebug(1);
+    pendula.heap.debug = true;
+  }
   return pendula;
 }

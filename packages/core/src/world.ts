@@ -145,6 +145,7 @@ export class World {
   step(dt: number): void {
     const id = this.alive();
     if (typeof dt !== 'number') throw invalidArgument('dt', 'a number of seconds in (0, 1]', dt);
+    this.heap.checkStaleViews();
     const status = this.heap.exports.pdl_World_Step(id, dt);
     if (status !== 0) throw this.heap.lastError();
   }

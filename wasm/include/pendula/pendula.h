@@ -201,6 +201,14 @@ void* pdl_Alloc(int32_t bytes);
 void pdl_Free(void* ptr);
 /* Bytes in use by the allocator (for leak checks). */
 int32_t pdl_HeapInUse(void);
+/* The stale-view guard, for development (off by default). On: a freed block (a destroyed tree's
+ * arrays, say) is filled with NaN and held back from reuse, up to 16 MB and 1,024 blocks, oldest
+ * released first, so a view kept past pdl_Tree_Destroy reads NaN and its writes never reach a
+ * newer object. Off: releases what is held. pdl_HeapInUse does not count held blocks. */
+void pdl_SetDebug(int32_t on);
+/* With the guard on: how many held blocks were written since the last call (each write reported
+ * once; a block released since counts too). Scans what is held: up to 16 MB. */
+int32_t pdl_StaleWrites(void);
 
 void pdl_DefaultWorldDef(pdl_WorldDef* def);
 void pdl_DefaultJointParams(pdl_JointParams* params);
