@@ -192,6 +192,12 @@ describe('memory', () => {
       bad(() => cloth.poke([0, 0, 0], [0, 0, asNumber(x)], 1), 'displacement[2]');
     }
     bad(() => world.addCloth(null as never), 'cloth');
+    // null is not "absent": a wind seed, direction or gustiness of null was taken as the default.
+    bad(() => world.setWind({ strength: 1, seed: null as never }), 'wind.seed');
+    bad(() => world.setWind({ strength: 1, direction: null as never }), 'wind.direction');
+    bad(() => world.setWind({ strength: 1, gustiness: null as never }), 'wind.gustiness');
+    bad(() => cloth.poke([0, 0, 0], [0.1, 0, 0], Symbol('r') as never), 'radius');  // was a TypeError
+    bad(() => cloth.poke([0, 0, 0], [0.1, 0, 0], '1' as never), 'radius');
     bad(() => tree.perturb(1, [0.1, 0, 0], null as never), 'options');
     bad(() => tree.perturb(1, [0.1, 0, 0], 5 as never), 'options');
     bad(() => tree.perturb(1, [0.1, 0, 0], { duration: 0.1, durration: 1 } as never), 'options.durration');

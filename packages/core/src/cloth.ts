@@ -150,7 +150,8 @@ export class Cloth {
     checkVector(point, 3, 'point');
     checkVector(displacement, 3, 'displacement');
     if (typeof radius !== 'number' || !(radius > 0) || !Number.isFinite(radius)) {
-      throw new PendulaError('OUT_OF_RANGE', `radius must be a finite number > 0 m, got ${radius}`, 'radius', radius);
+      throw new PendulaError(typeof radius === 'number' ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT',
+        `radius must be a finite number > 0 m, got ${typeof radius === 'number' ? radius : describe(radius)}`, 'radius', radius);
     }
     // Everything the chains' perturb would refuse, checked before the first one is pushed (a poke
     // is all or nothing: a refusal half-way used to leave some chains pushed).

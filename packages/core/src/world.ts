@@ -14,6 +14,7 @@ import {
 const TREE_KEYS = ['joints', 'rootPosition', 'rootRotation', 'iterations', 'aggregate'] as const;
 const PERTURB_KEYS = ['duration'] as const;
 const WIND_KEYS = ['direction', 'strength', 'gustiness', 'gustFrequency', 'seed'] as const;
+const _defaultWindDirection: readonly number[] = Object.freeze([1, 0, 0]);
 const JOINT_KEYS = ['parent', 'offset', 'tail', ...PARAM_KEYS] as const;
 
 function disposedError(what: string): PendulaError {
@@ -195,11 +196,14 @@ export class World {
     const def = heap.scratch;
     const w = wind ?? { strength: 0 };
     checkOptions(w, WIND_KEYS, 'wind');
-    const direction = w.direction ?? [1, 0, 0];
+    const direction = w.direction === undefined ? _defaultWindDirection : w.direction;  // (null is refused below)
     checkVector(direction, 3, 'wind.direction');
-    const numbers = { strength: w.strength, gustiness: w.gustiness ?? 0.5, gustFrequency: w.gustFrequency ?? 0.5 };
+    const numbers = {
+      strength: w.strength, gustiness: w.gustiness === undefined ? 0.5 : w.gustiness,
+      gustFrequency: w.gustFrequency === undefined ? 0.5 : w.gustFrequency,
+    };
     for (const [key, v] of Object.entries(numbers)) if (typeof v !== 'number') throw invalidArgument(`wind.${key}`, 'a number', v);
-    const seed = w.seed ?? 1;
+    const seed = w.seed === undefined ? 1 : w.seed;
     if (typeof seed !== 'number' || !Number.isInteger(seed) || seed < 0 || seed > 0xffffffff) {
       throw invalidArgument('wind.seed', 'an integer in [0, 2^32)', seed);
     }

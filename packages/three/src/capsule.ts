@@ -2,6 +2,8 @@ import {
   Bone, BufferAttribute, BufferGeometry, CapsuleGeometry, Material, Matrix4, MeshStandardMaterial, Quaternion, Skeleton, SkinnedMesh, Vector3,
 } from 'three';
 import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
+import { checkOptionsObject, numberOption, optionError } from './validate.js';
+import { PendulaError } from '@pendula/core';
 
 /** Options of {@link createCapsuleBody}. */
 export interface CapsuleBodyOptions {
@@ -17,9 +19,18 @@ export interface CapsuleBodyOptions {
  * skeleton in its current pose. The skeleton's root bone becomes a child of the mesh.
  */
 export function createCapsuleBody(skeleton: Skeleton, options: CapsuleBodyOptions = {}): SkinnedMesh {
+  const P = 'createCapsuleBody: ';
+  if (skeleton === null || typeof skeleton !== 'object' || !Array.isArray((skeleton as Skeleton).bones)) {
+    throw optionError(P, 'skeleton', 'a three.js Skeleton', skeleton);
+  }
+  checkOptionsObject(options, ['radius', 'material'], P);
+  if (typeof options.radius !== 'function') numberOption(options.radius, 0.18, P, 'radius', { min: 0, max: 1e3, above: true });
+  if (options.material !== undefined && !(options.material as { isMaterial?: boolean } | null)?.isMaterial) {
+    throw optionError(P, 'material', 'a three.js Material', options.material);
+  }
   const bones = skeleton.bones;
   const root = bones.find((b) => !bones.includes(b.parent as Bone));
-  if (!root) throw new Error('createCapsuleBody: the skeleton has no root bone');
+  if (!root) throw new PendulaError('INVALID_STRUCTURE', 'createCapsuleBody: the skeleton has no root bone (a cycle?)', 'skeleton');
   root.updateWorldMatrix(true, true);
   const up = new Vector3(0, 1, 0), a = new Vector3(), b = new Vector3(), d = new Vector3();
   const parts: BufferGeometry[] = [];
@@ -43,7 +54,7 @@ export function createCapsuleBody(skeleton: Skeleton, options: CapsuleBodyOption
       parts.push(capsule.index ? capsule.toNonIndexed() : capsule);
     }
   });
-  if (parts.length === 0) throw new Error('createCapsuleBody: no bone has a child to draw a capsule to');
+  if (parts.length === 0) throw new PendulaError('INVALID_STRUCTURE', 'createCapsuleBody: no bone has a child to draw a capsule to', 'skeleton');
   const geometry = mergeGeometries(parts);
   for (const p of parts) p.dispose();
   const mesh = new SkinnedMesh(geometry, options.material ?? new MeshStandardMaterial({ color: 0xb0b4bc, roughness: 0.6 }));

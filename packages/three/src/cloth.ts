@@ -1,6 +1,7 @@
 import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshStandardMaterial, Vector3 } from 'three';
 import type { Material } from 'three';
 import type { Cloth, ClothOptions, World } from '@pendula/core';
+import { optionError } from './validate.js';
 
 /** Options of {@link PendulumCloth}: the sheet's (see `ClothOptions` of `@pendula/core`) and its look. */
 export interface PendulumClothOptions extends ClothOptions {
@@ -29,7 +30,16 @@ export class PendulumCloth extends Mesh<BufferGeometry, Material> {
   readonly world: World;
 
   constructor(world: World, options: PendulumClothOptions = {}) {
+    if (options === null || typeof options !== 'object' || Array.isArray(options)) {
+      throw optionError('PendulumCloth: ', 'options', 'an object of cloth options', options);
+    }
+    if (world === null || typeof world !== 'object' || typeof (world as { addCloth?: unknown }).addCloth !== 'function') {
+      throw optionError('PendulumCloth: ', 'world', 'a World (pendula.createWorld())', world);
+    }
     const { material, ...sheet } = options;
+    if (material !== undefined && !(material as { isMaterial?: boolean } | null)?.isMaterial) {
+      throw optionError('PendulumCloth: ', 'material', 'a three.js Material', material);
+    }
     const cloth = world.addCloth(sheet);
     const W = cloth.vertexColumns, H = cloth.vertexRows;
     const geometry = new BufferGeometry();
@@ -65,7 +75,7 @@ export class PendulumCloth extends Mesh<BufferGeometry, Material> {
    * `radius`: the vertical chains near the point are pushed. Returns the chains poked.
    */
   poke(point: Vector3 | ArrayLike<number>, displacement: Vector3 | ArrayLike<number>, radius: number, duration = 0): number {
-    return this.cloth.poke(toArray(point, _p), toArray(displacement, _d), radius, duration);
+    return this.cloth.poke(toArray(point, _p, 'point'), toArray(displacement, _d, 'displacement'), radius, duration);
   }
 
   /** Steps its world by dt and updates the geometry (a world of its own). */
@@ -95,7 +105,8 @@ export class PendulumCloth extends Mesh<BufferGeometry, Material> {
   }
 }
 
-function toArray(v: Vector3 | ArrayLike<number>, out: number[]): number[] {
+function toArray(v: Vector3 | ArrayLike<number>, out: number[], field: string): number[] {
+  if (v === null || typeof v !== 'object') throw optionError('', field, 'a Vector3 or an array of 3 numbers', v);
   const x = v as Vector3;
   if (x.isVector3) { out[0] = x.x; out[1] = x.y; out[2] = x.z; return out; }
   const a = v as ArrayLike<number>;

@@ -2,6 +2,7 @@ import {
   ArrowHelper, BufferAttribute, BufferGeometry, Color, LineBasicMaterial, LineSegments, Object3D, Points, PointsMaterial, Vector3,
 } from 'three';
 import type { PendulumRig } from './rig.js';
+import { checkOptionsObject, numberOption } from './validate.js';
 
 /** Options of {@link PendulumRigHelper}. */
 export interface PendulumRigHelperOptions {
@@ -37,7 +38,10 @@ export class PendulumRigHelper extends Object3D {
     this.rig = rig;
     this.name = 'PendulumRigHelper';
     this.matrixAutoUpdate = false;
-    this.hitScale = options.hitScale ?? 1;
+    const P = 'PendulumRigHelper: ';
+    checkOptionsObject(options, ['barColor', 'targetColor', 'hitColor', 'hitScale'], P);
+    for (const key of ['barColor', 'targetColor', 'hitColor'] as const) numberOption(options[key], 0, P, key, { min: 0, max: 0xffffff, integer: true });
+    this.hitScale = numberOption(options.hitScale, 1, P, 'hitScale', { min: 0, max: 1e6 });
     const n = rig.bones.length;
     const line = (color: number): LineSegments => {
       const geometry = new BufferGeometry();

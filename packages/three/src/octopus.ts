@@ -1,6 +1,12 @@
 import { Bone, BufferAttribute, BufferGeometry, MeshStandardMaterial, Skeleton, SkinnedMesh, SphereGeometry, type Material, type Object3D } from 'three';
 import { PendulaError, type PerturbOptions, type World } from '@pendula/core';
 import { PendulumRig } from './rig.js';
+import { checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError } from './validate.js';
+
+const DEFAULT_PULL_EVERY: readonly [number, number] = [0.6, 2];
+const OCTOPUS_KEYS = [
+  'world', 'seed', 'settlingTime', 'settlingTaper', 'dampingRatio', 'pullEvery', 'pullStrength', 'pullDuration', 'scale', 'material',
+] as const;
 
 /** Options of {@link createOctopus}. */
 export interface OctopusOptions {
@@ -78,15 +84,28 @@ export class Octopus {
   private nextPull = 0;  // when the next pull is due, s
 
   constructor(options: OctopusOptions) {
-    const scale = options.scale ?? 1, settlingTime = options.settlingTime ?? 1.2, taper = options.settlingTaper ?? 0.85;
-    const every = options.pullEvery ?? [0.6, 2], d = options.pullDuration ?? 0;
-    if (!(scale > 0 && scale < Infinity)) throw octopusError(`scale must be a finite number > 0, got ${scale}`, 'scale', scale);
-    if (!(every[0] > 0 && every[1] >= every[0])) throw octopusError(`pullEvery must be [min, max] with 0 < min <= max, got [${every}]`, 'pullEvery', every);
-    if (!(d >= 0 && d <= 60)) throw octopusError(`pullDuration must be in [0, 60] s, got ${d}`, 'pullDuration', d);
+    const P = 'createOctopus: ';
+    checkOptionsObject(options, OCTOPUS_KEYS, P);
+    checkWorld(options.world, P);
+    const scale = numberOption(options.scale, 1, P, 'scale', { min: 0, max: 1e6, above: true });
+    const settlingTime = numberOption(options.settlingTime, 1.2, P, 'settlingTime');  // ranges: the core's
+    const taper = numberOption(options.settlingTaper, 0.85, P, 'settlingTaper', { min: 0, max: 1e3, above: true });
+    const zeta = numberOption(options.dampingRatio, 0.25, P, 'dampingRatio');
+    const every = options.pullEvery === undefined ? DEFAULT_PULL_EVERY : options.pullEvery;
+    const d = numberOption(options.pullDuration, 0, P, 'pullDuration', { min: 0, max: 60 });
+    const strength = numberOption(options.pullStrength, 0.15, P, 'pullStrength', { min: 0, max: 1e6 });
+    const seed = numberOption(options.seed, 1, P, 'seed', { min: -Number.MAX_VALUE, max: Number.MAX_VALUE });
+    if (options.material !== undefined && !(options.material as { isMaterial?: boolean } | null)?.isMaterial) {
+      throw optionError(P, 'material', 'a three.js Material', options.material);
+    }
+    checkNumbers(every, 2, P, 'pullEvery');
+    if (!(every[0] > 0 && every[1] >= every[0])) {
+      throw new PendulaError('OUT_OF_RANGE', `${P}pullEvery must be [min, max] with 0 < min <= max, got [${every[0]}, ${every[1]}]`, 'pullEvery', every);
+    }
     this.pullEvery = [every[0], every[1]];
-    this.pullStrength = options.pullStrength ?? 0.15;
+    this.pullStrength = strength;
     this.pullOptions = d > 0 ? { duration: d } : undefined;
-    this.state = Math.trunc(options.seed ?? 1) | 0;
+    this.state = Math.trunc(seed) | 0;
     this.ownsMaterial = options.material === undefined;
     const { geometry, bones, tentacles, tails } = buildOctopus(scale);
     this.tentacles = tentacles;
@@ -96,7 +115,7 @@ export class Octopus {
     this.mesh.updateMatrixWorld(true);
     this.mesh.bind(new Skeleton(bones));
     this.rig = new PendulumRig(options.world, this.mesh, {
-      defaults: { settlingTime, dampingRatio: options.dampingRatio ?? 0.25 },
+      defaults: { settlingTime, dampingRatio: zeta },
       bones: (_bone, depth) => (depth > 1 ? { settlingTime: settlingTime * taper ** (depth - 1) } : undefined),
       pinShorterThan: 0,                        // tip bones are short, but they are what swings
       leafTail: (bone) => tails.get(bone)!,     // the tip bone ends on the tentacle's curve
@@ -123,8 +142,9 @@ export class Octopus {
    * by `strength` world units toward the body bone's world position. Allocates nothing.
    */
   pull(index: number, strength = this.pullStrength): void {
-    const j = this.joints[index];
-    if (j === undefined) throw octopusError(`tentacle must be an integer in [0, ${TENTACLES - 1}], got ${index}`, 'index', index);
+    const j = typeof index === 'number' && Number.isInteger(index) ? this.joints[index] : undefined;
+    if (j === undefined) throw octopusError(`tentacle must be an integer in [0, ${TENTACLES - 1}], got ${describe(index)}`, 'index', index);
+    if (typeof strength !== 'number' || !Number.isFinite(strength)) throw optionError('', 'strength', 'a finite number (world units)', strength);
     const centre = this.rig.trees[0]!.jointPositions, tail = this.rig.trees[0]!.tailPositions;  // body: joint 0
     const dx = centre[0]! - tail[3 * j]!, dy = centre[1]! - tail[3 * j + 1]!, dz = centre[2]! - tail[3 * j + 2]!;
     const d = Math.sqrt(dx * dx + dy * dy + dz * dz), k = d > 0 ? strength / d : 0;  // (Math.hypot allocates)

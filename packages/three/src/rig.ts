@@ -2,6 +2,7 @@ import { Matrix4, Quaternion, Skeleton, SkinnedMesh, Triangle, Vector3 } from 't
 import type { Bone } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
+import { booleanOption, checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError } from './validate.js';
 import type { Aggregate, JointDef, JointParams, PerturbOptions, Tree, World } from '@pendula/core';
 
 /**
@@ -82,6 +83,31 @@ function rigError(message: string, field?: string, value?: unknown): PendulaErro
   return new PendulaError('INVALID_ARGUMENT', message, field, value);
 }
 
+const RIG_KEYS = [
+  'defaults', 'bones', 'primaryChild', 'leafTail', 'rootKinematic', 'pinShorterThan', 'iterations', 'aggregate', 'updateMatrices',
+] as const;
+
+/** The rig's options, checked before anything is built (the joint parameters: by the core). */
+function checkRigOptions(world: World, options: PendulumRigOptions): void {
+  const P = 'PendulumRig: ';
+  checkWorld(world, P);
+  checkOptionsObject(options, RIG_KEYS, P);
+  const o = options as Record<string, unknown>;
+  const objectOrFunction = (key: string, what: string): void => {
+    const v = o[key];
+    if (v !== undefined && typeof v !== 'function' && (v === null || typeof v !== 'object' || Array.isArray(v))) throw optionError(P, key, what, v);
+  };
+  if (o.defaults !== undefined && (o.defaults === null || typeof o.defaults !== 'object' || Array.isArray(o.defaults))) {
+    throw optionError(P, 'defaults', 'an object of joint parameters', o.defaults);
+  }
+  objectOrFunction('bones', 'a map from bone name to joint parameters, or a function');
+  objectOrFunction('primaryChild', 'a map from bone name to child name, or a function');
+  if (typeof o.leafTail !== 'function') numberOption(o.leafTail, 0.5, P, 'leafTail', { min: 0, max: 1e3, above: true });
+  booleanOption(o.rootKinematic, true, P, 'rootKinematic');
+  numberOption(o.pinShorterThan, 0.03, P, 'pinShorterThan', { min: 0, max: 1 });
+  booleanOption(o.updateMatrices, true, P, 'updateMatrices');
+}
+
 function isBone(o: Object3D | null | undefined): o is Bone {
   return !!o && (o as Bone).isBone === true;
 }
@@ -150,12 +176,10 @@ export class PendulumRig {
 
   constructor(world: World, target: SkinnedMesh | Skeleton | Bone, options: PendulumRigOptions = {}) {
     this.world = world;
-    if (options.updateMatrices !== undefined && typeof options.updateMatrices !== 'boolean') {
-      throw rigError(`PendulumRig: updateMatrices must be a boolean, got ${String(options.updateMatrices)}`, 'updateMatrices', options.updateMatrices);
-    }
+    checkRigOptions(world, options);
     this.updateMatrices = options.updateMatrices ?? true;
     if (target === null || typeof target !== 'object') {
-      throw rigError(`PendulumRig: target must be a SkinnedMesh, a Skeleton or a root Bone, got ${String(target)}`, 'target', target);
+      throw rigError(`PendulumRig: target must be a SkinnedMesh, a Skeleton or a root Bone, got ${describe(target)}`, 'target', target);
     }
     let bones: Object3D[];
     let skeleton: Skeleton | null = null;
@@ -234,51 +258,59 @@ export class PendulumRig {
     }
     const pinBelow = (options.pinShorterThan ?? 0.03) * hi.distanceTo(lo);
     const trees: Tree[] = [];
-    for (let t = 0; t < this.roots.length; t++) {
-      const root = this.roots[t]!;
-      const parent = root.parent;
-      this.parentWorld.push(parent);
-      let base = 1;
-      if (parent) {
-        parent.updateWorldMatrix(true, false);
-        parent.matrixWorld.decompose(_p, _q, _s);
-        base = uniform(_s, `the parent '${parent.name || parent.type}' of root bone '${root.name}'`);
-      }
-      const end = t + 1 < first.length ? first[t + 1]! : ordered.length;
-      const joints: JointDef[] = [];
-      const barLength: number[] = [];
-      for (let i = first[t]!; i < end; i++) {
-        const b = ordered[i]!;
-        const pb = b.parent && inRig.has(b.parent) ? b.parent : null;
-        const s = (pb ? scaleOf.get(pb)! : base) * uniform(b.scale, `bone '${b.name}'`);
-        scaleOf.set(b, s);
-        const parentScale = pb ? scaleOf.get(pb)! : base;
-        const depth = pb ? depthOf.get(pb)! + 1 : 0;
-        depthOf.set(b, depth);
-        const tail = this.tailOf(b, children.get(b)!, size, s, pb ? barLength[this.jointOfBone.get(pb)! - first[t]!]! : 0, options);
-        const bar = Math.hypot(tail[0]!, tail[1]!, tail[2]!);
-        barLength.push(bar);
-        const params: JointParams = { ...options.defaults };
-        if (!pb) params.kinematic = options.rootKinematic ?? true;
-        else if (bar < pinBelow) {
-          params.kinematic = true;         // pinned to its animated local rotation:
-          params.targetSpace = 'parent';  // it rides on its (deviated) parent
+    try {
+      for (let t = 0; t < this.roots.length; t++) {
+        const root = this.roots[t]!;
+        const parent = root.parent;
+        this.parentWorld.push(parent);
+        let base = 1;
+        if (parent) {
+          parent.updateWorldMatrix(true, false);
+          parent.matrixWorld.decompose(_p, _q, _s);
+          base = uniform(_s, `the parent '${parent.name || parent.type}' of root bone '${root.name}'`);
         }
-        const own = typeof options.bones === 'function' ? options.bones(b, depth) : options.bones?.[b.name];
-        if (own) Object.assign(params, own);
-        joints.push({
-          ...params,
-          parent: pb ? this.jointOfBone.get(pb)! - first[t]! : -1,
-          offset: pb ? [b.position.x * parentScale, b.position.y * parentScale, b.position.z * parentScale] : [0, 0, 0],
-          tail,
+        const end = t + 1 < first.length ? first[t + 1]! : ordered.length;
+        const joints: JointDef[] = [];
+        const barLength: number[] = [];
+        for (let i = first[t]!; i < end; i++) {
+          const b = ordered[i]!;
+          const pb = b.parent && inRig.has(b.parent) ? b.parent : null;
+          const s = (pb ? scaleOf.get(pb)! : base) * uniform(b.scale, `bone '${b.name}'`);
+          scaleOf.set(b, s);
+          const parentScale = pb ? scaleOf.get(pb)! : base;
+          const depth = pb ? depthOf.get(pb)! + 1 : 0;
+          depthOf.set(b, depth);
+          const tail = this.tailOf(b, children.get(b)!, size, s, pb ? barLength[this.jointOfBone.get(pb)! - first[t]!]! : 0, options);
+          const bar = Math.hypot(tail[0]!, tail[1]!, tail[2]!);
+          barLength.push(bar);
+          const params: JointParams = { ...options.defaults };
+          if (!pb) params.kinematic = options.rootKinematic ?? true;
+          else if (bar < pinBelow) {
+            params.kinematic = true;         // pinned to its animated local rotation:
+            params.targetSpace = 'parent';  // it rides on its (deviated) parent
+          }
+          const own = typeof options.bones === 'function' ? options.bones(b, depth) : options.bones?.[b.name];
+          if (own !== undefined && (own === null || typeof own !== 'object' || Array.isArray(own))) {
+            throw rigError(`PendulumRig: bones must give an object of joint parameters or undefined for bone '${b.name}', got ${describe(own)}`, 'bones', own);
+          }
+          if (own) Object.assign(params, own);
+          joints.push({
+            ...params,
+            parent: pb ? this.jointOfBone.get(pb)! - first[t]! : -1,
+            offset: pb ? [b.position.x * parentScale, b.position.y * parentScale, b.position.z * parentScale] : [0, 0, 0],
+            tail,
+          });
+        }
+        const tree = world.addTree({
+          joints,
+          ...(options.iterations !== undefined ? { iterations: options.iterations } : {}),
+          ...(options.aggregate !== undefined ? { aggregate: options.aggregate } : {}),
         });
+        trees.push(tree);
       }
-      const tree = world.addTree({
-        joints,
-        ...(options.iterations !== undefined ? { iterations: options.iterations } : {}),
-        ...(options.aggregate !== undefined ? { aggregate: options.aggregate } : {}),
-      });
-      trees.push(tree);
+    } catch (e) {
+      for (const tree of trees) tree.dispose();  // all or nothing: no tree of a refused rig stays in the world
+      throw e;
     }
     this.trees = trees;
 
@@ -296,14 +328,19 @@ export class PendulumRig {
   ): number[] {
     let primary: Object3D | undefined;
     const choice = options.primaryChild;
-    if (typeof choice === 'function') primary = choice(b, cs);
-    else if (choice && choice[b.name] !== undefined) primary = cs.find((c) => c.name === choice[b.name]);
+    if (typeof choice === 'function') {
+      primary = choice(b, cs);
+      if (primary !== undefined && !cs.includes(primary)) {
+        throw rigError(`PendulumRig: primaryChild must return one of the children of bone '${b.name}' or undefined, got ${describe(primary)}`, 'primaryChild', primary);
+      }
+    } else if (choice && choice[b.name] !== undefined) primary = cs.find((c) => c.name === choice[b.name]);
     if (primary === undefined && cs.length) primary = cs.reduce((best, c) => (size.get(c)! > size.get(best)! ? c : best), cs[0]!);
     if (primary && primary.position.lengthSq() > 0) {
       return [primary.position.x * scale, primary.position.y * scale, primary.position.z * scale];
     }
     if (typeof options.leafTail === 'function') {
       const t = options.leafTail(b);
+      checkNumbers(t, 3, 'PendulumRig: ', `leafTail('${b.name}')`, true);
       return [t[0]! * scale, t[1]! * scale, t[2]! * scale];
     }
     // Continue the line from the parent to this bone, in this bone's frame.
@@ -402,11 +439,11 @@ export class PendulumRig {
 
   /** Pushes the mass point of `bone`'s pendulum by `displacement` (world units). */
   hitBone(bone: Object3D, displacement: Vector3 | ArrayLike<number>, options?: PerturbOptions): void {
-    if (bone === null || typeof bone !== 'object') throw rigError(`bone must be a bone of this rig, got ${String(bone)}`, 'bone', bone);
+    if (bone === null || typeof bone !== 'object') throw rigError(`bone must be a bone of this rig, got ${describe(bone)}`, 'bone', bone);
     const j = this.jointOfBone.get(bone);
     if (j === undefined) throw rigError(`bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
     if (displacement === null || typeof displacement !== 'object') {
-      throw rigError(`displacement must be a Vector3 or an array of 3 numbers, got ${String(displacement)}`, 'displacement', displacement);
+      throw rigError(`displacement must be a Vector3 or an array of 3 numbers, got ${describe(displacement)}`, 'displacement', displacement);
     }
     const d = displacement as Vector3;
     if (d.isVector3) { _displacement[0] = d.x; _displacement[1] = d.y; _displacement[2] = d.z; }
@@ -477,14 +514,22 @@ export class PendulumRig {
    * by `strength` (world units) times its skin weight there. Returns the number of bones pushed.
    */
   hit(intersection: Intersection, direction: Vector3, strength: number, options?: PerturbOptions): number {
-    if (!(strength >= 0) || !Number.isFinite(strength)) throw rigError(`strength must be a finite number >= 0, got ${strength}`, 'strength', strength);
+    if (typeof strength !== 'number' || !(strength >= 0) || !Number.isFinite(strength)) {
+      throw rigError(`strength must be a finite number >= 0, got ${describe(strength)}`, 'strength', strength);
+    }
+    if (intersection === null || typeof intersection !== 'object' || !(intersection.point as Vector3 | undefined)?.isVector3) {
+      throw rigError(`intersection must be a raycast Intersection (with a point), got ${describe(intersection)}`, 'intersection', intersection);
+    }
+    if (direction === null || typeof direction !== 'object' || !direction.isVector3) {
+      throw rigError(`direction must be a Vector3, got ${describe(direction)}`, 'direction', direction);
+    }
     // What every bone's push must pass, checked before the first is pushed (a hit is all or
     // nothing): a share of the strength along a unit direction, so at most the strength itself.
     if (strength > 1e6) throw new PendulaError('OUT_OF_RANGE', `strength must be at most 1000000 m, got ${strength}`, 'strength', strength);
     const duration = options?.duration;
     if (duration !== undefined && (typeof duration !== 'number' || !(duration >= 0 && duration <= 60))) {
       throw new PendulaError(typeof duration === 'number' && !Number.isNaN(duration) ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT',
-        `duration must be in [0, 60] s, got ${String(duration)}`, 'duration', duration);
+        `duration must be in [0, 60] s, got ${describe(duration)}`, 'duration', duration);
     }
     if (direction.lengthSq() === 0 || !Number.isFinite(direction.lengthSq())) {
       throw rigError(`direction must be a finite non-zero vector, got (${direction.x}, ${direction.y}, ${direction.z})`, 'direction', direction.toArray());

@@ -1,5 +1,6 @@
 import { BufferAttribute, BufferGeometry, Line, LineBasicMaterial, type Material } from 'three';
 import { PendulaError, type JointDef, type Tree, type Vec3, type World } from '@pendula/core';
+import { checkNumbers, checkOptionsObject, checkWorld, numberOption } from './validate.js';
 
 /** Options of {@link createRope}. */
 export interface RopeOptions {
@@ -36,6 +37,7 @@ export interface RopeOptions {
 }
 
 const IDENTITY: readonly number[] = [0, 0, 0, 1];
+const ROPE_KEYS = ['world', 'segments', 'length', 'anchor', 'settlingTime', 'dampingRatio', 'inertia', 'stiffenTop', 'maxAngle'] as const;
 
 function ropeError(message: string, field: string, value: unknown): PendulaError {
   return new PendulaError('INVALID_ARGUMENT', `createRope: ${message}`, field, value);
@@ -57,13 +59,19 @@ export class Rope {
   readonly length: number;
 
   constructor(options: RopeOptions) {
-    const segments = options.segments ?? 12, length = options.length ?? 1.2, ts = options.settlingTime ?? 1;
-    if (!Number.isInteger(segments) || segments < 1 || segments > 4096) {
-      throw ropeError(`segments must be an integer in [1, 4096], got ${segments}`, 'segments', segments);
-    }
-    if (!(length > 0 && length < Infinity)) throw ropeError(`length must be a finite number > 0, got ${length}`, 'length', length);
-    const stiffen = options.stiffenTop ?? true, top = stiffen === true ? 0.25 : stiffen === false ? 1 : stiffen;
-    if (!(top > 0 && top <= 1)) throw ropeError(`stiffenTop must be a boolean or a number in (0, 1], got ${stiffen}`, 'stiffenTop', stiffen);
+    const P = 'createRope: ';
+    checkOptionsObject(options, ROPE_KEYS, P);
+    checkWorld(options.world, P);
+    const segments = numberOption(options.segments, 12, P, 'segments', { min: 1, max: 4096, integer: true });
+    const length = numberOption(options.length, 1.2, P, 'length', { min: 0, max: 1e6, above: true });
+    const ts = numberOption(options.settlingTime, 1, P, 'settlingTime');  // ranges: the core's
+    const zeta = numberOption(options.dampingRatio, 0.3, P, 'dampingRatio');
+    const inertia = numberOption(options.inertia, 1, P, 'inertia');
+    const stiffen = options.stiffenTop === undefined ? true : options.stiffenTop;
+    const top = typeof stiffen === 'boolean' ? (stiffen ? 0.25 : 1)
+      : numberOption(stiffen, 0.25, P, 'stiffenTop', { min: 0, max: 1, above: true });
+    if (options.anchor !== undefined) checkNumbers(options.anchor, 3, P, 'anchor');
+    if (options.maxAngle !== undefined) numberOption(options.maxAngle, 0, P, 'maxAngle');
     const step = length / segments;
     const joints: JointDef[] = [];
     for (let i = 0; i < segments; i++) {
@@ -72,8 +80,8 @@ export class Rope {
         offset: [0, i === 0 ? 0 : -step, 0],  // at the parent's mass point
         tail: [0, -step, 0],                  // hanging straight down: the target is world -Y
         settlingTime: segments > 1 ? ts * top ** (1 - i / (segments - 1)) : ts,
-        dampingRatio: options.dampingRatio ?? 0.3,
-        inertia: options.inertia ?? 1,
+        dampingRatio: zeta,
+        inertia,
         targetSpace: 'world',
         ...(options.maxAngle !== undefined ? { maxAngle: options.maxAngle } : {}),
       });
