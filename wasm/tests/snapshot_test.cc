@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -472,6 +473,62 @@ TEST(Snapshot, NoLeaks) {
     for (int k = 0; k < 10; ++k) ASSERT_EQ(pdl_World_Restore(a.world, snap.data(), int32_t(snap.size())), PDL_OK);
   }
   EXPECT_EQ(pdl_HeapInUse(), base);
+}
+
+// Every 4-byte word of a mixed world's snapshot (the skeleton, an inertial rope under a moving
+// anchor, a cloth, wind, pushes under way) set to each of five values, the checksum recomputed (as
+// a forger would): each buffer is refused, or accepted and then stepped 5 frames with every output
+// finite and every error within its maxAngle. Unsealed, a changed word is always refused (the
+// checksum). The counts are printed (the README's Reliability section gives one run's).
+TEST(Snapshot, EveryWordMutatedIsRefusedOrStaysFinite) {
+  pdl_WorldDef def = pdltest::world_def();
+  Scene a(def, true);
+  a.run(0, 100, 1.0 / 60);
+  const std::vector<unsigned char> good = a.snapshot();
+  std::vector<pdl_TreeId> all = {a.body, a.rope};
+  all.insert(all.end(), a.chains.begin(), a.chains.end());
+  const uint32_t kValues[] = {0u, 0xffffffffu, 0x7149f2cau /* 1e30f */, 0xbf800000u /* -1.f */, 0u /* a bit flip */};
+  int refused = 0, accepted = 0, unsealed_accepted = 0;
+  std::vector<unsigned char> b;
+  for (size_t at = 24; at + 4 <= good.size(); at += 4) {  // (bytes [16, 24) are the checksum itself)
+    for (size_t v = 0; v < sizeof kValues / sizeof kValues[0]; ++v) {
+      b = good;
+      uint32_t w;
+      std::memcpy(&w, b.data() + at, 4);
+      const uint32_t x = v == 4 ? w ^ (1u << (at / 4 % 32)) : kValues[v];
+      if (x == w) continue;  // not a mutation
+      std::memcpy(b.data() + at, &x, 4);
+      if (v == 4 && pdl_World_Restore(a.world, b.data(), int32_t(b.size())) == PDL_OK) ++unsealed_accepted;
+      forge_checksum(b);
+      if (pdl_World_Restore(a.world, b.data(), int32_t(b.size())) != PDL_OK) { ++refused; continue; }
+      ++accepted;
+      for (int f = 100; f < 105; ++f) {
+        a.drive(f);
+        ASSERT_EQ(pdl_World_Step(a.world, 1.0 / 60), PDL_OK);
+      }
+      for (pdl_TreeId t : all) {
+        const int32_t n = pdl_Tree_JointCount(t);
+        const float* views[] = {pdl_Tree_GetView(t, PDL_VIEW_OUTPUT_ROTATIONS), pdl_Tree_GetView(t, PDL_VIEW_TAIL_POSITIONS),
+                                pdl_Tree_GetView(t, PDL_VIEW_JOINT_POSITIONS), pdl_Tree_GetView(t, PDL_VIEW_ERRORS),
+                                pdl_Tree_GetView(t, PDL_VIEW_RATES)};
+        const int per[] = {4, 3, 3, 2, 2};
+        for (int k = 0; k < 5; ++k)
+          for (int32_t i = 0; i < per[k] * n; ++i)
+            ASSERT_TRUE(std::isfinite(views[k][i])) << "word at byte " << at << " set to " << x << ": view " << k << ", value " << i;
+        for (int32_t j = 0; j < n; ++j) {
+          pdl_JointParams p;
+          ASSERT_EQ(pdl_Tree_GetJointParams(t, j, &p), PDL_OK);
+          const float* e = views[3] + 2 * j;
+          ASSERT_LE(std::hypot(double(e[0]), double(e[1])), p.max_angle + 1e-4) << "word at byte " << at << " set to " << x;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(unsealed_accepted, 0);
+  EXPECT_GT(refused, 0);
+  EXPECT_GT(accepted, 0);
+  std::printf("snapshot of %zu bytes: %d resealed mutations, %d refused, %d accepted and stepped finite; "
+              "every unsealed bit flip refused\n", good.size(), refused + accepted, refused, accepted);
 }
 
 }  // namespace
