@@ -157,6 +157,9 @@ describe('memory', () => {
     for (let k = 0; k < 30; k++) { world.step(1 / 60); twin.step(1 / 60); }
     expect(cloth.trees.flatMap(state)).toEqual(twinCloth.trees.flatMap(state));  // no chain was pushed
     expect(cloth.poke([0, 1.25, 0], [0.1, 0, 0], 3)).toBe(16);  // the control: a good one pushes all 16
+    // What earlier pokes left never refuses a valid one part-way: pushes under way saturate at 1e6 m.
+    expect(cloth.poke([0, 1.25, 0], [9e5, 0, 0], 30)).toBe(16);
+    expect(cloth.poke([0, 1.25, 0], [9e5, 0, 0], 30)).toBe(16);  // was OUT_OF_RANGE after some chains
     world.dispose();
     twin.dispose();
   });

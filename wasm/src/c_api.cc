@@ -316,12 +316,14 @@ pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displace
   if (!is_finite(duration)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
   if (duration < 0.0 || duration > 60.0)
     return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
-  // Pushes under way add up; the sum is bounded like a single one.
+  // Pushes under way add up, saturating at the bound of a single one: a call that passes the
+  // checks above never fails on what earlier calls left, so a loop of them (a poke's chains, a
+  // hit's bones) is all or nothing once its arguments are checked.
   float* left = t->push_left + 3 * joint;
-  double sum[3];
-  for (int c = 0; c < 3; ++c) sum[c] = double(left[c]) + displacement[c];
-  if ((s = check_vector(sum, 3, PDL_FIELD_DISPLACEMENT, joint, kLengthLimit))) return s;
-  for (int c = 0; c < 3; ++c) left[c] = float(sum[c]);
+  for (int c = 0; c < 3; ++c) {
+    const double sum = double(left[c]) + displacement[c];
+    left[c] = float(sum > kLengthLimit ? kLengthLimit : sum < -kLengthLimit ? -kLengthLimit : sum);
+  }
   t->pushing = 1;
   if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);
   t->awake = 1;

@@ -260,4 +260,24 @@ TEST(Reliability, StaleViewGuard) {
   EXPECT_EQ(pdl_HeapInUse(), heap);
 }
 
+// 4. Pushes under way add up, saturating at 1e6 m per component: a valid push is never refused
+// for what earlier pushes left (it was, and cloth.poke and PendulumRig.hit, which push in a loop,
+// could then fail part-way). Two pushes of 9e5 m are one of 1e6 m, bit for bit.
+TEST(Reliability, PendingPushesSaturate) {
+  const std::vector<pdl_JointDef> joints = pdltest::rope(3, 0.5, 0.5, 0.5);
+  pendula::World a, b;
+  pendula::Tree ta = a.add_tree(joints.data(), 3), tb = b.add_tree(joints.data(), 3);
+  ASSERT_EQ(ta.perturb(2, 9e5, -1.0, 0.0), PDL_OK);
+  ASSERT_EQ(ta.perturb(2, 9e5, -1.0, 0.0), PDL_OK);  // was OUT_OF_RANGE (a pending sum of 1.8e6 m)
+  ASSERT_EQ(tb.perturb(2, 1e6, -2.0, 0.0), PDL_OK);
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(pdl_World_Step(a.id(), 1.0 / 60), PDL_OK);
+    ASSERT_EQ(pdl_World_Step(b.id(), 1.0 / 60), PDL_OK);
+    const pendula::FloatSpan x = ta.tail_positions(), y = tb.tail_positions();
+    for (int32_t i = 0; i < x.size; ++i) ASSERT_EQ(x[i], y[i]) << "step " << k << ", value " << i;
+    EXPECT_EQ(non_finite(ta, 3), 0);
+  }
+  EXPECT_EQ(ta.perturb(2, 2e6, 0.0, 0.0), PDL_ERR_OUT_OF_RANGE);  // a single push past the bound: refused
+}
+
 }  // namespace

@@ -300,7 +300,8 @@ int32_t pdl_Tree_JointCount(pdl_TreeId tree); /* -1 for an invalid id */
 pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId tree, const double* position, const double* rotation);
 /* Displaces the mass point of joint by displacement (3, m, world space), from the next step on,
  * spread evenly over duration seconds of steps (0: all at the next step). A push given while
- * another is under way on the same joint adds its displacement and takes the longer time left. */
+ * another is under way on the same joint adds its displacement (the sum saturating at 1e6 m per
+ * component) and takes the longer time left. */
 pdl_Status pdl_Tree_Perturb(pdl_TreeId tree, int32_t joint, const double* displacement, double duration);
 /* Moves the root to a new transform, carrying the inertia memory along rigidly: no reaction.
  * Errors, rates and pushes under way are kept. */
