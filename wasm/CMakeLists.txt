@@ -20,7 +20,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND PENDULA_FLAGS -fno-tree-slp-vectorize)
 endif()
 
-set(PENDULA_SOURCES src/support.cc src/spring.cc src/tree.cc src/step.cc src/settle.cc src/wind.cc src/cloth.cc src/snapshot.cc src/c_api.cc)
+set(PENDULA_SOURCES src/support.cc src/spring.cc src/tree.cc src/step.cc src/settle.cc src/wind.cc src/cloth.cc src/snapshot.cc src/collide.cc src/c_api.cc)
 add_library(pendula STATIC ${PENDULA_SOURCES})
 target_include_directories(pendula PUBLIC include PRIVATE src)
 target_compile_options(pendula PRIVATE ${PENDULA_FLAGS})

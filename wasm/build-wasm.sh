@@ -17,6 +17,6 @@ emcc -O3 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno -std=c++17 
   -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB -sERROR_ON_UNDEFINED_SYMBOLS=1 \
   -sEXPORTED_FUNCTIONS="$exports" \
   -Iinclude -Isrc \
-  src/support.cc src/spring.cc src/tree.cc src/step.cc src/settle.cc src/wind.cc src/cloth.cc src/snapshot.cc src/c_api.cc \
+  src/support.cc src/spring.cc src/tree.cc src/step.cc src/settle.cc src/wind.cc src/cloth.cc src/snapshot.cc src/collide.cc src/c_api.cc \
   -o "$out"
 echo "built $out ($(wc -c < "$out") bytes)"

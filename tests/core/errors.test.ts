@@ -205,7 +205,7 @@ describe('memory', () => {
     bad(() => tree.perturb(1, [0.1, 0, 0], 5 as never), 'options');
     bad(() => tree.perturb(1, [0.1, 0, 0], { duration: 0.1, durration: 1 } as never), 'options.durration');
     for (const target of [null, 5, 's']) bad(() => world.stats(target as never), 'target');
-    bad(() => world.stats(Object.freeze({ integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0 })), 'target');
+    bad(() => world.stats(Object.freeze({ integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0, contacts: 0 })), 'target');
     for (const target of [null, 5, 'abc', Object.freeze([0, 0, 0]), new Float32Array(1), [0, 0]]) {
       bad(() => world.windAcceleration(target as never), 'target');
     }

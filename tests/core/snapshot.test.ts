@@ -118,16 +118,16 @@ describe('snapshot and restore', () => {
   it('is a copy, of the documented size', async () => {
     const p = await pendula();
     const world = p.createWorld();
-    expect(world.snapshot().byteLength).toBe(148);  // an empty world: the header
+    expect(world.snapshot().byteLength).toBe(152);  // an empty world: the header
     const body = world.addTree({ joints: skeleton() });
     expect(body.jointCount).toBe(54);
     const snap = world.snapshot();
-    expect(snap.byteLength).toBe(148 + 16 + 112 + 54 * 248);  // 13,668 bytes
+    expect(snap.byteLength).toBe(152 + 16 + 112 + 54 * 264);  // 14,536 bytes
     expect(snap.buffer).not.toBe(p.memory.buffer);
     expect(String.fromCharCode(...snap.subarray(0, 4))).toBe('PDLS');
     const cloth = p.createWorld();
     cloth.addCloth();
-    expect(cloth.snapshot().byteLength).toBe(148 + 16 * (16 + 112) + 1520 * 248);  // 379,156 bytes
+    expect(cloth.snapshot().byteLength).toBe(152 + 16 * (16 + 112) + 1520 * 264);  // 403,480 bytes
     snap.fill(0);  // changing the copy changes nothing
     world.step(1 / 60);
     world.dispose();
@@ -152,8 +152,8 @@ describe('snapshot and restore', () => {
       return e;
     };
     refused(good.subarray(0, good.length - 1), new RegExp(`^the snapshot is truncated: it has ${good.length - 1} bytes, but needs ${good.length}$`));
-    refused(good.subarray(0, 100), /^the snapshot is truncated: it has 100 bytes, but needs 148$/);
-    refused(new Uint8Array(0), /^the snapshot is truncated: it has 0 bytes, but needs 148$/);
+    refused(good.subarray(0, 100), /^the snapshot is truncated: it has 100 bytes, but needs 152$/);
+    refused(new Uint8Array(0), /^the snapshot is truncated: it has 0 bytes, but needs 152$/);
     const bad = (at: number, xor: number): Uint8Array => { const b = good.slice(); b[at]! ^= xor; return b; };
     refused(bad(0, 1), /^these bytes are not a Pendula snapshot \(they do not start with 'PDLS'\)/);
     const version = new DataView(good.buffer).getUint32(4, true);

@@ -36,12 +36,13 @@ struct Input {
   }
 };
 
-constexpr int kWorlds = 3, kTrees = 12, kCloths = 3;
+constexpr int kWorlds = 3, kTrees = 12, kCloths = 3, kColliders = 4;
 unsigned char snap[1 << 20];  // the program's last snapshot
 int32_t snap_bytes = 0;
 pdl_WorldId worlds[kWorlds];
 pdl_TreeId trees[kTrees];
 pdl_ClothId cloths[kCloths];
+pdl_ColliderId colliders[kColliders];
 pdl_TreeId cloth_trees[kCloths][8];  // each cloth's chains (columns < 8 here)
 
 // Recomputes a snapshot's checksum, so that a mutated buffer reaches the checks of its values.
@@ -76,12 +77,13 @@ void run(Input& in) {
   for (auto& w : worlds) w = 0;
   for (auto& t : trees) t = 0;
   for (auto& c : cloths) c = 0;
+  for (auto& c : colliders) c = 0;
   memset(cloth_trees, 0, sizeof cloth_trees);
   snap_bytes = 0;
   double v[8];
   pdl_JointDef joints[24];
   while (in.at < in.size) {
-    switch (in.small(16)) {
+    switch (in.small(18)) {
       case 0: {  // create a world
         pdl_WorldDef d;
         pdl_DefaultWorldDef(&d);
@@ -208,6 +210,39 @@ void run(Input& in) {
         pdl_World_Restore(worlds[in.small(kWorlds)], snap, n);
         for (auto t : trees) check_tree(t);
         for (auto& chains : cloth_trees) for (pdl_TreeId t : chains) check_tree(t);
+        break;
+      }
+      case 16: {  // a collider of any shape, in the world or riding on a tree's joint
+        pdl_ColliderDef d;
+        pdl_DefaultColliderDef(&d);
+        for (int c = 0; c < 3; ++c) d.position[c] = in.byte() & 1 ? in.number() * 0.3 : 0.0;
+        if (in.byte() & 1) for (int c = 0; c < 4; ++c) d.rotation[c] = in.number();
+        if (in.byte() & 1) d.radius = in.number() * 0.2;
+        if (in.byte() & 1) d.half_length = in.number() * 0.2;
+        d.shape = in.small(6);  // 5: refused
+        d.group = in.small(34) - 1;
+        if (in.byte() & 1) { d.tree = trees[in.small(kTrees)]; d.joint = in.small(26) - 1; }
+        const pdl_WorldId w = worlds[in.small(kWorlds)];
+        colliders[in.small(kColliders)] = pdl_World_AddCollider(w, &d);
+        break;
+      }
+      case 17: {  // move a collider (anywhere, at any speed), destroy it, or change a joint's collision
+        const pdl_ColliderId c = colliders[in.small(kColliders)];
+        switch (in.small(3)) {
+          case 0: for (int k = 0; k < 7; ++k) v[k] = in.number(); if (in.byte() & 1) { v[3] = v[4] = v[5] = 0.0; v[6] = 1.0; }
+                  pdl_Collider_SetTransform(c, v, v + 3); break;
+          case 1: pdl_Collider_Destroy(c); break;
+          default: {
+            const pdl_TreeId t = trees[in.small(kTrees)];
+            const int32_t j = in.small(26) - 1;
+            pdl_JointParams p;
+            pdl_DefaultJointParams(&p);
+            pdl_Tree_GetJointParams(t, j, &p);
+            p.collision_radius = in.number() * 0.05;
+            p.collision_mask = in.byte() & 1 ? -1 : int32_t(in.byte());
+            pdl_Tree_SetJointParams(t, j, &p);
+          }
+        }
         break;
       }
       default: {

@@ -66,6 +66,7 @@ PDL_EXPORT(pdl_SizeOf) int32_t pdl_SizeOf(int32_t which) {
     case 3: return int32_t(sizeof(pdl_ErrorInfo));
     case 4: return int32_t(sizeof(pdl_ClothDef));
     case 5: return int32_t(sizeof(pdl_WindDef));
+    case 6: return int32_t(sizeof(pdl_ColliderDef));
     default: return -1;
   }
 }
@@ -105,6 +106,9 @@ PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* 
   p->wind = 1.0;
   p->target_space = PDL_SPACE_WORLD;
   p->kinematic = 0;
+  p->collision_radius = 0.0;
+  p->collision_mask = -1;
+  p->reserved_ = 0;
 }
 
 PDL_EXPORT(pdl_DefaultJointDef) void pdl_DefaultJointDef(pdl_JointDef* d) {
@@ -162,6 +166,7 @@ PDL_EXPORT(pdl_World_Destroy) pdl_Status pdl_World_Destroy(pdl_WorldId id) {
     g_trees.release(w->trees[k]);
   }
   cloth_destroy_world(id);
+  colliders_destroy_world(w);
   mem_free(w->trees);
   mem_free(w);
   g_worlds.release(id);
@@ -230,18 +235,29 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   const int32_t wanted = substep_count(dt, w->def.max_step);
   const int32_t n = wanted < w->def.max_substeps ? wanted : w->def.max_substeps;
   const float h = float(dt / double(n));
-  int32_t integrated = 0, awake = 0;
+  int32_t integrated = 0, awake = 0, contacts = 0;
+  if (w->collider_count > 0) colliders_begin_step(w);
   for (int32_t k = 0; k < w->tree_count; ++k) {
     Tree* t = static_cast<Tree*>(g_trees.find(w->trees[k]));
-    tree_step(t, w->def, h, n, w->wind, w->time);
+    if (w->collider_count > 0 && t->collide_mask) {
+      const Contacts env{w->colliders, w->collider_count, w->trees[k]};
+      // A collider moving fast relative to this tree: more substeps for it alone.
+      const int32_t m = contact_substeps(t, env, n, w->def.max_substeps);
+      tree_step(t, w->def, m == n ? h : float(dt / double(m)), m, w->wind, w->time, &env);
+      contacts += t->contacts;
+    } else {
+      tree_step(t, w->def, h, n, w->wind, w->time);
+    }
     integrated += t->integrated;
     awake += t->awake;
   }
+  if (w->collider_count > 0) colliders_end_step(w);
   w->stats[0] = integrated;
   w->stats[1] = awake;
   w->stats[2] = w->tree_count - awake;
   w->stats[3] = n;
   w->stats[4] = wanted;
+  w->stats[5] = contacts;
   w->time += double(h) * double(n);
   return ok();
 }
@@ -284,7 +300,10 @@ PDL_EXPORT(pdl_Tree_Destroy) pdl_Status pdl_Tree_Destroy(pdl_TreeId id) {
   Tree* t = get_tree(id);
   if (!t) return PDL_ERR_INVALID_HANDLE;
   World* w = static_cast<World*>(g_worlds.find(t->world));
-  if (w) world_remove_tree(w, id);
+  if (w) {
+    colliders_destroy_tree(w, id);
+    world_remove_tree(w, id);
+  }
   tree_destroy(t);
   g_trees.release(id);
   return ok();

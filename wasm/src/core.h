@@ -38,14 +38,14 @@ constexpr double kLengthLimit = 1e6;
 // The largest max_substeps: dt <= 1 s over max_step >= 1e-4 s never asks for more.
 constexpr int32_t kMaxSubsteps = 10000;
 // Values of pdl_World_GetStats.
-constexpr int kStatCount = 5;
+constexpr int kStatCount = 6;
 pdl_Status check_range(double v, double min, double max, pdl_Field field, int32_t joint);
 pdl_Status check_world_def(const pdl_WorldDef& def);
 pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
 pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit);
 pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint);
 
-// What the step reads of a joint's parameters, in 16 bytes (pdl_JointParams is 64, in double):
+// What the step reads of a joint's parameters, in 24 bytes (pdl_JointParams is 80, in double):
 // the same values, converted once.
 struct JointHot {
   float max_angle;      // float(max_angle)
@@ -55,6 +55,8 @@ struct JointHot {
   uint8_t parent_space; // target_space == PDL_SPACE_PARENT
   uint8_t holds;        // inertia > 0 and not kinematic (as the double compares)
   uint8_t windy;        // wind > 0 (as the double compares)
+  float radius;         // float(collision_radius)
+  uint32_t mask;        // collision_mask, 0 for a kinematic joint (it does not collide)
 };
 
 // Coupling 'tree': the share of a tree's deadline that the driven parts take, at most, to pass a
@@ -88,6 +90,9 @@ struct Tree {
                               //     motion felt through inertia, wind): the clock of the deadline
   float deadline;             // s, the largest settling time of a free joint: by quiet = deadline
                               //     the driven parts are gone (coupling 'tree')
+  uint32_t collide_mask;      // the groups some free joint collides with (OR of hot[].mask)
+  float min_radius;           // the smallest collision radius of a joint that collides, m
+  int32_t contacts;           // joints in contact at the end of the last substep
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root
@@ -161,6 +166,24 @@ struct Wind {
 // The acceleration at time t (s), m/s^2.
 V3 wind_at(const Wind& w, double t);
 
+// A collider (collide.cc). Transforms are world space, positions in double (as root positions).
+struct Collider {
+  pdl_ColliderDef def;      // as given; SetTransform replaces position and rotation
+  uint32_t id, world;
+  double from_pos[3], to_pos[3];  // this step's transform: at its start and at its end
+  Q4 from_rot, to_rot;
+  double last_pos[3];       // at the end of the last step (this one's start)
+  Q4 last_rot;
+  int32_t fresh;            // never stepped: it starts where it is
+};
+
+// What a tree collides with during a step: the world's colliders (null, 0: nothing).
+struct Contacts {
+  Collider* const* colliders;
+  int32_t count;
+  pdl_TreeId tree;          // the tree being stepped (its riding colliders use its own pose)
+};
+
 struct World {
   pdl_WorldDef def;
   Wind wind;
@@ -169,6 +192,9 @@ struct World {
   int32_t tree_count;
   int32_t tree_capacity;
   int32_t stats[kStatCount];  // of the last step, see pdl_World_GetStats
+  Collider** colliders;     // in creation order
+  int32_t collider_count;
+  int32_t collider_capacity;
 };
 
 // Destroys the cloths of a world that is being destroyed (cloth.cc).
@@ -188,8 +214,22 @@ void tree_set_params(Tree* tree, const pdl_WorldDef& world_def, int32_t joint,
 void tree_derive_hot(Tree* tree, int32_t joint);  // hot[joint] from params[joint]
 // has_inertia, the deadline and the follow frequencies, after parameters change.
 void tree_update_flags(Tree* tree, const pdl_WorldDef& world_def);
-// Advances the tree by `substeps` substeps of h, from world time t0, under the wind.
-void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps, const Wind& wind, double t0);
+// Advances the tree by `substeps` substeps of h, from world time t0, under the wind, against the
+// colliders (null: none).
+void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t substeps, const Wind& wind, double t0,
+               const Contacts* contacts = nullptr);
+// collide.cc: the contacts of one substep s of n, after its forward pass (which left the mass points
+// in memory and the frames in dev_rot, dev_pos): pushes that put every penetrating joint on its
+// collider's surface, in `hits` (3n, zeroed first). start: the mass points at the substep's start
+// (3n), for the swept test, or null (no sweep). Returns the joints pushed.
+int32_t find_contacts(Tree* tree, const Contacts& contacts, int32_t s, int32_t n, const float* start, float* hits);
+// The substeps a tree needs this step so that no collider moves more than half its radius per
+// substep relative to it (at least n).
+int32_t contact_substeps(const Tree* tree, const Contacts& contacts, int32_t n, int32_t max_substeps);
+void colliders_begin_step(World* world);  // this step's transforms: from the last step's end to now
+void colliders_end_step(World* world);
+void colliders_destroy_world(World* world);
+void colliders_destroy_tree(World* world, pdl_TreeId tree);  // the colliders riding on it go too
 bool tree_has_pushes(const Tree* tree);  // some push is still to be applied
 void tree_targets(Tree* tree);  // fills target_pos from the current pose
 void tree_pose(Tree* tree);  // outputs of the current state and animation, without advancing

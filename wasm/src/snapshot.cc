@@ -8,15 +8,15 @@
 //
 // Layout (little-endian, as WASM and x86-64 are; every field 4-byte aligned in the buffer, read
 // and written through memcpy so the buffer itself needs no alignment):
-//   header, 148 bytes
+//   header, 152 bytes
 //     0  u32 magic 'PDLS'          4  u32 PDL_ABI_VERSION      8  u32 total bytes   12 u32 0
 //     16 u64 checksum of bytes [0, 16) and [24, total)
 //     24 u32 world id (the source)  28 i32 tree count
 //     32 pdl_WorldDef (48)  80 f64 time  88 f32 wind direction[3]  100 u32 wind seed
-//     104 f64 wind strength, gustiness, gust frequency  128 i32 stats[5]
+//     104 f64 wind strength, gustiness, gust frequency  128 i32 stats[6]
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
 //   per tree: 112 bytes of scalars (root and previous root transforms, iterations, aggregate,
-//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (64), w0 (8)
+//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (80), w0 (8)
 //     and 44 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
 //     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4).
 // The outputs are included because a sleeping tree whose animation does not move keeps them as
@@ -30,7 +30,7 @@ namespace pdl {
 namespace {
 
 constexpr uint32_t kMagic = 0x534c4450u;  // "PDLS" in memory order
-constexpr size_t kHeaderBytes = 148;
+constexpr size_t kHeaderBytes = 152;
 constexpr size_t kDirectoryBytes = 16;   // per tree
 constexpr size_t kTreeScalarBytes = 112;
 constexpr int32_t kMaxTrees = 0xffff;     // ids hold 16-bit indices
@@ -67,8 +67,14 @@ constexpr size_t floats_per_joint() {
 constexpr size_t kFloatsPerJoint = floats_per_joint();
 static_assert(kFloatsPerJoint == 44, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
-static_assert(sizeof(pdl_JointParams) == 64, "the snapshot stores pdl_JointParams raw");
+static_assert(sizeof(pdl_JointParams) == 80, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
+
+// Snapshots do not hold colliders yet (their transforms at the last step would be needed to
+// continue bit for bit): a world with colliders is refused, naming how many it has.
+pdl_Status no_colliders(const World* w) {
+  return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_COLLIDERS, -1, -1, w->collider_count, 0, 0);
+}
 
 size_t tree_bytes(int32_t joints) { return kTreeScalarBytes + size_t(joints) * kJointBytes; }
 
@@ -263,7 +269,7 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
     return bad_state(-1, -1);
   // The last step's counts: joints integrated, trees awake and asleep, substeps taken and asked for.
   if (stats[0] < 0 || stats[1] < 0 || stats[2] < 0 || stats[3] < 0 || stats[1] > trees || stats[2] > trees ||
-      stats[3] > def.max_substeps || stats[4] < stats[3] || stats[4] > kMaxSubsteps)
+      stats[3] > def.max_substeps || stats[4] < stats[3] || stats[4] > kMaxSubsteps || stats[5] < 0)
     return bad_state(-1, -1);
   for (int32_t k = 0; k < trees; ++k) {
     const int32_t n = get_tree(w->trees[k])->count;
@@ -324,6 +330,7 @@ extern "C" {
 PDL_EXPORT(pdl_World_SnapshotSize) int32_t pdl_World_SnapshotSize(pdl_WorldId id) {
   World* w = get_world(id);
   if (!w) return -1;
+  if (w->collider_count > 0) { no_colliders(w); return -1; }
   const size_t total = snapshot_size(w);
   if (!total) return -1;
   ok();
@@ -333,6 +340,7 @@ PDL_EXPORT(pdl_World_SnapshotSize) int32_t pdl_World_SnapshotSize(pdl_WorldId id
 PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, void* out, int32_t bytes) {
   World* w = get_world(id);
   if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (w->collider_count > 0) return no_colliders(w);
   const size_t total = snapshot_size(w);
   if (!total) return PDL_ERR_OUT_OF_RANGE;
   if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, __builtin_nan(""), double(total), double(total));
@@ -388,6 +396,7 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
 PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const void* in, int32_t bytes) {
   World* w = get_world(id);
   if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (w->collider_count > 0) return no_colliders(w);
   const unsigned char* base = static_cast<const unsigned char*>(in);
   if (pdl_Status s = check_snapshot(id, w, base, bytes)) return s;
   // Checked whole: from here on nothing can fail.

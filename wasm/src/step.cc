@@ -766,6 +766,54 @@ Q4 qblend(Q4 p, Q4 q, float k) {
   return qnormalize(Q4{p.x + (q.x - p.x) * k, p.y + (q.y - p.y) * k, p.z + (q.z - p.z) * k, p.w + (q.w - p.w) * k});
 }
 
+// Contact passes per substep, at most (each finds the joints still inside and pushes them out).
+constexpr int32_t kContactPasses = 4;
+
+// Whether a collider the tree could touch moved this step (then a sleeping tree wakes).
+bool colliders_moved(const Tree* t, const Contacts& cs) {
+  for (int32_t k = 0; k < cs.count; ++k) {
+    const Collider& c = *cs.colliders[k];
+    if (!((t->collide_mask >> c.def.group) & 1u)) continue;
+    if (c.def.tree != 0) return true;  // riding on a tree: assume it moves
+    for (int a = 0; a < 3; ++a) if (c.from_pos[a] != c.to_pos[a]) return true;
+    if (memcmp(&c.from_rot, &c.to_rot, sizeof(Q4)) != 0) return true;
+  }
+  return false;
+}
+
+// The contacts of this substep (find_contacts left each pushed joint's displacement in t->hit):
+// the pose of the substep takes them as pushes (son pursuit, then father pursuit placing the
+// tree, no integration), and each pushed joint loses the part of its rate that points back into
+// the collider. The deadline counts from here, as from a push.
+void take_contacts(Tree* t, const pdl_WorldDef& wd, float h, bool last, V3 air, const float* input) {
+  const int32_t n = t->count;
+  float* before = t->goal;  // (the pushes' scratch: each pushed joint's error before, 2 of its 3 slots)
+  for (int32_t i = 0; i < n; ++i) {
+    before[3 * i] = t->err[2 * i];
+    before[3 * i + 1] = t->err[2 * i + 1];
+  }
+  adopt_pose(t);
+  memset(t->changed, 0, size_t(uint32_t(n)));
+  backward_pass(t, wd, t->hit);
+  forward_pass(t, wd, h, false, last, air, input, kNoFade);
+  for (int32_t i = 0; i < n; ++i) {
+    const float* hit = t->hit + 3 * i;
+    if (hit[0] == 0.f && hit[1] == 0.f && hit[2] == 0.f) continue;
+    const float da = t->err[2 * i] - before[3 * i], db = t->err[2 * i + 1] - before[3 * i + 1];
+    const float d2 = da * da + db * db;
+    if (!(d2 > 0.f)) continue;
+    const float k = 1.f / sqrt_f(d2), na = da * k, nb = db * k;  // out of the collider, in error space
+    float* v = t->rate + 2 * i;
+    const float vn = v[0] * na + v[1] * nb;
+    if (vn < 0.f) { v[0] -= vn * na; v[1] -= vn * nb; }
+    float* dv = t->drv_rate + 2 * i;
+    const float dn = dv[0] * na + dv[1] * nb;
+    if (dn < 0.f) { dv[0] -= dn * na; dv[1] -= dn * nb; }
+  }
+  t->quiet = 0.f;
+  t->awake = 1;
+}
+
 // Moves the root to `position` within a step: the inertia memory, relative to the root, follows.
 void move_root(Tree* t, const double* position, Q4 rotation) {
   shift_memory(t, t->root_position, position);
@@ -775,8 +823,10 @@ void move_root(Tree* t, const double* position, Q4 rotation) {
 
 }  // namespace
 
-void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const Wind& wind, double t0) {
+void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const Wind& wind, double t0,
+               const Contacts* contacts) {
   t->integrated = 0;
+  t->contacts = 0;
   if (t->count <= 0) return;  // (never: trees have at least one joint)
   if (t->fresh) {
     // The first step takes its own pose (this animation, this root) as the previous one, so that
@@ -787,6 +837,8 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
   }
   if (!t->awake) {
     if (tree_has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
+    // A collider may touch it: one that moved, or any while the tree's animation or root moves.
+    if (contacts && (root_or_animation_moved(t) || colliders_moved(t, *contacts))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
       if (!root_or_animation_moved(t)) return;  // and it is already there: no work at all
       follow_root(t);
@@ -874,11 +926,23 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
         memset(t->changed, 0, size_t(uint32_t(t->count)));
       }
     }
+    float* start = t->pull;  // the mass points at the substep's start (son pursuit's scratch)
+    if (contacts) memcpy(start, t->memory, sizeof(float) * 3 * size_t(t->count));
     forward_pass(t, wd, h, true, last, air, input, fade);
+    if (contacts) {
+      // Several joints pushed at once do not all land exactly (son pursuit sums their pulls,
+      // father pursuit holds the children of what moved): a few passes settle them.
+      for (int32_t pass = 0; pass < kContactPasses; ++pass) {
+        const int32_t found = find_contacts(t, *contacts, s, substeps, pass == 0 ? start : nullptr, t->hit);
+        if (pass == 0) t->contacts = found;
+        if (found == 0) break;
+        take_contacts(t, wd, h, last, air, input);
+      }
+    }
     t->pose_valid = 1;
   }
   if (lerp) remember_input(t);
-  if (wd.sleep && wind.strength == 0.0 && try_sleep(t)) pose_at_rest(t);
+  if (wd.sleep && wind.strength == 0.0 && t->contacts == 0 && try_sleep(t)) pose_at_rest(t);
 }
 
 void tree_teleport(Tree* t, const double* position, Q4 rotation) {

@@ -208,6 +208,8 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t j) {
   if ((s = check_range(p.weight, 0.0, 1e6, PDL_FIELD_WEIGHT, j))) return s;
   if ((s = check_range(p.max_angle, 0.0, kMaxAngleLimit, PDL_FIELD_MAX_ANGLE, j))) return s;
   if ((s = check_range(p.wind, 0.0, 1e3, PDL_FIELD_WIND, j))) return s;
+  if ((s = check_range(p.collision_radius, 0.0, 1e3, PDL_FIELD_COLLISION_RADIUS, j))) return s;
+  if (p.reserved_ != 0) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_JOINT, j, -1, p.reserved_, 0, 0);
   if ((s = check_enum(p.target_space, 2, PDL_FIELD_TARGET_SPACE, j))) return s;
   if ((s = check_enum(p.kinematic, 2, PDL_FIELD_KINEMATIC, j))) return s;
   return PDL_OK;

@@ -150,6 +150,8 @@ void tree_derive_hot(Tree* t, int32_t j) {
   h.parent_space = p.target_space == PDL_SPACE_PARENT ? 1 : 0;
   h.holds = p.inertia > 0.0 && !p.kinematic ? 1 : 0;
   h.windy = p.wind > 0.0 ? 1 : 0;
+  h.radius = float(p.collision_radius);
+  h.mask = p.kinematic ? 0u : uint32_t(p.collision_mask);
 }
 
 void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_JointParams& p) {
@@ -165,6 +167,16 @@ void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_Joint
 void tree_update_flags(Tree* t, const pdl_WorldDef& wd) {
   t->has_inertia = 0;
   t->deadline = 0.f;
+  t->collide_mask = 0u;
+  t->min_radius = 0.f;
+  bool first = true;
+  for (int32_t i = 0; i < t->count; ++i) {
+    const JointHot& h = t->hot[i];
+    if (!h.mask) continue;
+    t->collide_mask |= h.mask;
+    if (first || h.radius < t->min_radius) t->min_radius = h.radius;
+    first = false;
+  }
   int32_t height = 0;  // the most driven joints on a path from a root: the longest cascade
   float* depth = t->pull_weight;  // (the step's scratch, written before it is read)
   for (int32_t i = 0; i < t->count; ++i) {

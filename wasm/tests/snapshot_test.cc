@@ -14,7 +14,7 @@
 
 namespace {
 
-constexpr size_t kHeader = 148;  // bytes of a snapshot's header (snapshot.cc)
+constexpr size_t kHeader = 152;  // bytes of a snapshot's header (snapshot.cc)
 
 const pdl_ErrorInfo& err() { return *pdl_LastError(); }
 pdl_ErrorInfo g_saved;  // the failure a helper checked, before its later calls cleared it
@@ -244,12 +244,12 @@ TEST(Snapshot, SizesAndHeader) {
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 248);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 264);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 248);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 264);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);
@@ -342,9 +342,9 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   EXPECT_EQ(saved().joint, 0);
   b = good;
   double w0;
-  std::memcpy(&w0, b.data() + params + 54 * 64, 8);  // the first joint's w0, after the 54 params
+  std::memcpy(&w0, b.data() + params + 54 * 80, 8);  // the first joint's w0, after the 54 params (80 bytes each)
   w0 *= 1.5;
-  std::memcpy(b.data() + params + 54 * 64, &w0, 8);
+  std::memcpy(b.data() + params + 54 * 80, &w0, 8);
   forge_checksum(b);
   rejects(b, PDL_FIELD_SNAPSHOT_STATE);
   EXPECT_EQ(saved().joint, 0);
@@ -382,6 +382,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   const int32_t past_bound[2] = {65, 65}, fewer = 0;
   forged(140, past_bound, 8, "stats: 65 substeps taken under a bound of 64");
   forged(144, &fewer, 4, "stats: fewer substeps asked for than taken");
+  forged(148, &minus, 4, "stats: -1 joints in contact");
   const uint32_t one = 1;
   forged(12, &one, 4, "the header's reserved word");
   const size_t tree0 = kHeader + 16 * 7;  // the first tree's scalars
@@ -390,7 +391,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   forged(tree0, &far, 8, "a root 2e6 m away");
   forged(tree0 + 24, &far, 8, "a previous root 2e6 m away");
   const size_t joints = 54;  // the first tree's (Scene(def, true): the skeleton first)
-  const size_t floats = tree0 + 112 + joints * (64 + 8);
+  const size_t floats = tree0 + 112 + joints * (80 + 8);
   const float push = 2e6f;
   forged(floats + 4 * joints * (2 + 2 + 2 + 2), &push, 4, "a push under way of 2e6 m");
   // The good one still restores.

@@ -29,7 +29,8 @@ export const FIELD_NAMES = [
   'height', 'blend', 'sag', 'pin', 'position', 'rotation', 'horizontals',
   'snapshot', 'snapshot.magic', 'snapshot.version', 'snapshot.checksum', 'snapshot.trees', 'snapshot.treeId',
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
-  'maxSubsteps',
+  'maxSubsteps', 'collisionRadius', 'collisionMask', 'collider', 'shape', 'radius', 'halfLength', 'group',
+  'snapshot.colliders',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -49,10 +50,13 @@ export const WORLD_DEF = {
   maxSubsteps: 40,
 } as const;
 export const JOINT_PARAMS = {
-  size: 64, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
-  targetSpace: 56, kinematic: 60,
+  size: 80, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
+  targetSpace: 56, kinematic: 60, collisionRadius: 64, collisionMask: 72,
 } as const;
-export const JOINT_DEF = { size: 120, offset: 0, tail: 24, params: 48, parent: 112 } as const;
+export const JOINT_DEF = { size: 136, offset: 0, tail: 24, params: 48, parent: 128 } as const;
+export const COLLIDER_DEF = {
+  size: 88, position: 0, rotation: 24, radius: 56, halfLength: 64, shape: 72, group: 76, tree: 80, joint: 84,
+} as const;
 export const CLOTH_DEF = {
   size: 152, position: 0, rotation: 24, width: 56, height: 64, settlingTime: 72, dampingRatio: 88, blend: 104,
   sag: 112, inertia: 120, columns: 128, rows: 132, perSide: 136, pin: 140, rigidHorizontals: 144,
@@ -109,6 +113,10 @@ export interface Exports {
   pdl_Tree_SetJointParams(tree: number, joint: number, params: Ptr): Status;
   pdl_Tree_GetView(tree: number, view: number): Ptr;
   pdl_Tree_UpdateTargets(tree: number): number;
+  pdl_DefaultColliderDef(def: Ptr): void;
+  pdl_World_AddCollider(world: number, def: Ptr): number;
+  pdl_Collider_Destroy(collider: number): Status;
+  pdl_Collider_SetTransform(collider: number, position: Ptr, rotation: Ptr): Status;
   pdl_World_SnapshotSize(world: number): number;
   pdl_World_Snapshot(world: number, out: Ptr, bytes: number): Status;
   pdl_World_Restore(world: number, input: Ptr, bytes: number): Status;

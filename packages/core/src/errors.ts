@@ -64,6 +64,7 @@ const CODES: Record<number, PendulaErrorCode> = {
 const UNITS: Partial<Record<string, string>> = {
   offset: ' m', tail: ' m', settlingTime: ' s', maxAngle: ' rad', mass: ' kg', maxStep: ' s',
   dt: ' s', displacement: ' m', rootPosition: ' m', duration: ' s', 'wind.strength': ' m/s²', 'wind.gustFrequency': ' Hz',
+  collisionRadius: ' m', radius: ' m', halfLength: ' m',
 };
 
 /** How a failure's field is written for the call it came from. */
@@ -157,6 +158,8 @@ function snapshotMessage(status: number, name: string, value: number, min: numbe
       return `the snapshot's ${tree} has ${value} joint${value === 1 ? '' : 's'}, but this world's ${tree} has ${min}: ${same}`;
     case 'snapshot.structure':
       return `the snapshot's ${tree} has other joints (parents, offsets or tails) than this world's ${tree}: ${same}`;
+    case 'snapshot.colliders':
+      return `this world has ${value} collider${value === 1 ? '' : 's'}: snapshots do not hold colliders yet (dispose them, or snapshot a world without)`;
     case 'snapshot.world':
       return 'the snapshot was taken of a world with other options (integrator, settling, tolerance, maxStep, iterations, aggregate or sleep) than this one';
     default: {

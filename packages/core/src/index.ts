@@ -17,11 +17,14 @@ export { loadPendula, type LoadOptions, type WasmSource } from './loader.js';
 export { Pendula } from './pendula.js';
 export { World, Tree } from './world.js';
 export { Cloth, type ClothOptions } from './cloth.js';
+export { Collider } from './collider.js';
 export { PendulaError, type PendulaErrorCode } from './errors.js';
 export {
   DEFAULT_JOINT_PARAMS,
   DEFAULT_WORLD_OPTIONS,
   type Aggregate,
+  type ColliderOptions,
+  type ColliderShape,
   type PerturbOptions,
   type StepStats,
   type Gains,

@@ -1,4 +1,4 @@
-import { ABI_VERSION, CLOTH_DEF, ERROR_INFO, JOINT_DEF, JOINT_PARAMS, WIND_DEF, WORLD_DEF, type Exports } from './abi.js';
+import { ABI_VERSION, CLOTH_DEF, COLLIDER_DEF, ERROR_INFO, JOINT_DEF, JOINT_PARAMS, WIND_DEF, WORLD_DEF, type Exports } from './abi.js';
 import { invalidArgument, PendulaError } from './errors.js';
 import { CoreExit } from './heap.js';
 import { Pendula } from './pendula.js';
@@ -115,7 +115,7 @@ export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
   }
   exports._initialize?.();
   const version = exports.pdl_AbiVersion();
-  const sizes = [WORLD_DEF.size, JOINT_PARAMS.size, JOINT_DEF.size, ERROR_INFO.size, CLOTH_DEF.size, WIND_DEF.size];
+  const sizes = [WORLD_DEF.size, JOINT_PARAMS.size, JOINT_DEF.size, ERROR_INFO.size, CLOTH_DEF.size, WIND_DEF.size, COLLIDER_DEF.size];
   const actual = sizes.map((_, i) => exports.pdl_SizeOf(i));
   if (version !== ABI_VERSION || actual.some((s, i) => s !== sizes[i])) {
     throw new PendulaError(

@@ -1,3 +1,4 @@
+import type { Tree } from './world.js';
 /** A 3-vector [x, y, z]: an array, a typed array or any array-like of 3 numbers. */
 export type Vec3 = ArrayLike<number>;
 /** A unit quaternion [x, y, z, w] (three.js order), as an array-like of 4 numbers. */
@@ -126,6 +127,42 @@ export interface StepStats {
    * step: its substeps were longer than `maxStep`.
    */
   requestedSubsteps: number;
+  /** Joints in contact with a collider at the end of the step. */
+  contacts: number;
+}
+
+/**
+ * A collider's shape: `'sphere'` (radius about its origin), `'capsule'` (radius about the segment
+ * from −halfLength to +halfLength on its local Y), `'plane'` (the half-space below its local XZ
+ * plane: normal +Y), and `'insideSphere'`, `'insideCapsule'` (the joints stay inside).
+ */
+export type ColliderShape = 'sphere' | 'capsule' | 'plane' | 'insideSphere' | 'insideCapsule';
+
+/** Options of `world.addCollider()`. */
+export interface ColliderOptions {
+  /** @default 'sphere' */
+  shape?: ColliderShape;
+  /** m, in [0, 1e3] (the inside shapes: > 0). @default 0.1 */
+  radius?: number;
+  /** The capsule's half length, m, in [0, 1e3]. @default 0 */
+  halfLength?: number;
+  /**
+   * m: in the world (a world collider), or, riding on a joint, in the joint's output frame at its
+   * anchor. @default [0, 0, 0]
+   */
+  position?: Vec3;
+  /** Unit quaternion [x, y, z, w], the shape's frame in the same. @default [0, 0, 0, 1] */
+  rotation?: Quat;
+  /** The collider's group, an integer in [0, 31]: joints collide with the groups in their mask. @default 0 */
+  group?: number;
+  /**
+   * Rides on `joint` of this tree (of the same world): it follows the joint's output, so a reacting
+   * arm pushes hair. It never collides with that joint or its ancestors. Other trees see it where
+   * it was at the end of the last step.
+   */
+  tree?: Tree;
+  /** With `tree`: the joint it rides on. */
+  joint?: number;
 }
 
 /** Parameters of one joint; every field may change at run time with `tree.setJointParams`. */
@@ -156,6 +193,16 @@ export interface JointParams {
   targetSpace?: TargetSpace;
   /** Pinned to the animation: no error; a fixed anchor that absorbs its children's pulls. @default false */
   kinematic?: boolean;
+  /**
+   * Collision radius, m, in [0, 1e3]: against the world's colliders the mass point is a sphere and
+   * the bar a capsule of this radius. @default 0
+   */
+  collisionRadius?: number;
+  /**
+   * The collider groups (0..31) this joint collides with, as bits: bit g set collides with group g.
+   * -1 (or 0xffffffff) is every group, 0 none. A kinematic joint never collides. @default -1
+   */
+  collisionMask?: number;
 }
 
 /** One joint of a new tree. */
@@ -215,6 +262,8 @@ export const DEFAULT_JOINT_PARAMS: Readonly<Required<JointParams>> = Object.free
   wind: 1,
   targetSpace: 'world',
   kinematic: false,
+  collisionRadius: 0,
+  collisionMask: -1,
 });
 
 /** The defaults of the world options. */

@@ -69,9 +69,10 @@ export function checkJointIndex(joint: unknown, count: number): asserts joint is
 
 export const PARAM_KEYS = [
   'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'targetSpace', 'kinematic',
+  'collisionRadius', 'collisionMask',
 ] as const;
 
-const NUMERIC = ['settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind'] as const;
+const NUMERIC = ['settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'collisionRadius'] as const;
 
 /**
  * Writes the given fields of p over a pdl_JointParams at byte address base (prefilled with the
@@ -93,6 +94,10 @@ export function writeJointParams(f64: Float64Array, i32: Int32Array, base: numbe
     if (typeof p.kinematic !== 'boolean') throw invalidArgument(prefix + 'kinematic', 'a boolean', p.kinematic);
     i32[(base + JOINT_PARAMS.kinematic) >> 2] = p.kinematic ? 1 : 0;
   }
+  if (p.collisionMask !== undefined) {
+    // 32 bits: -1 or 0xffffffff for every group (a signed or an unsigned reading of the same bits).
+    i32[(base + JOINT_PARAMS.collisionMask) >> 2] = integerInRange(p.collisionMask, prefix + 'collisionMask', -(2 ** 31), 2 ** 32 - 1) | 0;
+  }
 }
 
 /** Reads a pdl_JointParams at byte address base. */
@@ -107,5 +112,7 @@ export function readJointParams(f64: Float64Array, i32: Int32Array, base: number
     wind: f64[(base + JOINT_PARAMS.wind) >> 3]!,
     targetSpace: i32[(base + JOINT_PARAMS.targetSpace) >> 2] === 1 ? 'parent' : 'world',
     kinematic: i32[(base + JOINT_PARAMS.kinematic) >> 2] === 1,
+    collisionRadius: f64[(base + JOINT_PARAMS.collisionRadius) >> 3]!,
+    collisionMask: i32[(base + JOINT_PARAMS.collisionMask) >> 2]!,
   };
 }

@@ -1,10 +1,11 @@
 import { CLOTH_DEF, JOINT_DEF, View, WIND_DEF, WORLD_DEF } from './abi.js';
 import { Cloth, writeClothDef, type ClothOptions } from './cloth.js';
+import { checkColliderOptions, Collider, writeColliderDef } from './collider.js';
 import { invalidArgument, PendulaError } from './errors.js';
 import type { Heap } from './heap.js';
 import type {
-  Aggregate, Coupling, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3, WindOptions,
-  WorldOptions,
+  Aggregate, ColliderOptions, Coupling, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3,
+  WindOptions, WorldOptions,
 } from './types.js';
 import {
   AGGREGATES, aggregateCode, checkJointIndex, checkOptions, checkVector, iterationsValue, PARAM_KEYS, readJointParams,
@@ -29,6 +30,7 @@ export class World {
   readonly heap: Heap;
   private id: number;
   private readonly trees = new Set<Tree>();
+  private readonly colliders = new Set<Collider>();
   /** The options this world was created with, defaults filled in. */
   readonly options: Readonly<Required<WorldOptions>>;
 
@@ -215,6 +217,48 @@ export class World {
     heap.check(heap.exports.pdl_World_SetWind(id, def, seed >>> 0));
   }
 
+  /**
+   * Adds a collider: a sphere, capsule or plane the joints are kept out of, or a sphere or capsule
+   * they are kept inside. In the world (move it with `collider.setTransform` each frame) or riding
+   * on a joint of one of this world's trees. Validated whole: on any error nothing is added.
+   * ```ts
+   * const ball = world.addCollider({ shape: 'sphere', radius: 0.2, position: [0, 1, 0] });
+   * const arm = world.addCollider({ shape: 'capsule', radius: 0.05, halfLength: 0.15, tree: body, joint: 12 });
+   * ```
+   */
+  addCollider(options: ColliderOptions): Collider {
+    const id = this.alive();
+    checkColliderOptions(options);
+    let treeId = 0;
+    if (options.tree !== undefined) {
+      const tree = options.tree as unknown;
+      if (!(tree instanceof Tree) || tree.world !== this) throw invalidArgument('tree', 'a tree of this world', tree);
+      treeId = tree.alive();
+      checkJointIndex(options.joint, tree.jointCount);
+    } else if (options.joint !== undefined) {
+      throw invalidArgument('joint', 'given only with a tree (the collider rides on that joint)', options.joint);
+    }
+    const heap = this.heap;
+    const def = heap.scratch;
+    heap.exports.pdl_DefaultColliderDef(def);
+    const shape = writeColliderDef(heap.f64, heap.i32, def, options, treeId);
+    const cid = heap.exports.pdl_World_AddCollider(id, def);
+    if (!cid) throw heap.lastError();
+    const collider = new Collider(this, cid, shape, options.tree ?? null);
+    this.colliders.add(collider);
+    return collider;
+  }
+
+  /** @internal */
+  removeCollider(collider: Collider): void {
+    this.colliders.delete(collider);
+  }
+
+  /** @internal The colliders riding on a tree go with it. */
+  forgetColliders(tree: Tree): void {
+    for (const c of this.colliders) if (c.tree === tree) { c.forget(); this.colliders.delete(c); }
+  }
+
   /** The wind's acceleration now (m/s², world space), written into `target`. */
   windAcceleration(target: number[] | Float64Array = [0, 0, 0]): number[] | Float64Array {
     const id = this.alive();
@@ -233,7 +277,7 @@ export class World {
    * The work of the last step (a sleeping tree integrates nothing). Pass `target` to reuse an
    * object instead of allocating one.
    */
-  stats(target: StepStats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0 }): StepStats {
+  stats(target: StepStats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0, contacts: 0 }): StepStats {
     const id = this.alive();
     if (target === null || typeof target !== 'object' || Object.isFrozen(target)) {
       throw invalidArgument('target', 'a writable object of step stats', target);
@@ -246,6 +290,7 @@ export class World {
     target.sleepingTrees = i32[at + 2]!;
     target.substeps = i32[at + 3]!;
     target.requestedSubsteps = i32[at + 4]!;
+    target.contacts = i32[at + 5]!;
     return target;
   }
 
@@ -311,6 +356,8 @@ export class World {
     if (this.id === 0) return;
     for (const tree of this.trees) tree.forget();
     this.trees.clear();
+    for (const collider of this.colliders) collider.forget();
+    this.colliders.clear();
     if (!this.heap.dead) this.heap.exports.pdl_World_Destroy(this.id);
     this.id = 0;
   }
@@ -349,7 +396,8 @@ export class Tree {
     return this.id === 0;
   }
 
-  private alive(): number {
+  /** @internal */
+  alive(): number {
     if (this.id === 0) throw disposedError('tree');
     this.world.heap.checkAlive();
     return this.id;
@@ -498,6 +546,7 @@ export class Tree {
     if (this.id === 0) return;
     if (!this.world.heap.dead) this.world.heap.exports.pdl_Tree_Destroy(this.id);
     this.world.removeTree(this);
+    this.world.forgetColliders(this);
     this.forget();
   }
 

@@ -27,6 +27,7 @@ extern "C" {
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
 typedef uint32_t pdl_ClothId;
+typedef uint32_t pdl_ColliderId;
 
 typedef enum pdl_Status {
   PDL_OK = 0,
@@ -104,6 +105,14 @@ typedef enum pdl_Field {
                                           in a buffer whose checksum matches: it was not made by pdl_World_Snapshot */
   PDL_FIELD_COUPLING = 56,
   PDL_FIELD_MAX_SUBSTEPS = 57,
+  PDL_FIELD_COLLISION_RADIUS = 58,
+  PDL_FIELD_COLLISION_MASK = 59,
+  PDL_FIELD_COLLIDER = 60,
+  PDL_FIELD_SHAPE = 61,
+  PDL_FIELD_RADIUS = 62,
+  PDL_FIELD_HALF_LENGTH = 63,
+  PDL_FIELD_GROUP = 64,
+  PDL_FIELD_SNAPSHOT_COLLIDERS = 65,  /* a world with colliders: snapshots do not hold them yet */
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -167,7 +176,7 @@ typedef struct pdl_WorldDef {
   int32_t reserved_;  /* 0; set by pdl_DefaultWorldDef */
 } pdl_WorldDef;
 
-/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 64 bytes. */
+/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 80 bytes. */
 typedef struct pdl_JointParams {
   double settling_time; /* Ts, s, in [1e-3, 1e3]. Default 0.5. */
   double damping_ratio; /* zeta, in [1e-3, 1e3]; < 1 underdamped, 1 critical. Default 0.5. */
@@ -178,9 +187,14 @@ typedef struct pdl_JointParams {
   double wind;          /* response to the world's wind, in [0, 1e3]: 0 none, 1 the full acceleration. Default 1. */
   int32_t target_space; /* pdl_TargetSpace. Default PDL_SPACE_WORLD. */
   int32_t kinematic;    /* 0 or 1: pinned to the animation. Default 0. */
+  double collision_radius; /* m, in [0, 1e3]: the mass point is a sphere and the bar a capsule of
+                              this radius against the colliders. Default 0. */
+  int32_t collision_mask;  /* bit g set: collides with the colliders of group g (0..31). Default -1
+                              (every group); 0 collides with nothing. */
+  int32_t reserved_;       /* 0; set by pdl_DefaultJointParams */
 } pdl_JointParams;
 
-/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 120 bytes. */
+/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 136 bytes. */
 typedef struct pdl_JointDef {
   double offset[3];     /* m, position in the parent's frame (a root: in the root transform's frame) */
   double tail[3];       /* m, the pendulum bar in the joint's own frame; length >= 1e-6 */
@@ -191,7 +205,8 @@ typedef struct pdl_JointDef {
 
 /* Version of this ABI (PDL_ABI_VERSION) and sizes of the def structs, checked by the loader. */
 int32_t pdl_AbiVersion(void);
-int32_t pdl_SizeOf(int32_t which); /* 0 WorldDef, 1 JointParams, 2 JointDef, 3 ErrorInfo, 4 ClothDef, 5 WindDef */
+int32_t pdl_SizeOf(int32_t which); /* 0 WorldDef, 1 JointParams, 2 JointDef, 3 ErrorInfo, 4 ClothDef, 5 WindDef,
+                                      6 ColliderDef */
 
 /* The last failure; its status is PDL_OK after a successful call that clears it. */
 const pdl_ErrorInfo* pdl_LastError(void);
@@ -284,10 +299,49 @@ double pdl_Cloth_Stretch(pdl_ClothId cloth);
 /* 0: vertices (3 per vertex, m, world), 1: normals (3 per vertex), row-major from the top-left. */
 float* pdl_Cloth_GetView(pdl_ClothId cloth, int32_t view);
 
-/* Work of the last step, 5 values: out[0] joints integrated (summed over substeps), out[1] trees
+/* Work of the last step, 6 values: out[0] joints integrated (summed over substeps), out[1] trees
  * awake, out[2] trees asleep, out[3] substeps taken, out[4] substeps max_step asked for (more than
- * out[3] when max_substeps bounded the step). For tests and profiling. */
+ * out[3] when max_substeps bounded the step), out[5] joints in contact with a collider at the end of
+ * the step. For tests and profiling. */
 pdl_Status pdl_World_GetStats(pdl_WorldId world, int32_t* out);
+
+/* Colliders keep the joints out of (or, the inside shapes, within) a volume. A joint collides with
+ * the colliders whose group is set in its collision_mask: its mass point as a sphere and its bar
+ * as a capsule of its collision_radius. Penetration is a push, as pdl_Tree_Perturb's, applied at
+ * the end of the substep it is found in: son pursuit carries it to the ancestors, father pursuit to
+ * the children, the joint is held on the surface while the contact lasts (the rate into the
+ * surface is dropped: contacts add no energy), and a tree whose collider left returns and settles
+ * as after a push. A collider moving fast relative to a tree makes that tree take more substeps
+ * (at most max_substeps), so that it moves at most half its radius per substep, and a mass point
+ * that would cross a sphere or capsule within a substep stops where it enters it. */
+typedef enum pdl_Shape {
+  PDL_SHAPE_SPHERE = 0,         /* radius about the origin */
+  PDL_SHAPE_CAPSULE = 1,        /* radius about the segment from -half_length to +half_length on local Y */
+  PDL_SHAPE_PLANE = 2,          /* the half-space below the plane through the origin, normal +Y */
+  PDL_SHAPE_INSIDE_SPHERE = 3,  /* the joints stay inside the sphere */
+  PDL_SHAPE_INSIDE_CAPSULE = 4  /* the joints' mass points stay inside the capsule */
+} pdl_Shape;
+/* A collider. Fill with pdl_DefaultColliderDef(). 88 bytes. */
+typedef struct pdl_ColliderDef {
+  double position[3];  /* m: in the world, or (tree != 0) in the joint's output frame at its anchor. Default 0. */
+  double rotation[4];  /* unit quaternion, the shape's frame in the same. Default identity. */
+  double radius;       /* m, in [0, 1e3] (sphere, capsule; inside shapes: > 0). Default 0.1. */
+  double half_length;  /* m, in [0, 1e3], the capsule's. Default 0. */
+  int32_t shape;       /* pdl_Shape. Default PDL_SHAPE_SPHERE. */
+  int32_t group;       /* in [0, 31]. Default 0. */
+  pdl_TreeId tree;     /* 0: a world collider, moved by pdl_Collider_SetTransform; else it rides on `joint`
+                          of this tree (of the same world): on the joint's output, so a reacting arm
+                          pushes hair. It never collides with that joint or its ancestors. Trees see
+                          a collider on another tree's joint where it was at the end of the last step. */
+  int32_t joint;       /* with tree: the joint. Default -1. */
+} pdl_ColliderDef;
+void pdl_DefaultColliderDef(pdl_ColliderDef* def);
+/* Returns 0 on failure. A collider goes with its world, and with the tree it rides on. */
+pdl_ColliderId pdl_World_AddCollider(pdl_WorldId world, const pdl_ColliderDef* def);
+pdl_Status pdl_Collider_Destroy(pdl_ColliderId collider);
+/* This frame's transform: of a world collider in the world, of a riding one in its joint's frame.
+ * The next step moves it there from where it was, sweeping the trees it passes. */
+pdl_Status pdl_Collider_SetTransform(pdl_ColliderId collider, const double* position, const double* rotation);
 
 /* A tree of count joints, parents first. root_position (3) and root_rotation (4) may be null
  * (origin, identity). Returns 0 on failure. */

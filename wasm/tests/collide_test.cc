@@ -1,0 +1,302 @@
+// Colliders (issue 13, point 1): joints kept out of spheres, capsules and planes and inside the
+// inside shapes, measured at every output frame against the geometry computed here; contacts that
+// come to rest without jitter; no tunnelling through a fast capsule; riding colliders; the API's
+// refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "scenes.h"
+#include "testing.h"
+
+namespace {
+
+struct Vec { double x, y, z; };
+Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec operator*(Vec a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double norm(Vec a) { return std::sqrt(dot(a, a)); }
+
+// Distance between segments p0-p1 and q0-q1 (sampled finely: exact enough for a test's check).
+double segment_distance(Vec p0, Vec p1, Vec q0, Vec q1) {
+  double best = 1e30;
+  for (int i = 0; i <= 200; ++i) {
+    const Vec p = p0 + (p1 - p0) * (i / 200.0);
+    const Vec d = q1 - q0;
+    const double dd = dot(d, d);
+    const double t = dd > 0 ? std::fmin(1.0, std::fmax(0.0, dot(p - q0, d) / dd)) : 0.0;
+    best = std::fmin(best, norm(p - (q0 + d * t)));
+  }
+  return best;
+}
+
+Vec at(const float* v, int i) { return {v[3 * i], v[3 * i + 1], v[3 * i + 2]}; }
+
+// A rope hanging from the origin along -Y: n joints of len, collision radius r.
+std::vector<pdl_JointDef> rope(int n, double len, double r, double zeta = 0.5, double ts = 0.5) {
+  std::vector<pdl_JointDef> j = pdltest::rope(n, len, zeta, ts);
+  for (auto& d : j) d.params.collision_radius = r;
+  return j;
+}
+
+pdl_ColliderDef sphere(double x, double y, double z, double radius) {
+  pdl_ColliderDef d;
+  pdl_DefaultColliderDef(&d);
+  d.position[0] = x; d.position[1] = y; d.position[2] = z;
+  d.radius = radius;
+  return d;
+}
+
+// The deepest penetration of the tree's mass points (spheres of r) and bars (capsules of r) into
+// a sphere (c, R), m (0 or less: clear).
+double sphere_penetration(const pendula::Tree& t, int n, Vec c, double R, double r) {
+  double worst = -1e30;
+  const float* tails = pdl_Tree_GetView(t.id(), PDL_VIEW_TAIL_POSITIONS);
+  const float* anchors = pdl_Tree_GetView(t.id(), PDL_VIEW_JOINT_POSITIONS);
+  for (int i = 0; i < n; ++i) {
+    const double d = segment_distance(at(anchors, i), at(tails, i), c, c);
+    worst = std::fmax(worst, R + r - d);
+  }
+  return worst;
+}
+
+// The largest change of any output rotation component between two frames.
+double output_change(const std::vector<float>& a, const float* b, int n) {
+  double m = 0;
+  for (int i = 0; i < 4 * n; ++i) m = std::fmax(m, std::fabs(double(a[size_t(i)]) - double(b[i])));
+  return m;
+}
+
+TEST(Collide, ARopeAgainstASphereRestsOnItsSurfaceWithoutJitter) {
+  pendula::World world;
+  const int n = 10;
+  const double r = 0.01, R = 0.15;
+  const std::vector<pdl_JointDef> joints = rope(n, 0.1, r);
+  pendula::Tree t = world.add_tree(joints.data(), n);
+  // A sphere through the rope's rest line, a little to its side: the rope must drape over it.
+  const pdl_ColliderDef d = sphere(0.06, -0.55, 0.0, R);
+  ASSERT_NE(pdl_World_AddCollider(world.id(), &d), 0u);
+  double worst = -1;
+  std::vector<float> last(4 * n);
+  double jitter = 0;
+  int32_t stats[6];
+  for (int f = 0; f < 600; ++f) {
+    ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+    const double pen = sphere_penetration(t, n, {0.06, -0.55, 0.0}, R, r);
+    if (f > 0) worst = std::fmax(worst, pen);
+    const float* out = pdl_Tree_GetView(t.id(), PDL_VIEW_OUTPUT_ROTATIONS);
+    if (f >= 540) jitter = std::fmax(jitter, output_change(last, out, n));
+    for (int i = 0; i < 4 * n; ++i) last[size_t(i)] = out[i];
+  }
+  ASSERT_EQ(pdl_World_GetStats(world.id(), stats), PDL_OK);
+  std::printf("rope on a sphere: deepest penetration %.3g mm after the first frame, last-second jitter %.3g, %d joints in contact\n",
+              worst * 1e3, jitter, stats[5]);
+  EXPECT_LE(worst, 1e-3);
+  EXPECT_LT(jitter, 1e-4);
+  EXPECT_GT(stats[5], 0);  // resting on it
+  // The rope was pushed aside: its lowest mass point is off the vertical.
+  const float* tails = pdl_Tree_GetView(t.id(), PDL_VIEW_TAIL_POSITIONS);
+  EXPECT_LT(tails[3 * (n - 1)], -0.05f);
+}
+
+TEST(Collide, ACapsuleSweepingThroughARopeAt6MetresASecondDoesNotTunnel) {
+  for (double hz : {30.0, 60.0}) {
+    pendula::World world;
+    const int n = 10;
+    const double r = 0.005, R = 0.05, half = 0.3;
+    const std::vector<pdl_JointDef> joints = rope(n, 0.1, r, 0.4, 0.6);
+    pendula::Tree t = world.add_tree(joints.data(), n);
+    pdl_ColliderDef d;
+    pdl_DefaultColliderDef(&d);
+    d.shape = PDL_SHAPE_CAPSULE;
+    d.radius = R;
+    d.half_length = half;
+    const double s = std::sqrt(0.5);
+    d.rotation[0] = s; d.rotation[3] = s;  // local Y onto world Z: an arm across the rope
+    d.position[0] = -1.0; d.position[1] = -0.5;
+    const pdl_ColliderId arm = pdl_World_AddCollider(world.id(), &d);
+    ASSERT_NE(arm, 0u);
+    double worst = -1, pushed = 0;
+    const float* tails = pdl_Tree_GetView(t.id(), PDL_VIEW_TAIL_POSITIONS);
+    const float* anchors = pdl_Tree_GetView(t.id(), PDL_VIEW_JOINT_POSITIONS);
+    int32_t stats[6] = {0};
+    int max_substeps_seen = 0;
+    for (int f = 0; f < int(hz); ++f) {  // 1 s: the arm crosses from x = -1 to 5 m
+      double pos[3] = {-1.0 + 6.0 * (f + 1) / hz, -0.5, 0.0};
+      ASSERT_EQ(pdl_Collider_SetTransform(arm, pos, d.rotation), PDL_OK);
+      ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / hz), PDL_OK);
+      ASSERT_EQ(pdl_World_GetStats(world.id(), stats), PDL_OK);
+      max_substeps_seen = std::max(max_substeps_seen, stats[3]);
+      const Vec a0{pos[0], pos[1], -half}, a1{pos[0], pos[1], half};
+      for (int i = 0; i < n; ++i) {
+        worst = std::fmax(worst, R + r - segment_distance(at(anchors, i), at(tails, i), a0, a1));
+        pushed = std::fmax(pushed, double(tails[3 * i]));
+      }
+    }
+    std::printf("capsule at 6 m/s, %.0f Hz: deepest penetration %.3g mm at any output frame, rope pushed %.3g m along the sweep\n",
+                hz, worst * 1e3, pushed);
+    EXPECT_LE(worst, 1e-3) << hz << " Hz";
+    EXPECT_GT(pushed, 0.1) << hz << " Hz: the arm pushed the rope aside";
+  }
+}
+
+TEST(Collide, APlaneAndAnInsideSphereHoldTheRope) {
+  pendula::World world;
+  const int n = 6;
+  const std::vector<pdl_JointDef> joints = rope(n, 0.1, 0.0);
+  pendula::Tree t = world.add_tree(joints.data(), n);
+  pdl_ColliderDef floor;
+  pdl_DefaultColliderDef(&floor);
+  floor.shape = PDL_SHAPE_PLANE;
+  floor.position[1] = -0.4;  // a floor above the rope's tip: the lower joints lie on it
+  pdl_ColliderDef ball = sphere(0.0, -0.3, 0.0, 0.35);
+  ball.shape = PDL_SHAPE_INSIDE_SPHERE;
+  ASSERT_NE(pdl_World_AddCollider(world.id(), &floor), 0u);
+  ASSERT_NE(pdl_World_AddCollider(world.id(), &ball), 0u);
+  ASSERT_EQ(t.perturb(n - 1, 0.3, 0.0, 0.2), PDL_OK);
+  const float* tails = pdl_Tree_GetView(t.id(), PDL_VIEW_TAIL_POSITIONS);
+  double below = 0, outside = 0;
+  for (int f = 0; f < 240; ++f) {
+    ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+    for (int i = 0; i < n; ++i) {
+      below = std::fmax(below, -0.4 - double(tails[3 * i + 1]));
+      outside = std::fmax(outside, norm(at(tails, i) - Vec{0.0, -0.3, 0.0}) - 0.35);
+    }
+  }
+  EXPECT_LE(below, 1e-4);
+  EXPECT_LE(outside, 1e-4);
+}
+
+TEST(Collide, GroupsAndMasksChooseWhatCollides) {
+  // A collider in a group no joint's mask holds changes nothing, bit for bit.
+  const int n = 8;
+  std::vector<pdl_JointDef> joints = rope(n, 0.1, 0.01);
+  for (auto& j : joints) j.params.collision_mask = 1 << 3;
+  pendula::World a, b;
+  pendula::Tree ta = a.add_tree(joints.data(), n), tb = b.add_tree(joints.data(), n);
+  pdl_ColliderDef d = sphere(0.0, -0.5, 0.0, 0.2);
+  d.group = 4;
+  ASSERT_NE(pdl_World_AddCollider(a.id(), &d), 0u);
+  ASSERT_EQ(ta.perturb(n - 1, 0.1, 0.0, 0.0), PDL_OK);
+  ASSERT_EQ(tb.perturb(n - 1, 0.1, 0.0, 0.0), PDL_OK);
+  for (int f = 0; f < 60; ++f) {
+    ASSERT_EQ(pdl_World_Step(a.id(), 1.0 / 60), PDL_OK);
+    ASSERT_EQ(pdl_World_Step(b.id(), 1.0 / 60), PDL_OK);
+    const pendula::FloatSpan x = ta.tail_positions(), y = tb.tail_positions();
+    for (int32_t i = 0; i < x.size; ++i) ASSERT_EQ(x[i], y[i]);
+  }
+  // In group 3, it collides.
+  d.group = 3;
+  ASSERT_NE(pdl_World_AddCollider(a.id(), &d), 0u);
+  ASSERT_EQ(pdl_World_Step(a.id(), 1.0 / 60), PDL_OK);
+  int32_t stats[6];
+  ASSERT_EQ(pdl_World_GetStats(a.id(), stats), PDL_OK);
+  EXPECT_GT(stats[5], 0);
+}
+
+TEST(Collide, AColliderRidingOnAJointMovesWithItsOutputAndSparesItsOwnChain) {
+  // A head (joint 0, turning) with a sphere riding on it, and a hair chain hanging from its side:
+  // the hair stays out of the head as it turns; the head itself is not pushed by its own sphere.
+  auto run = [](bool collide) {
+    pendula::World world;
+    std::vector<pdl_JointDef> j(7);
+    for (auto& d : j) pdl_DefaultJointDef(&d);
+    j[0].tail[1] = 0.2;  // the head bar points up
+    j[0].params.kinematic = 1;
+    for (int i = 1; i < 7; ++i) {
+      j[i].parent = i - 1;
+      j[i].tail[0] = 0.0; j[i].tail[1] = -0.06;
+      j[i].offset[1] = i == 1 ? 0.1 : -0.06;
+      if (i == 1) j[i].offset[0] = 0.12;  // the hair root on the side of the head
+      j[i].params.collision_radius = 0.005;
+      j[i].params.damping_ratio = 0.3;
+      j[i].params.inertia = 1.0;
+    }
+    pendula::Tree t = world.add_tree(j.data(), 7);
+    pdl_ColliderDef head;
+    pdl_DefaultColliderDef(&head);
+    head.radius = 0.11;
+    head.position[1] = 0.1;
+    head.tree = t.id();
+    head.joint = 0;
+    if (collide) EXPECT_NE(pdl_World_AddCollider(world.id(), &head), 0u);
+    double worst = -1;
+    const float* tails = pdl_Tree_GetView(t.id(), PDL_VIEW_TAIL_POSITIONS);
+    const float* anchors = pdl_Tree_GetView(t.id(), PDL_VIEW_JOINT_POSITIONS);
+    float* q = pdl_Tree_GetView(t.id(), PDL_VIEW_LOCAL_ROTATIONS);
+    for (int f = 0; f < 180; ++f) {
+      const double a = 2.5 * std::sin(f * 0.1);  // the head turns about Z, swinging the hair into it
+      q[0] = 0.f; q[1] = 0.f; q[2] = float(std::sin(a / 2)); q[3] = float(std::cos(a / 2));
+      EXPECT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+      const Vec c = at(anchors, 0) + Vec{-std::sin(a) * 0.1, std::cos(a) * 0.1, 0.0};  // the sphere's centre
+      for (int i = 2; i < 7; ++i)  // (joint 1's bar starts at the head's surface, where it is attached)
+        worst = std::fmax(worst, 0.11 + 0.005 - segment_distance(at(anchors, i), at(tails, i), c, c));
+    }
+    return worst;
+  };
+  const double free = run(false), held = run(true);
+  std::printf("hair riding on a turning head: deepest penetration %.3g mm (%.3g mm without the collider)\n", held * 1e3, free * 1e3);
+  EXPECT_GT(free, 0.02);  // the motion does throw the hair into the head
+  EXPECT_LE(held, 1e-3);
+}
+
+TEST(Collide, ASleepingTreeWakesWhenAColliderComes) {
+  pendula::World world;
+  const int n = 6;
+  const std::vector<pdl_JointDef> joints = rope(n, 0.1, 0.01);
+  pendula::Tree t = world.add_tree(joints.data(), n);
+  pdl_ColliderDef d = sphere(1.0, -0.4, 0.0, 0.1);
+  const pdl_ColliderId ball = pdl_World_AddCollider(world.id(), &d);
+  for (int f = 0; f < 10; ++f) ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+  EXPECT_EQ(pdl_Tree_IsSleeping(t.id()), 1);
+  double pos[3] = {0.0, -0.4, 0.0};
+  ASSERT_EQ(pdl_Collider_SetTransform(ball, pos, d.rotation), PDL_OK);  // through the rope
+  ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+  EXPECT_EQ(pdl_Tree_IsSleeping(t.id()), 0);
+  EXPECT_LE(sphere_penetration(t, n, {0.0, -0.4, 0.0}, 0.1, 0.01), 1e-3);
+}
+
+TEST(Collide, BadCollidersAreRefusedAndNameTheField) {
+  pendula::World world, other;
+  const std::vector<pdl_JointDef> joints = rope(3, 0.1, 0.0);
+  pendula::Tree t = world.add_tree(joints.data(), 3), u = other.add_tree(joints.data(), 3);
+  auto refused = [&](pdl_ColliderDef d, pdl_Status status, pdl_Field field) {
+    EXPECT_EQ(pdl_World_AddCollider(world.id(), &d), 0u);
+    EXPECT_EQ(pdl_LastError()->status, status);
+    EXPECT_EQ(pdl_LastError()->field, field);
+  };
+  pdl_ColliderDef d = sphere(0, 0, 0, 0.1);
+  d.shape = 7; refused(d, PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SHAPE);
+  d = sphere(0, 0, 0, -1); refused(d, PDL_ERR_OUT_OF_RANGE, PDL_FIELD_RADIUS);
+  d = sphere(0, 0, 0, NAN); refused(d, PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_RADIUS);
+  d = sphere(0, 0, 0, 0.0); d.shape = PDL_SHAPE_INSIDE_SPHERE; refused(d, PDL_ERR_OUT_OF_RANGE, PDL_FIELD_RADIUS);
+  d = sphere(0, 0, 0, 0.1); d.group = 32; refused(d, PDL_ERR_OUT_OF_RANGE, PDL_FIELD_GROUP);
+  d = sphere(2e6, 0, 0, 0.1); refused(d, PDL_ERR_OUT_OF_RANGE, PDL_FIELD_POSITION);
+  d = sphere(0, 0, 0, 0.1); d.rotation[3] = 0; refused(d, PDL_ERR_OUT_OF_RANGE, PDL_FIELD_ROTATION);
+  d = sphere(0, 0, 0, 0.1); d.tree = u.id(); d.joint = 0; refused(d, PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE);
+  d = sphere(0, 0, 0, 0.1); d.tree = t.id(); d.joint = 3; refused(d, PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT);
+  EXPECT_EQ(pdl_World_AddCollider(world.id(), nullptr), 0u);
+  // A riding collider goes with its tree; a destroyed one's id is stale.
+  d = sphere(0, 0, 0, 0.1); d.tree = t.id(); d.joint = 1;
+  const pdl_ColliderId riding = pdl_World_AddCollider(world.id(), &d);
+  ASSERT_NE(riding, 0u);
+  const double p[3] = {0, 0, 0}, q[4] = {0, 0, 0, 1};
+  EXPECT_EQ(pdl_Collider_SetTransform(riding, p, q), PDL_OK);
+  // Snapshots do not hold colliders yet: refused, naming how many.
+  EXPECT_EQ(pdl_World_SnapshotSize(world.id()), -1);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_SNAPSHOT_COLLIDERS);
+  EXPECT_EQ(pdl_LastError()->value, 1);
+  t.reset();
+  EXPECT_EQ(pdl_Collider_SetTransform(riding, p, q), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_Collider_Destroy(riding), PDL_ERR_INVALID_HANDLE);
+  const pdl_ColliderDef e = sphere(0, 0, 0, 0.1);
+  const pdl_ColliderId c = pdl_World_AddCollider(world.id(), &e);
+  EXPECT_EQ(pdl_Collider_Destroy(c), PDL_OK);
+  EXPECT_EQ(pdl_Collider_Destroy(c), PDL_ERR_INVALID_HANDLE);
+  EXPECT_GT(pdl_World_SnapshotSize(world.id()), 0);  // no collider left
+}
+
+}  // namespace
