@@ -76,7 +76,7 @@ describe('colliders', () => {
     other.dispose();
   });
 
-  it('go with their world and with the tree they ride on; snapshots refuse them, naming them', async () => {
+  it('go with their world and with the tree they ride on, and snapshots hold them', async () => {
     const p = await pendula();
     const world = p.createWorld();
     const body = world.addTree(rope(4, 0)), hair = world.addTree(rope(4, 0.005));
@@ -84,8 +84,15 @@ describe('colliders', () => {
     const free = world.addCollider({ shape: 'plane', position: [0, -2, 0] });
     expect(riding.tree).toBe(body);
     expect(free.shape).toBe('plane');
-    const s = thrown(() => world.snapshot());
-    expect([s.code, s.message]).toEqual(['INVALID_ARGUMENT', 'this world has 2 colliders: snapshots do not hold colliders yet (dispose them, or snapshot a world without)']);
+    // Snapshots hold them: another world with fewer is refused, naming both counts.
+    const snap = world.snapshot();
+    const bare = p.createWorld();
+    bare.addTree(rope(4, 0));
+    bare.addTree(rope(4, 0.005));
+    const s = thrown(() => bare.restore(snap));
+    expect([s.code, s.message]).toEqual(['INVALID_ARGUMENT', 'the snapshot holds 2 colliders, but this world has 0: restore needs the same colliders, in the same order']);
+    bare.dispose();
+    world.restore(snap);
     body.dispose();
     expect(riding.disposed).toBe(true);
     expect(thrown(() => riding.setTransform([0, 0, 0], [0, 0, 0, 1])).code).toBe('DISPOSED');

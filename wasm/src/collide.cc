@@ -340,7 +340,8 @@ PDL_EXPORT(pdl_World_AddCollider) pdl_ColliderId pdl_World_AddCollider(pdl_World
   c->def = d;
   c->id = cid;
   c->world = id;
-  c->fresh = 1;
+  c->fresh = 1;  // (the transforms are set by its first step; until then they are the origin)
+  c->last_rot = c->from_rot = c->to_rot = qidentity();
   w->colliders[w->collider_count++] = c;
   ok();
   return cid;

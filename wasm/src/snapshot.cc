@@ -9,7 +9,7 @@
 // Layout (little-endian, as WASM and x86-64 are; every field 4-byte aligned in the buffer, read
 // and written through memcpy so the buffer itself needs no alignment):
 //   header, 152 bytes
-//     0  u32 magic 'PDLS'          4  u32 PDL_ABI_VERSION      8  u32 total bytes   12 u32 0
+//     0  u32 magic 'PDLS'          4  u32 PDL_ABI_VERSION      8  u32 total bytes   12 u32 colliders
 //     16 u64 checksum of bytes [0, 16) and [24, total)
 //     24 u32 world id (the source)  28 i32 tree count
 //     32 pdl_WorldDef (48)  80 f64 time  88 f32 wind direction[3]  100 u32 wind seed
@@ -19,12 +19,16 @@
 //     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (80), w0 (8)
 //     and 44 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
 //     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4).
+//   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
+//     f64 radius, half length, position[3], rotation[4] (as last set), the world position at the
+//     end of the last step[3]; f32 that rotation[4]; i32 fresh; u32 0.
 // The outputs are included because a sleeping tree whose animation does not move keeps them as
 // they are; anim_rot and dev_rot because changing a joint's target space or kinematic flag
 // re-expresses its error from them (tree_reexpress). The rest of the step's scratch is written
 // before it is read in every step. The transition caches (phi, verlet_n) are marked stale and
 // rebuilt by the next step, from the same w0, zeta and h: bit for bit what they were.
 #include "core.h"
+#include "slots.h"
 
 namespace pdl {
 namespace {
@@ -33,6 +37,7 @@ constexpr uint32_t kMagic = 0x534c4450u;  // "PDLS" in memory order
 constexpr size_t kHeaderBytes = 152;
 constexpr size_t kDirectoryBytes = 16;   // per tree
 constexpr size_t kTreeScalarBytes = 112;
+constexpr size_t kColliderBytes = 136;
 constexpr int32_t kMaxTrees = 0xffff;     // ids hold 16-bit indices
 
 // The per-joint float arrays, in snapshot order, and what restore accepts in each: the values a
@@ -70,10 +75,12 @@ constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloat
 static_assert(sizeof(pdl_JointParams) == 80, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
 
-// Snapshots do not hold colliders yet (their transforms at the last step would be needed to
-// continue bit for bit): a world with colliders is refused, naming how many it has.
-pdl_Status no_colliders(const World* w) {
-  return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_COLLIDERS, -1, -1, w->collider_count, 0, 0);
+// The index of a collider's tree in its world (-1: a world collider).
+int32_t tree_index(const World* w, const Collider& c) {
+  if (c.def.tree == 0) return -1;
+  for (int32_t k = 0; k < w->tree_count; ++k)
+    if (w->trees[k] == c.def.tree) return k;
+  return -1;  // (never: a riding collider goes with its tree)
 }
 
 size_t tree_bytes(int32_t joints) { return kTreeScalarBytes + size_t(joints) * kJointBytes; }
@@ -135,6 +142,7 @@ struct Reader {
 size_t snapshot_size(const World* w) {
   size_t total = kHeaderBytes + kDirectoryBytes * size_t(w->tree_count);
   for (int32_t k = 0; k < w->tree_count; ++k) total += tree_bytes(get_tree(w->trees[k])->count);
+  total += kColliderBytes * size_t(w->collider_count);
   if (total > size_t(INT32_MAX)) {
     fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_SNAPSHOT, -1, -1, double(total), 0, double(INT32_MAX));
     return 0;
@@ -221,11 +229,13 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
   // Exactly the snapshot: a shorter buffer is truncated, a longer one has bytes nobody wrote.
   if (total != uint32_t(bytes)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, bytes, total, total);
   if (total < kHeaderBytes || total % 4 != 0) return bad_state(-1, -1);
-  const uint32_t reserved = r.get<uint32_t>();
+  const uint32_t colliders = r.get<uint32_t>();
   uint64_t stored;
   memcpy(&stored, in + 16, 8);
   if (stored != checksum(in, total)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_CHECKSUM);
-  if (reserved != 0) return bad_state(-1, -1);
+  if (colliders > uint32_t(SlotTable::kLimit)) return bad_state(-1, -1);
+  if (colliders != uint32_t(w->collider_count))
+    return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_COLLIDERS, -1, -1, colliders, w->collider_count, w->collider_count);
 
   r.p = in + 24;
   const uint32_t source = r.get<uint32_t>();
@@ -256,6 +266,7 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
     if (shape != structure_hash(t)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_STRUCTURE, -1, k);
     expected += tree_bytes(count);
   }
+  expected += kColliderBytes * size_t(colliders);
   if (expected != total) return bad_state(-1, -1);
   if (!same_def(def, w->def)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_WORLD);
 
@@ -314,6 +325,26 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
       }
     }
   }
+  // The colliders: the same ones (shape, size, group, the joint they ride on), at transforms the
+  // API could have set. (component: the collider's index; joint -1.)
+  for (int32_t k = 0; k < w->collider_count; ++k) {
+    const Collider& c = *w->colliders[k];
+    const int32_t shape = r.get<int32_t>(), group = r.get<int32_t>(), tree = r.get<int32_t>(), joint = r.get<int32_t>();
+    const double radius = r.get<double>(), half = r.get<double>();
+    double position[3], rotation[4], last[3];
+    for (double& v : position) v = r.get<double>();
+    for (double& v : rotation) v = r.get<double>();
+    for (double& v : last) v = r.get<double>();
+    const Q4 last_rot = r.get<Q4>();
+    const int32_t fresh = r.get<int32_t>();
+    const uint32_t zero = r.get<uint32_t>();
+    if (shape != c.def.shape || group != c.def.group || tree != tree_index(w, c) || joint != c.def.joint ||
+        bits_of(radius) != bits_of(c.def.radius) || bits_of(half) != bits_of(c.def.half_length))
+      return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_COLLIDERS, -1, k);
+    if (!values_ok(position, 3, kLengthLimit) || check_rotation(rotation, PDL_FIELD_ROTATION, -1) != PDL_OK ||
+        !values_ok(last, 3, kValueLimit) || !rotation_ok(last_rot) || (fresh != 0 && fresh != 1) || zero != 0)
+      return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_STATE, -1, -1);
+  }
   return PDL_OK;
 }
 
@@ -330,7 +361,6 @@ extern "C" {
 PDL_EXPORT(pdl_World_SnapshotSize) int32_t pdl_World_SnapshotSize(pdl_WorldId id) {
   World* w = get_world(id);
   if (!w) return -1;
-  if (w->collider_count > 0) { no_colliders(w); return -1; }
   const size_t total = snapshot_size(w);
   if (!total) return -1;
   ok();
@@ -340,7 +370,6 @@ PDL_EXPORT(pdl_World_SnapshotSize) int32_t pdl_World_SnapshotSize(pdl_WorldId id
 PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, void* out, int32_t bytes) {
   World* w = get_world(id);
   if (!w) return PDL_ERR_INVALID_HANDLE;
-  if (w->collider_count > 0) return no_colliders(w);
   const size_t total = snapshot_size(w);
   if (!total) return PDL_ERR_OUT_OF_RANGE;
   if (!out) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT, -1, -1, __builtin_nan(""), double(total), double(total));
@@ -351,7 +380,7 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
   o.put(kMagic);
   o.put(uint32_t(PDL_ABI_VERSION));
   o.put(uint32_t(total));
-  o.put(uint32_t(0));
+  o.put(uint32_t(w->collider_count));
   o.put(uint64_t(0));  // the checksum, below
   o.put(uint32_t(id));
   o.put(w->tree_count);
@@ -388,6 +417,21 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
     o.raw(t->w0, sizeof(double) * n);
     for (const FloatArray& a : kArrays) o.raw(t->*a.member, sizeof(float) * size_t(a.per_joint) * n);
   }
+  for (int32_t k = 0; k < w->collider_count; ++k) {
+    const Collider& c = *w->colliders[k];
+    o.put(c.def.shape);
+    o.put(c.def.group);
+    o.put(tree_index(w, c));
+    o.put(c.def.joint);
+    o.put(c.def.radius);
+    o.put(c.def.half_length);
+    for (double v : c.def.position) o.put(v);
+    for (double v : c.def.rotation) o.put(v);
+    for (double v : c.last_pos) o.put(v);
+    o.put(c.last_rot);
+    o.put(c.fresh);
+    o.put(uint32_t(0));
+  }
   const uint64_t sum = checksum(base, total);
   memcpy(base + 16, &sum, 8);
   return ok();
@@ -396,7 +440,6 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
 PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const void* in, int32_t bytes) {
   World* w = get_world(id);
   if (!w) return PDL_ERR_INVALID_HANDLE;
-  if (w->collider_count > 0) return no_colliders(w);
   const unsigned char* base = static_cast<const unsigned char*>(in);
   if (pdl_Status s = check_snapshot(id, w, base, bytes)) return s;
   // Checked whole: from here on nothing can fail.
@@ -442,6 +485,16 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
       const size_t len = sizeof(float) * size_t(a.per_joint) * n;
       memcpy(t->*a.member, r.take(len), len);
     }
+  }
+  for (int32_t k = 0; k < w->collider_count; ++k) {
+    Collider& c = *w->colliders[k];
+    r.take(4 * sizeof(int32_t) + 2 * sizeof(double));  // the structure: checked equal
+    for (double& v : c.def.position) v = r.get<double>();
+    for (double& v : c.def.rotation) v = r.get<double>();
+    for (double& v : c.last_pos) v = r.get<double>();
+    c.last_rot = r.get<Q4>();
+    c.fresh = r.get<int32_t>();
+    r.take(sizeof(uint32_t));
   }
   return ok();
 }

@@ -285,10 +285,6 @@ TEST(Collide, BadCollidersAreRefusedAndNameTheField) {
   ASSERT_NE(riding, 0u);
   const double p[3] = {0, 0, 0}, q[4] = {0, 0, 0, 1};
   EXPECT_EQ(pdl_Collider_SetTransform(riding, p, q), PDL_OK);
-  // Snapshots do not hold colliders yet: refused, naming how many.
-  EXPECT_EQ(pdl_World_SnapshotSize(world.id()), -1);
-  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_SNAPSHOT_COLLIDERS);
-  EXPECT_EQ(pdl_LastError()->value, 1);
   t.reset();
   EXPECT_EQ(pdl_Collider_SetTransform(riding, p, q), PDL_ERR_INVALID_HANDLE);
   EXPECT_EQ(pdl_Collider_Destroy(riding), PDL_ERR_INVALID_HANDLE);
@@ -296,7 +292,70 @@ TEST(Collide, BadCollidersAreRefusedAndNameTheField) {
   const pdl_ColliderId c = pdl_World_AddCollider(world.id(), &e);
   EXPECT_EQ(pdl_Collider_Destroy(c), PDL_OK);
   EXPECT_EQ(pdl_Collider_Destroy(c), PDL_ERR_INVALID_HANDLE);
-  EXPECT_GT(pdl_World_SnapshotSize(world.id()), 0);  // no collider left
+}
+
+// A world with colliders (a moving capsule, a sphere riding on a joint) snapshots and restores bit
+// for bit, also into a twin world; another collider structure is refused, naming the collider.
+TEST(Collide, SnapshotsHoldTheColliders) {
+  struct Scene {
+    pendula::World world;
+    pendula::Tree body, hanging;
+    pdl_ColliderId arm = 0;
+    Scene() {
+      const std::vector<pdl_JointDef> b = pdltest::rope(4, 0.2, 0.5, 0.5);
+      const std::vector<pdl_JointDef> r = rope(10, 0.1, 0.01, 0.3, 0.6);
+      const double at[3] = {0.3, 0, 0};
+      body = world.add_tree(b.data(), 4);
+      hanging = world.add_tree(r.data(), 10, at);
+      pdl_ColliderDef d;
+      pdl_DefaultColliderDef(&d);
+      d.shape = PDL_SHAPE_CAPSULE; d.radius = 0.05; d.half_length = 0.3;
+      arm = pdl_World_AddCollider(world.id(), &d);
+      pdl_ColliderDef h = sphere(0, 0, 0, 0.12);
+      h.tree = body.id(); h.joint = 2;
+      pdl_World_AddCollider(world.id(), &h);
+    }
+    void frame(int f) {
+      const double p[3] = {-1.0 + 0.04 * f, -0.5, 0.0}, q[4] = {std::sqrt(0.5), 0, 0, std::sqrt(0.5)};
+      pdl_Collider_SetTransform(arm, p, q);
+      if (f == 3) body.perturb(3, 0.2, 0.0, 0.1);
+      pdl_World_Step(world.id(), 1.0 / 60);
+    }
+    std::vector<unsigned char> snapshot() const {
+      std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(world.id())));
+      EXPECT_EQ(pdl_World_Snapshot(world.id(), b.data(), int32_t(b.size())), PDL_OK);
+      return b;
+    }
+  };
+  Scene a, twin;
+  for (int f = 0; f < 30; ++f) a.frame(f);
+  const std::vector<unsigned char> snap = a.snapshot();
+  std::vector<std::vector<float>> later;
+  for (int f = 30; f < 60; ++f) {
+    a.frame(f);
+    const pendula::FloatSpan x = a.hanging.tail_positions();
+    later.emplace_back(x.data, x.data + x.size);
+  }
+  int32_t stats[6];
+  ASSERT_EQ(pdl_World_GetStats(a.world.id(), stats), PDL_OK);
+  for (Scene* s : {&a, &twin}) {
+    ASSERT_EQ(pdl_World_Restore(s->world.id(), snap.data(), int32_t(snap.size())), PDL_OK);
+    for (int f = 30; f < 60; ++f) {
+      s->frame(f);
+      const pendula::FloatSpan x = s->hanging.tail_positions();
+      for (int32_t i = 0; i < x.size; ++i) ASSERT_EQ(x[i], later[size_t(f - 30)][size_t(i)]) << "frame " << f << ", value " << i;
+    }
+  }
+  // Another collider structure: refused, naming it.
+  Scene other;
+  pdl_Collider_Destroy(other.arm);
+  pdl_ColliderDef d;
+  pdl_DefaultColliderDef(&d);
+  d.radius = 0.05;  // a sphere where the snapshot has a capsule
+  other.arm = pdl_World_AddCollider(other.world.id(), &d);
+  EXPECT_EQ(pdl_World_Restore(other.world.id(), snap.data(), int32_t(snap.size())), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_SNAPSHOT_COLLIDERS);
+  EXPECT_EQ(pdl_LastError()->component, 0);  // (the riding sphere is first now, where the capsule was)
 }
 
 }  // namespace

@@ -384,7 +384,14 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   forged(144, &fewer, 4, "stats: fewer substeps asked for than taken");
   forged(148, &minus, 4, "stats: -1 joints in contact");
   const uint32_t one = 1;
-  forged(12, &one, 4, "the header's reserved word");
+  {  // the header's collider count: another one is another structure
+    std::vector<unsigned char> f = good;
+    std::memcpy(f.data() + 12, &one, 4);
+    forge_checksum(f);
+    rejects(f, PDL_FIELD_SNAPSHOT_COLLIDERS);
+    EXPECT_EQ(saved().value, 1);
+    EXPECT_EQ(saved().min, 0);
+  }
   const size_t tree0 = kHeader + 16 * 7;  // the first tree's scalars
   forged(tree0 + 108, &one, 4, "the first tree's reserved word");
   const double far = 2e6;

@@ -159,7 +159,8 @@ function snapshotMessage(status: number, name: string, value: number, min: numbe
     case 'snapshot.structure':
       return `the snapshot's ${tree} has other joints (parents, offsets or tails) than this world's ${tree}: ${same}`;
     case 'snapshot.colliders':
-      return `this world has ${value} collider${value === 1 ? '' : 's'}: snapshots do not hold colliders yet (dispose them, or snapshot a world without)`;
+      if (component < 0) return `the snapshot holds ${value} collider${value === 1 ? '' : 's'}, but this world has ${min}: restore needs the same colliders, in the same order`;
+      return `the snapshot's collider ${component} is not this world's collider ${component} (another shape, size, group or joint it rides on): restore needs the same colliders, in the same order`;
     case 'snapshot.world':
       return 'the snapshot was taken of a world with other options (integrator, settling, tolerance, maxStep, iterations, aggregate or sleep) than this one';
     default: {

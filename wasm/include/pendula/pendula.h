@@ -112,7 +112,9 @@ typedef enum pdl_Field {
   PDL_FIELD_RADIUS = 62,
   PDL_FIELD_HALF_LENGTH = 63,
   PDL_FIELD_GROUP = 64,
-  PDL_FIELD_SNAPSHOT_COLLIDERS = 65,  /* a world with colliders: snapshots do not hold them yet */
+  PDL_FIELD_SNAPSHOT_COLLIDERS = 65,  /* another collider count (component -1; value: the snapshot's, min = max:
+                                         the world's), or collider `component` is another (shape, size,
+                                         group or the joint it rides on) */
   PDL_FIELD_COUNT_
 } pdl_Field;
 
