@@ -236,8 +236,7 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   const int32_t n = wanted < w->def.max_substeps ? wanted : w->def.max_substeps;
   const float h = float(dt / double(n));
   int32_t integrated = 0, awake = 0, contacts = 0;
-  if (w->collider_count > 0) colliders_begin_step(w);
-  for (int32_t k = 0; k < w->tree_count; ++k) {
+  auto step_tree = [&](int32_t k) {
     Tree* t = static_cast<Tree*>(g_trees.find(w->trees[k]));
     if (w->collider_count > 0 && t->collide_mask) {
       const Contacts env{w->colliders, w->collider_count, w->trees[k]};
@@ -250,8 +249,19 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
     }
     integrated += t->integrated;
     awake += t->awake;
+  };
+  if (w->collider_count == 0) {
+    for (int32_t k = 0; k < w->tree_count; ++k) step_tree(k);
+  } else {
+    // The trees that carry colliders step first; then the colliders riding on them are where
+    // their joints are now, for the other trees (trees are independent: the order changes
+    // nothing else). A carrier meets another carrier's riders where they were one step ago.
+    colliders_begin_step(w);
+    for (int32_t k = 0; k < w->tree_count; ++k) if (carries_colliders(w, w->trees[k])) step_tree(k);
+    colliders_follow_carriers(w);
+    for (int32_t k = 0; k < w->tree_count; ++k) if (!carries_colliders(w, w->trees[k])) step_tree(k);
+    colliders_end_step(w);
   }
-  if (w->collider_count > 0) colliders_end_step(w);
   w->stats[0] = integrated;
   w->stats[1] = awake;
   w->stats[2] = w->tree_count - awake;

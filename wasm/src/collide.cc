@@ -254,6 +254,19 @@ void colliders_begin_step(World* w) {
   }
 }
 
+bool carries_colliders(const World* w, pdl_TreeId tree) {
+  for (int32_t k = 0; k < w->collider_count; ++k)
+    if (w->colliders[k]->def.tree == tree) return true;
+  return false;
+}
+
+void colliders_follow_carriers(World* w) {
+  for (int32_t k = 0; k < w->collider_count; ++k) {
+    Collider& c = *w->colliders[k];
+    if (c.def.tree != 0) world_frame(c, c.to_pos, &c.to_rot);
+  }
+}
+
 void colliders_end_step(World* w) {
   for (int32_t k = 0; k < w->collider_count; ++k) {
     Collider& c = *w->colliders[k];

@@ -228,6 +228,8 @@ int32_t find_contacts(Tree* tree, const Contacts& contacts, int32_t s, int32_t n
 int32_t contact_substeps(const Tree* tree, const Contacts& contacts, int32_t n, int32_t max_substeps);
 void colliders_begin_step(World* world);  // this step's transforms: from the last step's end to now
 void colliders_end_step(World* world);
+bool carries_colliders(const World* world, pdl_TreeId tree);  // some collider rides on it
+void colliders_follow_carriers(World* world);  // riders to their joints' pose now (after the carriers stepped)
 void colliders_destroy_world(World* world);
 void colliders_destroy_tree(World* world, pdl_TreeId tree);  // the colliders riding on it go too
 bool tree_has_pushes(const Tree* tree);  // some push is still to be applied

@@ -157,8 +157,9 @@ export interface ColliderOptions {
   group?: number;
   /**
    * Rides on `joint` of this tree (of the same world): it follows the joint's output, so a reacting
-   * arm pushes hair. It never collides with that joint or its ancestors. Other trees see it where
-   * it was at the end of the last step.
+   * arm pushes hair. It never collides with that joint or its ancestors. Trees that carry
+   * colliders step first, so other trees meet it where its joint is after the step (a carrier
+   * meets another carrier's riders one step late).
    */
   tree?: Tree;
   /** With `tree`: the joint it rides on. */

@@ -1,7 +1,8 @@
 import {
-  ArrowHelper, BufferAttribute, BufferGeometry, Color, LineBasicMaterial, LineSegments, Object3D, Points, PointsMaterial, Vector3,
+  ArrowHelper, BufferAttribute, BufferGeometry, Color, LineBasicMaterial, LineSegments, Matrix4, Object3D, Points, PointsMaterial,
+  Quaternion, Vector3,
 } from 'three';
-import type { PendulumRig } from './rig.js';
+import type { PendulumRig, RigCollider } from './rig.js';
 import { checkOptionsObject, numberOption } from './validate.js';
 
 /** Options of {@link PendulumRigHelper}. */
@@ -14,7 +15,28 @@ export interface PendulumRigHelperOptions {
   hitColor?: number;
   /** Length of the hit arrow in world units per unit of strength. @default 1 */
   hitScale?: number;
+  /** Colour of the rig's colliders (`rig.addCollider`), drawn as wire circles. @default 0x33cc66 */
+  colliderColor?: number;
 }
+
+const SEGMENTS = 24;  // per circle
+/** Line vertices of one collider's wire: 3 circles per sphere (2 spheres and 4 lines: a capsule; a square and its normal: a plane). */
+function wireVertices(c: RigCollider): number {
+  if (c.shape === 'plane') return 2 * 5;
+  if (c.shape === 'capsule' || c.shape === 'insideCapsule') return 2 * (6 * SEGMENTS + 4);
+  return 2 * 3 * SEGMENTS;
+}
+const _m = /*@__PURE__*/ new Matrix4();
+const _p = /*@__PURE__*/ new Vector3();
+const _q = /*@__PURE__*/ new Quaternion();
+const _s = /*@__PURE__*/ new Vector3();
+const _c = /*@__PURE__*/ new Vector3();
+const _u = /*@__PURE__*/ new Vector3();
+const _v = /*@__PURE__*/ new Vector3();
+const _w = /*@__PURE__*/ new Vector3();
+const _a = /*@__PURE__*/ new Vector3();
+const _b = /*@__PURE__*/ new Vector3();
+const _t = /*@__PURE__*/ new Quaternion();
 
 const _origin = /*@__PURE__*/ new Vector3();
 const _dir = /*@__PURE__*/ new Vector3();
@@ -32,6 +54,8 @@ export class PendulumRigHelper extends Object3D {
   private readonly masses: Points;
   private readonly arrow: ArrowHelper;
   private readonly hitScale: number;
+  private readonly colliderLines: LineSegments;
+  private wired = -1;  // colliders the wire geometry was made for
 
   constructor(rig: PendulumRig, options: PendulumRigHelperOptions = {}) {
     super();
@@ -39,8 +63,8 @@ export class PendulumRigHelper extends Object3D {
     this.name = 'PendulumRigHelper';
     this.matrixAutoUpdate = false;
     const P = 'PendulumRigHelper: ';
-    checkOptionsObject(options, ['barColor', 'targetColor', 'hitColor', 'hitScale'], P);
-    for (const key of ['barColor', 'targetColor', 'hitColor'] as const) numberOption(options[key], 0, P, key, { min: 0, max: 0xffffff, integer: true });
+    checkOptionsObject(options, ['barColor', 'targetColor', 'hitColor', 'hitScale', 'colliderColor'], P);
+    for (const key of ['barColor', 'targetColor', 'hitColor', 'colliderColor'] as const) numberOption(options[key], 0, P, key, { min: 0, max: 0xffffff, integer: true });
     this.hitScale = numberOption(options.hitScale, 1, P, 'hitScale', { min: 0, max: 1e6 });
     const n = rig.bones.length;
     const line = (color: number): LineSegments => {
@@ -62,7 +86,8 @@ export class PendulumRigHelper extends Object3D {
     this.masses.renderOrder = 999;
     this.arrow = new ArrowHelper(new Vector3(0, 1, 0), new Vector3(), 1, new Color(options.hitColor ?? 0xff3333).getHex());
     this.arrow.visible = false;
-    this.add(this.targets, this.bars, this.masses, this.arrow);
+    this.colliderLines = line(options.colliderColor ?? 0x33cc66);
+    this.add(this.targets, this.bars, this.masses, this.arrow, this.colliderLines);
     this.update();
   }
 
@@ -86,6 +111,7 @@ export class PendulumRigHelper extends Object3D {
       }
     }
     bars.needsUpdate = targets.needsUpdate = masses.needsUpdate = true;
+    this.drawColliders();
     const hit = this.rig.lastHit;
     this.arrow.visible = hit !== null && hit.strength > 0;
     if (hit && this.arrow.visible) {
@@ -101,9 +127,69 @@ export class PendulumRigHelper extends Object3D {
     this.updateMatrixWorld(true);
   }
 
+  /** The rig's colliders as wire circles, where their bones are now (allocates only when colliders are added). */
+  private drawColliders(): void {
+    const list = this.rig.colliders;
+    if (list.length !== this.wired) {
+      let n = 0;
+      for (const c of list) n += wireVertices(c);
+      this.colliderLines.geometry.setAttribute('position', new BufferAttribute(new Float32Array(3 * Math.max(n, 2)), 3));
+      this.colliderLines.geometry.setDrawRange(0, n);
+      this.wired = list.length;
+    }
+    const attr = this.colliderLines.geometry.getAttribute('position') as BufferAttribute;
+    const out = attr.array as Float32Array;
+    let k = 0;
+    const put = (x: Vector3): void => { out[k++] = x.x; out[k++] = x.y; out[k++] = x.z; };
+    // A circle of radius r about centre c in the plane of unit vectors u, v.
+    const circle = (c: Vector3, u: Vector3, v: Vector3, r: number): void => {
+      for (let i = 0; i < SEGMENTS; i++) {
+        const a0 = (2 * Math.PI * i) / SEGMENTS, a1 = (2 * Math.PI * (i + 1)) / SEGMENTS;
+        put(_a.copy(c).addScaledVector(u, r * Math.cos(a0)).addScaledVector(v, r * Math.sin(a0)));
+        put(_a.copy(c).addScaledVector(u, r * Math.cos(a1)).addScaledVector(v, r * Math.sin(a1)));
+      }
+    };
+    for (const c of list) {
+      if (c.collider.disposed) { k += 3 * wireVertices(c); continue; }
+      c.bone.updateWorldMatrix(true, false);
+      _m.copy(c.bone.matrixWorld);
+      _m.decompose(_p, _q, _s);
+      const scale = Math.abs(_s.x);
+      _c.set(c.position[0]!, c.position[1]!, c.position[2]!).multiplyScalar(scale).applyQuaternion(_q).add(_p);
+      _q.multiply(_t.set(c.rotation[0]!, c.rotation[1]!, c.rotation[2]!, c.rotation[3]!).normalize());
+      _u.set(1, 0, 0).applyQuaternion(_q);
+      _v.set(0, 1, 0).applyQuaternion(_q);
+      _w.set(0, 0, 1).applyQuaternion(_q);
+      const r = c.radius * scale, h = c.halfLength * scale;
+      if (c.shape === 'plane') {
+        const e = 0.5;
+        const corner = (x: number, z: number): Vector3 => _a.copy(_c).addScaledVector(_u, x).addScaledVector(_w, z);
+        for (const [x0, z0, x1, z1] of [[-e, -e, e, -e], [e, -e, e, e], [e, e, -e, e], [-e, e, -e, -e]] as const) {
+          put(corner(x0, z0)); put(corner(x1, z1));
+        }
+        put(_c); put(_a.copy(_c).addScaledVector(_v, 0.25));
+        continue;
+      }
+      const ends = c.shape === 'capsule' || c.shape === 'insideCapsule' ? [-h, h] : [0];
+      for (const y of ends) {
+        _b.copy(_c).addScaledVector(_v, y);
+        circle(_b, _u, _v, r); circle(_b, _v, _w, r); circle(_b, _u, _w, r);
+      }
+      if (ends.length === 2) {
+        for (const side of [_u, _w]) {
+          for (const sign of [1, -1]) {
+            put(_a.copy(_c).addScaledVector(_v, -h).addScaledVector(side, sign * r));
+            put(_a.copy(_c).addScaledVector(_v, h).addScaledVector(side, sign * r));
+          }
+        }
+      }
+    }
+    attr.needsUpdate = true;
+  }
+
   /** Frees the geometries and materials. */
   override dispose(): void {
-    for (const o of [this.bars, this.targets, this.masses]) {
+    for (const o of [this.bars, this.targets, this.masses, this.colliderLines]) {
       o.geometry.dispose();
       (o.material as LineBasicMaterial).dispose();
     }

@@ -11,7 +11,8 @@
  * ```
  * @packageDocumentation
  */
-export { PendulumRig, type PendulumRigOptions, type BoneParamsOption, type RigHit } from './rig.js';
+export { PendulumRig, type PendulumRigOptions, type BoneParamsOption, type BoneColliderOptions, type RigCollider, type RigHit } from './rig.js';
+export { ObjectCollider } from './collider.js';
 export { PendulumRigHelper, type PendulumRigHelperOptions } from './helper.js';
 export { createCapsuleBody, type CapsuleBodyOptions } from './capsule.js';
 export { PendulumCloth, type PendulumClothOptions } from './cloth.js';

@@ -3,7 +3,7 @@ import type { Bone } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
 import { booleanOption, checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError } from './validate.js';
-import type { Aggregate, JointDef, JointParams, PerturbOptions, Tree, World } from '@pendula/core';
+import type { Aggregate, Collider, ColliderShape, JointDef, JointParams, PerturbOptions, Quat, Tree, Vec3, World } from '@pendula/core';
 
 /**
  * Per-bone parameters: a map from bone name, or a function of the bone and its depth (root 0).
@@ -56,6 +56,34 @@ export interface PendulumRigOptions {
    * @default true
    */
   updateMatrices?: boolean;
+}
+
+/** A collider on a bone (`rig.addCollider`): its shape in the bone's own frame and units. */
+export interface BoneColliderOptions {
+  /** @default 'sphere' */
+  shape?: ColliderShape;
+  /** In the bone's units (scaled as the bone is), > 0 for the inside shapes. @default 0.1 */
+  radius?: number;
+  /** The capsule's half length along its local Y, in the bone's units. @default 0 */
+  halfLength?: number;
+  /** Its centre in the bone's frame and units. @default [0, 0, 0] (the bone's origin) */
+  position?: Vec3;
+  /** Its rotation in the bone's frame. @default identity */
+  rotation?: Quat;
+  /** Its group, in [0, 31]: joints collide with the groups in their `collisionMask`. @default 0 */
+  group?: number;
+}
+
+/** A collider riding on a rig's bone, as the helper draws it. */
+export interface RigCollider {
+  readonly bone: Object3D;
+  readonly collider: Collider;
+  /** In the bone's frame and units, as given. */
+  readonly shape: ColliderShape;
+  readonly radius: number;
+  readonly halfLength: number;
+  readonly position: readonly number[];
+  readonly rotation: readonly number[];
 }
 
 /** The last hit, for the helper's arrow (world space). */
@@ -173,6 +201,10 @@ export class PendulumRig {
   // animated since, so capture() keeps its last animated rotation instead of feeding the
   // deviation back in as animation.
   private written: Float32Array = new Float32Array(0);
+  // Per joint: the uniform scale that carries the bone's units into world units.
+  private readonly boneScale: Float64Array;
+  /** The colliders added with `addCollider`, in order. */
+  readonly colliders: RigCollider[] = [];
 
   constructor(world: World, target: SkinnedMesh | Skeleton | Bone, options: PendulumRigOptions = {}) {
     this.world = world;
@@ -319,6 +351,7 @@ export class PendulumRig {
     skinBones.forEach((b, k) => { this.skinJoint[k] = this.jointOfBone.get(b) ?? -1; });
     this.skinWeight = new Float32Array(skinBones.length);
     this.written = new Float32Array(4 * ordered.length).fill(Number.NaN);
+    this.boneScale = Float64Array.from(ordered, (b) => scaleOf.get(b) ?? 1);
     this.capture();
   }
 
@@ -430,6 +463,44 @@ export class PendulumRig {
     this.capture();
     this.world.step(dt);
     this.apply();
+  }
+
+  /**
+   * A collider riding on `bone`'s pendulum: it moves with the bone's output, so a reacting arm
+   * pushes hair. Shape, size and position are in the bone's own frame and units (scaled as the
+   * bone is). It never collides with that bone or its ancestors; give it a group and the joints
+   * that should meet it a `collisionMask` (and `collisionRadius`) through `defaults` or `bones`.
+   * Disposed with the rig's trees.
+   */
+  addCollider(bone: Object3D, options: BoneColliderOptions = {}): Collider {
+    const P = 'addCollider: ';
+    if (bone === null || typeof bone !== 'object') throw rigError(`${P}bone must be a bone of this rig, got ${describe(bone)}`, 'bone', bone);
+    const j = this.jointOfBone.get(bone);
+    if (j === undefined) throw rigError(`${P}bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
+    checkOptionsObject(options, ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group'], P);
+    const scale = Math.abs(this.boneScale[j]!);
+    const radius = numberOption(options.radius, 0.1, P, 'radius');
+    const halfLength = numberOption(options.halfLength, 0, P, 'halfLength');
+    const position = options.position ?? [0, 0, 0], rotation = options.rotation ?? [0, 0, 0, 1];
+    checkNumbers(position, 3, P, 'position');
+    checkNumbers(rotation, 4, P, 'rotation');
+    let t = this.firstJoint.length - 1;
+    while (this.firstJoint[t]! > j) t--;
+    const collider = this.world.addCollider({
+      ...(options.shape !== undefined ? { shape: options.shape } : {}),
+      ...(options.group !== undefined ? { group: options.group } : {}),
+      radius: radius * scale,
+      halfLength: halfLength * scale,
+      position: [position[0]! * scale, position[1]! * scale, position[2]! * scale],
+      rotation,
+      tree: this.trees[t]!,
+      joint: j - this.firstJoint[t]!,
+    });
+    this.colliders.push({
+      bone, collider, shape: collider.shape, radius, halfLength,
+      position: Array.from(position), rotation: Array.from(rotation),
+    });
+    return collider;
   }
 
   /** The joint (index into `bones`) of a bone, or -1. */

@@ -333,8 +333,9 @@ typedef struct pdl_ColliderDef {
   int32_t group;       /* in [0, 31]. Default 0. */
   pdl_TreeId tree;     /* 0: a world collider, moved by pdl_Collider_SetTransform; else it rides on `joint`
                           of this tree (of the same world): on the joint's output, so a reacting arm
-                          pushes hair. It never collides with that joint or its ancestors. Trees see
-                          a collider on another tree's joint where it was at the end of the last step. */
+                          pushes hair. It never collides with that joint or its ancestors. Trees that
+                          carry colliders step first, so other trees meet a rider where its joint is
+                          after the step; a carrier meets another carrier's riders one step late. */
   int32_t joint;       /* with tree: the joint. Default -1. */
 } pdl_ColliderDef;
 void pdl_DefaultColliderDef(pdl_ColliderDef* def);
