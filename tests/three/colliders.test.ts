@@ -4,7 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import { AnimationMixer, Mesh, Object3D, SphereGeometry, Vector3 } from 'three';
 import { PendulaError, type Tree, type World } from '@pendula/core';
-import { createRope, ObjectCollider, PendulumRig, PendulumRigHelper } from '@pendula/three';
+import { createBodyColliders, createRope, ObjectCollider, PendulumRig, PendulumRigHelper } from '@pendula/three';
 import { pendula, thrown } from '../core/helpers.js';
 import { skinnedColumn, swayClip } from './fixtures.js';
 
@@ -79,6 +79,53 @@ describe('rig.addCollider', () => {
     expect(thrown(() => rig.addCollider(bones[1]!, { shape: 'box' } as never)).field).toBe('shape');
     expect(thrown(() => rig.addCollider(bones[1]!, { size: 1 } as never)).field).toBe('options.size');
     expect(rig.colliders).toHaveLength(1);
+    w.dispose();
+  });
+});
+
+describe('createBodyColliders', () => {
+  it('fits capsules to the skin; the body keeps its animation exactly, and other trees stay out', async () => {
+    const w = await world();
+    const { mesh, bones } = skinnedColumn(4, 0.5, 0.1);
+    const rig = new PendulumRig(w, mesh);
+    const made = createBodyColliders(rig);
+    // The column's bones 0-2 have a child: a capsule along it; the top bone is a leaf: a sphere.
+    expect(made.map((c) => c.shape)).toEqual(['capsule', 'capsule', 'capsule', 'sphere']);
+    for (const c of made.slice(0, 3)) {
+      expect(c.radius).toBeCloseTo(0.1, 2);  // the column's radius
+      expect(c.halfLength).toBeCloseTo(0.25, 6);
+    }
+    for (const b of bones) {
+      const { tree, joint } = rig.treeJointOf(b)!;
+      expect(tree.getJointParams(joint).collisionMask & 2).toBe(0);  // the body does not push itself
+    }
+    // A rope swinging into the column stays out of it; the column plays its clip bit for bit.
+    const rope = createRope({ world: w, segments: 10, length: 1, anchor: [0.12, 1.6, 0], inertia: 0 });
+    for (let j = 0; j < 10; j++) rope.tree.setJointParams(j, { collisionRadius: 0.01 });
+    const mixer = new AnimationMixer(mesh);
+    mixer.clipAction(swayClip(bones, 2, 0.05)).play();
+    let inside = -Infinity;
+    const axis = new Vector3(), a = new Vector3(), b = new Vector3();
+    for (let f = 0; f < 120; f++) {
+      mixer.update(1 / 60);
+      const animated = bones.map((x) => x.quaternion.toArray());
+      if (f === 10) rope.tree.perturb(9, [-0.6, 0, 0]);
+      rig.update(1 / 60);
+      bones.forEach((x, i) => expect(x.quaternion.toArray()).toEqual(animated[i]));
+      // The rope's mass points against the column's axis (bones 0-2 and their children).
+      for (let i = 0; i < 3; i++) {
+        bones[i]!.getWorldPosition(a);
+        bones[i + 1]!.getWorldPosition(b);
+        for (let j = 0; j < 10; j++) {
+          const p = new Vector3().fromArray(rope.tree.tailPositions, 3 * j);
+          const d = b.clone().sub(a), t = Math.min(1, Math.max(0, p.clone().sub(a).dot(d) / d.lengthSq()));
+          axis.copy(a).addScaledVector(d, t);
+          inside = Math.max(inside, 0.1 + 0.01 - p.distanceTo(axis));
+        }
+      }
+    }
+    expect(inside).toBeLessThan(1e-3);
+    expect(thrown(() => createBodyColliders(rig, { quantile: 0 })).code).toBe('OUT_OF_RANGE');
     w.dispose();
   });
 });

@@ -13,6 +13,7 @@
  */
 export { PendulumRig, type PendulumRigOptions, type BoneParamsOption, type BoneColliderOptions, type RigCollider, type RigHit } from './rig.js';
 export { ObjectCollider } from './collider.js';
+export { createBodyColliders, type BodyCollidersOptions } from './body.js';
 export { PendulumRigHelper, type PendulumRigHelperOptions } from './helper.js';
 export { createCapsuleBody, type CapsuleBodyOptions } from './capsule.js';
 export { PendulumCloth, type PendulumClothOptions } from './cloth.js';

@@ -503,6 +503,15 @@ export class PendulumRig {
     return collider;
   }
 
+  /** The tree and joint of a bone's pendulum (for `tree.errors`, `settleTime(joint)`, ...), or null. */
+  treeJointOf(bone: Object3D): { tree: Tree; joint: number } | null {
+    const j = this.jointOfBone.get(bone);
+    if (j === undefined) return null;
+    let t = this.firstJoint.length - 1;
+    while (this.firstJoint[t]! > j) t--;
+    return { tree: this.trees[t]!, joint: j - this.firstJoint[t]! };
+  }
+
   /** The joint (index into `bones`) of a bone, or -1. */
   jointOf(bone: Object3D): number {
     return this.jointOfBone.get(bone) ?? -1;
