@@ -9,13 +9,13 @@ import { spawnSync } from 'node:child_process';
 import { Session } from 'node:inspector/promises';
 import { fileURLToPath } from 'node:url';
 import { DEFAULT_JOINT_PARAMS, DEFAULT_WORLD_OPTIONS, loadPendula } from '../../packages/core/dist/index.js';
-import { CLOTH_DEFAULTS, JOINT_DEFAULTS, readScene, WORLD_DEFAULTS, writeScene } from './scene-file.mjs';
+import { CLOTH_DEFAULTS, COLLIDER_DEFAULTS, JOINT_DEFAULTS, readScene, WORLD_DEFAULTS, writeScene } from './scene-file.mjs';
 import { buildScene, SCALING_SIZES, SCENE_NAMES } from './scenes.mjs';
 import { createReplay } from './wasm.mjs';
 
 const quick = process.argv.includes('--quick');
 const EXPECTED_JOINTS = {
-  'octopus-145': 145, 'character-92': 92, 'crowd-1000x100': 100000, 'cloth-1520': 1520,
+  'octopus-145': 145, 'character-92': 92, 'colliders-292': 292, 'crowd-1000x100': 100000, 'cloth-1520': 1520,
   ...Object.fromEntries(SCALING_SIZES.map((n) => [`scale-${n}`, n])),
 };
 const FRAMES = 10;  // per WASM run
@@ -62,6 +62,7 @@ function normalised(scene) {
     })),
     events: scene.events,
     cloths: scene.cloths.map((c) => ({ options: fill(c.options, CLOTH_DEFAULTS), pokes: c.pokes })),
+    colliders: (scene.colliders ?? []).map((c) => ({ tree: c.tree, joint: c.joint, options: fill(c.options, COLLIDER_DEFAULTS) })),
   };
 }
 

@@ -243,12 +243,14 @@ function timeFrames(frame, f0, { seconds, warmup }, inner = null) {
 }
 
 /**
- * Runs the scene on the peer and times it (see the file comment). Returns null for a cloth scene.
+ * Runs the scene on the peer and times it (see the file comment). Returns null for a cloth scene
+ * and for a scene with colliders.
  * { engine: 'peer', name, joints, springs, frames_timed, median_us, p95_us, spring_us, scenegraph_us,
  *   scenegraph_p95_us, spring_direct_us, spring_direct_p95_us, batch, extra_tails, ignored_events }
  */
 export async function runPeer(scene, { seconds = DEFAULT_SECONDS, warmup = DEFAULT_WARMUP } = {}) {
-  if ((scene.cloths?.length ?? 0) > 0 || scene.trees.length === 0) return null;
+  // (A cloth, or colliders: the peer's spring bones have colliders of their own, not mapped here.)
+  if ((scene.cloths?.length ?? 0) > 0 || (scene.colliders?.length ?? 0) > 0 || scene.trees.length === 0) return null;
   const opts = { seconds, warmup };
   const rig = buildPeerRig(scene);
   const checkFrames = scene.checkFrames ?? 2 * scene.frames;

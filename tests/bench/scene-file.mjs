@@ -11,11 +11,14 @@ import { pathToFileURL } from 'node:url';
 // DEFAULT_JOINT_PARAMS, and the ClothOptions @defaults of cloth.ts). Spelled out here so that
 // this module has no dependency; check-scenes.mjs compares the first two with the package's.
 export const WORLD_DEFAULTS = Object.freeze({
-  integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, iterations: 1, aggregate: 'sum', sleep: true, coupling: 'tree',
+  integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, maxSubsteps: 64, iterations: 1, aggregate: 'sum', sleep: true, coupling: 'tree',
 });
 export const JOINT_DEFAULTS = Object.freeze({
   settlingTime: 0.5, dampingRatio: 0.5, inertia: 0, mass: 1, weight: 1, maxAngle: Math.PI - 0.01, wind: 1,
-  targetSpace: 'world', kinematic: false,
+  targetSpace: 'world', kinematic: false, collisionRadius: 0, collisionMask: -1,
+});
+export const COLLIDER_DEFAULTS = Object.freeze({
+  shape: 'sphere', radius: 0.1, halfLength: 0, position: [0, 0, 0], rotation: [0, 0, 0, 1], group: 0,
 });
 export const CLOTH_DEFAULTS = Object.freeze({
   columns: 16, rows: 20, perSide: 2, width: 2, height: 1.5, position: [0, 0, 0], rotation: [0, 0, 0, 1],
@@ -25,6 +28,7 @@ export const CLOTH_DEFAULTS = Object.freeze({
 const WORLD_STRINGS = new Set(['integrator', 'settling', 'aggregate', 'coupling']);
 const JOINT_STRINGS = new Set(['targetSpace']);
 const CLOTH_STRINGS = new Set(['pin', 'horizontals']);
+const COLLIDER_STRINGS = new Set(['shape']);
 const BOOLEANS = new Set(['sleep', 'kinematic']);
 
 const num = (x) => {
@@ -130,6 +134,13 @@ export function writeScene(scene) {
       lines.push(`p ${p.frame} ${num(p.point[0])} ${num(p.point[1])} ${num(p.point[2])} ${num(p.delta[0])} ${num(p.delta[1])} ${num(p.delta[2])} ${num(p.radius)}`);
     }
   }
+  // Optional: a scene without colliders writes what older readers read.
+  if ((scene.colliders?.length ?? 0) > 0) {
+    lines.push(`colliders ${scene.colliders.length}`);
+    for (const c of scene.colliders) {
+      lines.push(['collider', c.tree ?? -1, c.joint ?? -1, ...options(c.options, COLLIDER_DEFAULTS, COLLIDER_STRINGS, 'collider')].join(' '));
+    }
+  }
   lines.push('end');
   return `${lines.join('\n')}\n`;
 }
@@ -197,7 +208,17 @@ export function readScene(text) {
     }
     scene.cloths.push({ options: opts, pokes });
   }
-  next('end');
+  const tail = next(null);
+  if (tail[0] === 'colliders') {
+    scene.colliders = [];
+    for (let k = 0, n = int(tail[1]); k < n; k++) {
+      const [, tree, joint, ...rest] = next('collider');
+      scene.colliders.push({ tree: int(tree), joint: int(joint), options: parseOptions(rest, COLLIDER_DEFAULTS, COLLIDER_STRINGS, 'collider') });
+    }
+    next('end');
+  } else if (tail[0] !== 'end') {
+    throw new Error(`scene file line ${at}: expected 'colliders' or 'end', got '${tail[0]}'`);
+  }
   return scene;
 }
 

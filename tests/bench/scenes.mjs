@@ -21,7 +21,7 @@ import { skeleton54 } from '../scenes/skeleton.mjs';
 /** Joint counts of the scaling series: scale-<N> has N joints (N/10 mini-characters of 10). */
 export const SCALING_SIZES = [10, 30, 100, 300, 1000, 3000, 10000, 30000, 100000, 200000];
 
-export const SCENE_NAMES = ['octopus-145', 'character-92', 'crowd-1000x100', 'cloth-1520', ...SCALING_SIZES.map((n) => `scale-${n}`)];
+export const SCENE_NAMES = ['octopus-145', 'character-92', 'colliders-292', 'crowd-1000x100', 'cloth-1520', ...SCALING_SIZES.map((n) => `scale-${n}`)];
 
 const DT = 1 / 60;
 const TAU = 2 * Math.PI;
@@ -256,6 +256,59 @@ function characterScene() {
   };
 }
 
+/**
+ * character-92 with 200 hair joints (10 strands of 20 from the back of the head, inertia 1) and 16
+ * body capsules riding on its hips, spine, neck, head, legs, clavicles and arms (group 1). The hair
+ * and the character's own secondary chains (ponytail, locks, tail, coat tails) collide with them;
+ * the skeleton does not (mask 0), so the body plays its walk exactly.
+ */
+function collidersScene() {
+  const F = 120;
+  const { joints, motion } = character();
+  const s = Math.sin;
+  const body = 54;  // the skeleton's joints come first
+  for (let k = 0; k < 10; k++) {
+    const a = ((k - 4.5) / 4.5) * 1.2;  // strands across the back of the head
+    chain(joints, motion, 5, [0.08 * Math.sin(a), 0.1, -0.08 * Math.cos(a)], [0.004 * Math.sin(a), -0.03, -0.006], 20,
+      { settlingTime: (i) => 0.8 * 0.97 ** i, dampingRatio: 0.3, inertia: 1, mass: 0.01 },
+      (t, i) => [0.02 * s(t + 0.3 * i + k), 0, 0]);
+  }
+  joints.forEach((j, i) => {
+    if (i < body) j.collisionMask = 0;
+    else { j.collisionMask = 1 << 1; j.collisionRadius = 0.008; }
+  });
+  // [joint, radius]: capsules along the joint's bar (the head: a sphere about its middle).
+  const capsules = [[0, 0.12], [1, 0.12], [2, 0.12], [3, 0.12], [4, 0.06], [5, 0.11], [10, 0.08], [11, 0.06], [13, 0.08],
+    [14, 0.06], [16, 0.05], [17, 0.05], [18, 0.04], [35, 0.05], [36, 0.05], [37, 0.04]];
+  const colliders = capsules.map(([joint, radius]) => {
+    const t = joints[joint].tail, len = Math.hypot(t[0], t[1], t[2]);
+    const d = [t[0] / len, t[1] / len, t[2] / len];
+    // The rotation taking +Y onto d: (Y x d, 1 + Y.d) normalised; half a turn about X for d = -Y.
+    const q = 1 + d[1] > 1e-9 ? [d[2], 0, -d[0], 1 + d[1]] : [1, 0, 0, 0];
+    const qn = Math.hypot(...q);
+    const rotation = q.map((x) => x / qn);
+    const middle = [t[0] / 2, t[1] / 2, t[2] / 2];
+    const options = joint === 5 ? { shape: 'sphere', radius, position: middle, group: 1 }
+      : { shape: 'capsule', radius, halfLength: len / 2, position: middle, rotation, group: 1 };
+    return { tree: 0, joint, options };
+  });
+  return {
+    name: 'colliders-292',
+    note: 'character-92 with 200 hair joints (10 strands of 20, inertia 1) and 16 body capsules riding on its skeleton, walking, hit on the forearm and the head',
+    dt: DT,
+    frames: F,
+    world: { sleep: false },
+    clips: [walkClip(motion, F)],
+    trees: [{ joints, rootPosition: [0, 0.95, 0], clip: 0, phase: 0 }],
+    events: [
+      { frame: 20, tree: 0, joint: 18, delta: [0, 0, -0.1], duration: 0.05 },
+      { frame: 80, tree: 0, joint: 5, delta: [0.06, 0, -0.04], duration: 0.05 },
+    ],
+    cloths: [],
+    colliders,
+  };
+}
+
 /** A random displacement: uniform direction (rejection-free: normalised cube point), length in [lo, hi]. */
 function randomDelta(rnd, lo, hi) {
   let x, y, z, d;
@@ -362,6 +415,7 @@ export function buildScene(name) {
   let scene;
   if (name === 'octopus-145') scene = octopusScene();
   else if (name === 'character-92') scene = characterScene();
+  else if (name === 'colliders-292') scene = collidersScene();
   else if (name === 'crowd-1000x100') scene = crowdScene();
   else if (name === 'cloth-1520') scene = clothScene();
   else if (/^scale-\d+$/.test(name)) scene = scaleScene(Number(name.slice(6)));

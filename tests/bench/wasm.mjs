@@ -101,6 +101,10 @@ export function createReplay(pendula, scene) {
   const world = pendula.createWorld(scene.world ?? {});
   const trees = scene.trees.map((t) => world.addTree({ joints: t.joints, rootPosition: t.rootPosition }));
   const cloths = scene.cloths.map((c) => world.addCloth(c.options ?? {}));
+  // Colliders after the cloths (as wasm/bench/bench.cc): riding on a tree's joint, or in the world.
+  for (const c of scene.colliders ?? []) {
+    world.addCollider({ ...c.options, ...(c.tree >= 0 ? { tree: trees[c.tree], joint: c.joint } : {}) });
+  }
 
   // Clip frames: per clip, per cycle frame k, a view of its n quaternions and of its root rotation.
   const clipRotations = scene.clips.map((clip) => {

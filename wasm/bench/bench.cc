@@ -133,6 +133,11 @@ class Bench {
       c.vertex_floats = 3 * info[0] * info[1];
       cloths_.push_back(std::move(c));
     }
+    for (const bench::SceneCollider& sc : s.colliders) {  // after the cloths, as wasm.mjs adds them
+      pdl_ColliderDef d = sc.def;
+      d.tree = sc.tree >= 0 ? trees_[size_t(sc.tree)].id : 0;
+      if (!pdl_World_AddCollider(world_, &d)) FailPdl("pdl_World_AddCollider", "collider record at line", sc.line);
+    }
     const int32_t F = s.frames;
     events_.Build(F, int32_t(s.events.size()), [&](int32_t i) { return s.events[i].frame; });
     for (size_t c = 0; c < s.cloths.size(); ++c) {  // every poke as (cloth, index), cloth order first

@@ -56,6 +56,12 @@ struct SceneCloth {
   int32_t line = 0;
 };
 
+struct SceneCollider {
+  pdl_ColliderDef def;  // def.tree: the scene's tree index (-1: a world collider), made an id by the bench
+  int32_t tree = -1;
+  int32_t line = 0;
+};
+
 struct Scene {
   std::string name;
   double dt = 0;
@@ -66,6 +72,7 @@ struct Scene {
   std::vector<SceneTree> trees;
   std::vector<Event> events;
   std::vector<SceneCloth> cloths;
+  std::vector<SceneCollider> colliders;
 };
 
 // ---- The parser ----------------------------------------------------------------------------
@@ -207,7 +214,8 @@ inline void ParseJoint(Reader& r, pdl_JointDef* j) {
   for (int c = 0; c < 3; ++c) j->offset[c] = r.Num(2 + c, "offset");
   for (int c = 0; c < 3; ++c) j->tail[c] = r.Num(5 + c, "tail");
   pdl_JointParams& p = j->params;
-  r.KeyValues(8, "joint", "settlingTime, dampingRatio, inertia, mass, weight, maxAngle, wind, targetSpace, kinematic",
+  r.KeyValues(8, "joint", "settlingTime, dampingRatio, inertia, mass, weight, maxAngle, wind, targetSpace, kinematic, "
+              "collisionRadius, collisionMask",
               [&](const char* k, char* v) {
     if (!std::strcmp(k, "settlingTime")) p.settling_time = r.Num(v, k);
     else if (!std::strcmp(k, "dampingRatio")) p.damping_ratio = r.Num(v, k);
@@ -218,6 +226,26 @@ inline void ParseJoint(Reader& r, pdl_JointDef* j) {
     else if (!std::strcmp(k, "wind")) p.wind = r.Num(v, k);
     else if (!std::strcmp(k, "targetSpace")) p.target_space = r.Enum(k, v, {"world", "parent"});
     else if (!std::strcmp(k, "kinematic")) p.kinematic = Bool(r, k, v) ? 1 : 0;
+    else if (!std::strcmp(k, "collisionRadius")) p.collision_radius = r.Num(v, k);
+    else if (!std::strcmp(k, "collisionMask")) p.collision_mask = int32_t(uint32_t(int64_t(r.Int(v, k, INT32_MIN, UINT32_MAX))));
+    else return false;
+    return true;
+  });
+}
+
+// `collider` record: tree joint, then ColliderOptions (collider.ts writeColliderDef).
+inline void ParseCollider(Reader& r, SceneCollider* c, int32_t trees) {
+  pdl_ColliderDef* d = &c->def;
+  pdl_DefaultColliderDef(d);
+  c->tree = r.Int(1, "collider tree", -1, int64_t(trees) - 1);
+  d->joint = r.Int(2, "collider joint", -1, INT32_MAX);
+  r.KeyValues(3, "collider", "shape, radius, halfLength, position, rotation, group", [&](const char* k, char* v) {
+    if (!std::strcmp(k, "shape")) d->shape = r.Enum(k, v, {"sphere", "capsule", "plane", "insideSphere", "insideCapsule"});
+    else if (!std::strcmp(k, "radius")) d->radius = r.Num(v, k);
+    else if (!std::strcmp(k, "halfLength")) d->half_length = r.Num(v, k);
+    else if (!std::strcmp(k, "position")) r.Numbers(k, v, d->position, 3);
+    else if (!std::strcmp(k, "rotation")) r.Numbers(k, v, d->rotation, 4);
+    else if (!std::strcmp(k, "group")) d->group = r.Int(v, k, INT32_MIN, INT32_MAX);
     else return false;
     return true;
   });
@@ -344,7 +372,20 @@ inline Scene LoadScene(const char* path) {
       if (!(p.radius > 0) || !std::isfinite(p.radius)) r.Fail("poke radius must be a finite number > 0 m, got %s", t[8]);
     }
   }
-  r.Expect("end", 1);
+  // Optional (files without colliders, as older revisions write them, have none).
+  if (!r.Next()) r.Fail("unexpected end of file: expected 'colliders' or 'end'");
+  if (!std::strcmp(t[0], "colliders")) {
+    if (t.size() != 2) r.Fail("'colliders' takes 2 tokens, got %zu", t.size());
+    s.colliders.resize(r.Int(1, "colliders", 0, 1 << 16));
+    for (SceneCollider& c : s.colliders) {
+      r.Expect("collider", 0);
+      c.line = r.line();
+      ParseCollider(r, &c, int32_t(s.trees.size()));
+    }
+    r.Expect("end", 1);
+  } else if (std::strcmp(t[0], "end") != 0 || t.size() != 1) {
+    r.Fail("expected 'colliders' or 'end', got '%s'", t[0]);
+  }
   if (r.Next()) r.Fail("unexpected '%s' after 'end'", t[0]);
   return s;
 }

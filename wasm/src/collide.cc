@@ -34,6 +34,10 @@ Q4 nlerp(Q4 p, Q4 q, float k) {
 
 float clamp01(float x) { return x < 0.f ? 0.f : x > 1.f ? 1.f : x; }
 
+// A contact shallower than this share of the reach (radius plus the joint's) is none: a joint
+// put on the surface is found there again only by rounding, and would be pushed forever.
+constexpr float kSlop = 1e-4f;
+
 // The point of the collider's core (its origin, or the capsule's axis segment) nearest to x, in
 // the collider's frame.
 V3 core_point(const pdl_ColliderDef& d, V3 x) {
@@ -81,19 +85,19 @@ float nearest_on_path(const pdl_ColliderDef& d, V3 p0, V3 p1, float* dist) {
 V3 point_push(const pdl_ColliderDef& d, float r, V3 s, V3 e) {
   const float R = float(d.radius);
   switch (d.shape) {
-    case PDL_SHAPE_PLANE: return e.y < r ? V3{0.f, r - e.y, 0.f} : V3{0.f, 0.f, 0.f};
+    case PDL_SHAPE_PLANE: return e.y < r - kSlop * (r > 1e-3f ? r : 1e-3f) ? V3{0.f, r - e.y, 0.f} : V3{0.f, 0.f, 0.f};
     case PDL_SHAPE_INSIDE_SPHERE:
     case PDL_SHAPE_INSIDE_CAPSULE: {
       const V3 q = core_point(d, e), off = sub(e, q);
       const float dist = length(off), lim = R - r > 0.f ? R - r : 0.f;
-      if (dist <= lim) return V3{0.f, 0.f, 0.f};
+      if (dist <= lim + kSlop * R) return V3{0.f, 0.f, 0.f};
       return sub(add(q, mul(off, lim / dist)), e);
     }
     default: {  // sphere, capsule
       const float m = R + r;
       const V3 q = core_point(d, e), off = sub(e, q);
       const float dist = length(off);
-      if (dist < m) {
+      if (dist < m * (1.f - kSlop)) {
         V3 n = dist > 1e-6f * m ? mul(off, 1.f / dist) : sub(s, core_point(d, s));
         const float ln = length(n);
         n = ln > 1e-12f ? mul(n, 1.f / ln) : V3{0.f, 1.f, 0.f};
@@ -101,11 +105,14 @@ V3 point_push(const pdl_ColliderDef& d, float r, V3 s, V3 e) {
       }
       // Clear at the end: did the path cross the collider? (It started outside and came nearer
       // than m.) Then the point stops where it entered: bisection on the path before its nearest.
+      // (The distance to the core changes by at most the path's length along it: a point that
+      // ends farther than that beyond the surface never came near.)
+      if (dist - length(sub(e, s)) >= m) return V3{0.f, 0.f, 0.f};
       const float ds = length(sub(s, core_point(d, s)));
       if (ds < m) return V3{0.f, 0.f, 0.f};
       float near;
       const float tn = nearest_on_path(d, s, e, &near);
-      if (near >= m) return V3{0.f, 0.f, 0.f};
+      if (near >= m * (1.f - kSlop)) return V3{0.f, 0.f, 0.f};
       float lo = 0.f, hi = tn;  // outside at lo, inside at hi
       for (int k = 0; k < 24; ++k) {
         const float mid = 0.5f * (lo + hi);
@@ -123,10 +130,13 @@ V3 point_push(const pdl_ColliderDef& d, float r, V3 s, V3 e) {
 // anchor). Zero when the bar is clear, or touches only at its anchor (the parent's mass point).
 V3 bar_push(const pdl_ColliderDef& d, float r, V3 a, V3 b) {
   if (d.shape != PDL_SHAPE_SPHERE && d.shape != PDL_SHAPE_CAPSULE) return V3{0.f, 0.f, 0.f};  // convex: the ends decide
+  const float m0 = float(d.radius) + r;
+  // Every point of the bar is within its length of the mass point: far from it, the bar is clear.
+  if (length(sub(b, core_point(d, b))) - length(sub(b, a)) >= m0) return V3{0.f, 0.f, 0.f};
   float dist;
   const float t = nearest_on_path(d, a, b, &dist);
   const float m = float(d.radius) + r;
-  if (dist >= m || t < 0.05f || t >= 1.f) return V3{0.f, 0.f, 0.f};
+  if (dist >= m * (1.f - kSlop) || t < 0.05f || t >= 1.f) return V3{0.f, 0.f, 0.f};
   const V3 x = add(a, mul(sub(b, a), t));
   const V3 off = sub(x, core_point(d, x));
   const V3 n = dist > 1e-9f ? mul(off, 1.f / dist) : V3{1.f, 0.f, 0.f};
@@ -181,24 +191,45 @@ bool collides(const Tree* t, const Collider& c) { return (t->collide_mask >> c.d
 
 }  // namespace
 
-int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const float* start, float* hits) {
-  // start null: the mass points are where they are (a second pass over the same substep), no sweep.
+int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const float* start, float* hits, float* deepest) {
+  // start null: a later pass over the same substep: the mass points are where the last pass left
+  // them (no sweep), and only what that pass moved (t->changed) can have a new contact.
   const int32_t count = t->count;
   memset(hits, 0, sizeof(float) * 3 * size_t(count));
+  *deepest = 0.f;
   const float k0 = float(s) / float(n), k1 = float(s + 1) / float(n);
   for (int32_t k = 0; k < cs.count; ++k) {
     const Collider& c = *cs.colliders[k];
     if (!collides(t, c)) continue;
     const bool own = c.def.tree == cs.tree;
+    const bool all = start || (own && t->changed[c.def.joint]);  // (its collider moved too)
     V3 c0, c1;
     Q4 q0, q1;
     frame_at(t, c, own, k0, &c0, &q0);
     frame_at(t, c, own, k1, &c1, &q1);
     const Q4 i0 = qconj(q0), i1 = qconj(q1);
     const uint32_t bit = 1u << c.def.group;
+    // Reach: nothing farther from the collider's origin than this (plus a joint's bar, radius and
+    // motion) can touch it. Planes and the inside shapes have none.
+    const bool bounded = c.def.shape == PDL_SHAPE_SPHERE || c.def.shape == PDL_SHAPE_CAPSULE;
+    const float reach = float(c.def.radius + c.def.half_length);
+    const V3 sweep = sub(c1, c0);
+    const float swept = length(sweep);
     for (int32_t i = 0; i < count; ++i) {
       const JointHot& h = t->hot[i];
       if (!(h.mask & bit)) continue;
+      if (!all && !t->changed[i]) continue;
+      if (bounded) {
+        // The bar (anchor to mass point) and the mass point's path, against the reach.
+        const V3 m = vload(t->memory + 3 * i), a = vload(t->dev_pos + 3 * i);
+        const float moved = start ? length(sub(m, vload(start + 3 * i))) : 0.f;
+        const float lim = reach + h.radius + t->tail_length[i] + moved + swept;
+        const V3 d = sub(m, c1);
+        if (dot(d, d) > lim * lim) {
+          const V3 e = sub(a, c1);
+          if (dot(e, e) > lim * lim) continue;
+        }
+      }
       if (own && on_path_to(t, i, c.def.joint)) continue;
       const V3 b1 = qrot(i1, sub(vload(t->memory + 3 * i), c1));
       const V3 b0 = start ? qrot(i0, sub(vload(start + 3 * i), c0)) : b1;
@@ -206,6 +237,8 @@ int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const f
       const V3 a1 = qrot(i1, sub(vload(t->dev_pos + 3 * i), c1));
       push = add(push, bar_push(c.def, h.radius, a1, add(b1, push)));
       if (push.x == 0.f && push.y == 0.f && push.z == 0.f) continue;
+      const float depth = length(push) / (float(c.def.radius) + h.radius + 1e-6f);
+      if (depth > *deepest) *deepest = depth;
       const V3 w = qrot(q1, push);
       float* hit = hits + 3 * i;
       hit[0] += w.x; hit[1] += w.y; hit[2] += w.z;

@@ -222,7 +222,9 @@ void tree_step(Tree* tree, const pdl_WorldDef& world_def, float h, int32_t subst
 // in memory and the frames in dev_rot, dev_pos): pushes that put every penetrating joint on its
 // collider's surface, in `hits` (3n, zeroed first). start: the mass points at the substep's start
 // (3n), for the swept test, or null (no sweep). Returns the joints pushed.
-int32_t find_contacts(Tree* tree, const Contacts& contacts, int32_t s, int32_t n, const float* start, float* hits);
+// deepest: the largest push as a share of its reach (collider radius plus the joint's).
+int32_t find_contacts(Tree* tree, const Contacts& contacts, int32_t s, int32_t n, const float* start, float* hits,
+                      float* deepest);
 // The substeps a tree needs this step so that no collider moves more than half its radius per
 // substep relative to it (at least n).
 int32_t contact_substeps(const Tree* tree, const Contacts& contacts, int32_t n, int32_t max_substeps);

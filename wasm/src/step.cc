@@ -369,7 +369,7 @@ bool take_pushes(Tree* t, float h) {
 
 // 2. Son pursuit. hits[i]: the displacement of joint i's own mass point (3n), or null.
 // Returns whether anything was pulled.
-bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits) {
+bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits, bool contact = false) {
   const int32_t n = t->count;
   const int32_t mode = tree_aggregate(t, wd);
   bool any = false;
@@ -404,7 +404,9 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits) {
     t->pulled[i] = 1;
     any = true;
     const int32_t p = t->parent[i];
-    if (p < 0 || t->params[p].kinematic || is_zero3(&drag.x)) continue;  // a fixed anchor
+    // A fixed anchor; and a contact's pull stops at a joint that collides with nothing (the body a
+    // strand of hair lies on is not pushed by it).
+    if (p < 0 || t->params[p].kinematic || is_zero3(&drag.x) || (contact && t->hot[p].mask == 0)) continue;
     // The pull reaches the parent at the point where this joint attaches: its anchor.
     V3 s, d;
     pull_about(vload(t->pre_pos + 3 * p), anchor, drag, &s, &d);
@@ -768,6 +770,7 @@ Q4 qblend(Q4 p, Q4 q, float k) {
 
 // Contact passes per substep, at most (each finds the joints still inside and pushes them out).
 constexpr int32_t kContactPasses = 4;
+constexpr float kPassDepth = 2e-3f;  // share of the reach: 0.3 mm for a 15 cm sphere
 
 // Whether a collider the tree could touch moved this step (then a sleeping tree wakes).
 bool colliders_moved(const Tree* t, const Contacts& cs) {
@@ -794,7 +797,7 @@ void take_contacts(Tree* t, const pdl_WorldDef& wd, float h, bool last, V3 air, 
   }
   adopt_pose(t);
   memset(t->changed, 0, size_t(uint32_t(n)));
-  backward_pass(t, wd, t->hit);
+  backward_pass(t, wd, t->hit, true);
   forward_pass(t, wd, h, false, last, air, input, kNoFade);
   for (int32_t i = 0; i < n; ++i) {
     const float* hit = t->hit + 3 * i;
@@ -932,10 +935,12 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     if (contacts) {
       // Several joints pushed at once do not all land exactly (son pursuit sums their pulls,
       // father pursuit holds the children of what moved): a few passes settle them.
+      // A later pass is taken only for a push deeper than kPassDepth of its reach.
       for (int32_t pass = 0; pass < kContactPasses; ++pass) {
-        const int32_t found = find_contacts(t, *contacts, s, substeps, pass == 0 ? start : nullptr, t->hit);
+        float deepest;
+        const int32_t found = find_contacts(t, *contacts, s, substeps, pass == 0 ? start : nullptr, t->hit, &deepest);
         if (pass == 0) t->contacts = found;
-        if (found == 0) break;
+        if (found == 0 || (pass > 0 && deepest < kPassDepth)) break;
         take_contacts(t, wd, h, last, air, input);
       }
     }
