@@ -44,6 +44,22 @@ describe('colliders', () => {
     world.dispose();
   });
 
+  it('teleport moves a collider with no sweep; setTransform sweeps it', async () => {
+    const moved: number[] = [];
+    for (const how of ['teleport', 'setTransform'] as const) {
+      const world = (await pendula()).createWorld();
+      const tree = world.addTree(rope(8, 0.01));
+      const ball = world.addCollider({ radius: 0.1, position: [-1, -0.5, 0] });
+      world.step(1 / 60);
+      ball[how]([1, -0.5, 0], [0, 0, 0, 1]);  // across the rope in one frame
+      world.step(1 / 60);
+      moved.push(Math.max(...Array.from({ length: 8 }, (_, j) => Math.abs(tree.tailPositions[3 * j]!))));
+      world.dispose();
+    }
+    expect(moved[0]).toBe(0);
+    expect(moved[1]).toBeGreaterThan(0.05);
+  });
+
   it('are refused by name, and nothing is added', async () => {
     const p = await pendula();
     const world = p.createWorld(), other = p.createWorld();

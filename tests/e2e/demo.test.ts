@@ -21,6 +21,7 @@ interface Status {
   scene: string; ready: boolean; frames: number; errors: string[]; joints: number; activeJoints: number;
   stepMicros: number; settlingTime: number; maxDeviation: number; hits: number; lastHitAt: number | null;
   targets: Record<string, [number, number] | null>; deviation?: Record<string, number>; notice: string | null;
+  contacts?: number; penetrations?: number;
 }
 
 const TYPES: Record<string, string> = {
@@ -165,6 +166,34 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     expect(logs).toEqual([]);
     await page.screenshot({ path: join(shots, 'characters-settled.png') });
     await page.close();
+  }, 120_000);
+
+  it('ropes: thrown balls push the strands aside with "balls collide" on, and pass through them off', async () => {
+    // Issue 13, point 5: the toggle changes the penetration count (strand segments inside the ball).
+    const seen: Record<string, { contacts: number; penetrations: number; throws: number }> = {};
+    for (const collide of ['1', '0']) {
+      const { page, logs } = await open(`ropes&collide=${collide}`);
+      const first = (await status(page)).hits;
+      let contacts = 0, penetrations = 0;
+      const end = Date.now() + 25_000;
+      let s = await status(page);
+      while (Date.now() < end && s.hits < first + 4) {  // four throws
+        contacts = Math.max(contacts, s.contacts ?? 0);
+        penetrations = Math.max(penetrations, s.penetrations ?? 0);
+        await page.waitForTimeout(20);
+        s = await status(page);
+      }
+      seen[collide] = { contacts, penetrations, throws: s.hits - first };
+      expect(s.errors).toEqual([]);
+      expect(logs).toEqual([]);
+      await page.close();
+    }
+    console.log(`e2e ropes and thrown balls: ${JSON.stringify(seen)}`);
+    expect(seen['1']!.throws).toBeGreaterThanOrEqual(3);
+    expect(seen['1']!.contacts).toBeGreaterThan(0);
+    expect(seen['1']!.penetrations).toBe(0);
+    expect(seen['0']!.contacts).toBe(0);
+    expect(seen['0']!.penetrations).toBeGreaterThan(0);
   }, 120_000);
 
   it('cloth: a poke deviates the sheet, then every chain sleeps again', async () => {

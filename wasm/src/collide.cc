@@ -413,3 +413,10 @@ pdl_Status pdl_Collider_SetTransform(pdl_ColliderId id, const double* position, 
   for (int a = 0; a < 4; ++a) c->def.rotation[a] = rotation[a];
   return ok();
 }
+
+PDL_EXPORT(pdl_Collider_Teleport)
+pdl_Status pdl_Collider_Teleport(pdl_ColliderId id, const double* position, const double* rotation) {
+  const pdl_Status s = pdl_Collider_SetTransform(id, position, rotation);
+  if (s == PDL_OK) get_collider(id)->fresh = 1;  // the next step starts where it is: no sweep
+  return s;
+}

@@ -92,7 +92,7 @@ struct Tree {
                               //     the driven parts are gone (coupling 'tree')
   uint32_t collide_mask;      // the groups some free joint collides with (OR of hot[].mask)
   float min_radius;           // the smallest collision radius of a joint that collides, m
-  int32_t contacts;           // joints in contact at the end of the last substep
+  int32_t contacts;           // joints in contact during the last step (the most at any substep)
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root

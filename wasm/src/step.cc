@@ -939,7 +939,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
       for (int32_t pass = 0; pass < kContactPasses; ++pass) {
         float deepest;
         const int32_t found = find_contacts(t, *contacts, s, substeps, pass == 0 ? start : nullptr, t->hit, &deepest);
-        if (pass == 0) t->contacts = found;
+        if (pass == 0 && found > t->contacts) t->contacts = found;
         if (found == 0 || (pass > 0 && deepest < kPassDepth)) break;
         take_contacts(t, wd, h, last, air, input);
       }

@@ -259,6 +259,27 @@ TEST(Collide, ASleepingTreeWakesWhenAColliderComes) {
   EXPECT_LE(sphere_penetration(t, n, {0.0, -0.4, 0.0}, 0.1, 0.01), 1e-3);
 }
 
+// A teleport moves a collider with no sweep: jumped across a rope, it does not push it; moved
+// across with SetTransform, it does.
+TEST(Collide, ATeleportDoesNotSweep) {
+  for (bool teleport : {true, false}) {
+    pendula::World world;
+    const std::vector<pdl_JointDef> joints = rope(8, 0.1, 0.01);
+    pendula::Tree t = world.add_tree(joints.data(), 8);
+    pdl_ColliderDef d = sphere(-1.0, -0.5, 0.0, 0.1);
+    const pdl_ColliderId ball = pdl_World_AddCollider(world.id(), &d);
+    ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+    const double there[3] = {1.0, -0.5, 0.0};
+    ASSERT_EQ((teleport ? pdl_Collider_Teleport : pdl_Collider_SetTransform)(ball, there, d.rotation), PDL_OK);
+    ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+    double moved = 0;  // the rope's largest sideways displacement
+    const pendula::FloatSpan x = t.tail_positions();
+    for (int i = 0; i < 8; ++i) moved = std::fmax(moved, std::fabs(double(x[3 * i])));
+    if (teleport) EXPECT_EQ(moved, 0.0);
+    else EXPECT_GT(moved, 0.05);
+  }
+}
+
 TEST(Collide, BadCollidersAreRefusedAndNameTheField) {
   pendula::World world, other;
   const std::vector<pdl_JointDef> joints = rope(3, 0.1, 0.0);

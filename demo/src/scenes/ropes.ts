@@ -1,9 +1,12 @@
 /**
  * `?scene=ropes`: a row of ropes and hair strands (createRope: chains whose target is gravity)
  * hanging from a bar that slides sideways back and forth, in gusty wind. They trail the bar
- * (inertia 1); click one to push it along the ray.
+ * (inertia 1); click one to push it along the ray. Balls are thrown through the curtain: with
+ * "balls collide" on (an ObjectCollider per ball, the strands' collisionRadius 1 cm) they push the
+ * strands aside, off they pass through (`?collide=0` starts with it off, for the e2e test).
  */
-import { createRope, RopeLine, type Rope } from '@pendula/three';
+import { createRope, ObjectCollider, RopeLine, type Rope } from '@pendula/three';
+import { status } from '../ui/status.js';
 import {
   BoxGeometry, Color, LineBasicMaterial, Mesh, MeshStandardMaterial, SphereGeometry, Vector3, type Intersection, type Raycaster,
 } from 'three';
@@ -17,21 +20,26 @@ const LENGTHS = [1.4, 1.0, 1.6, 1.2, 1.5, 0.9, 1.3, 1.1]; // m: strands of diffe
 const SEGMENTS = 14;
 const WIND = { direction: [0.4, 0, -1], strength: 1.5, gustiness: 0.5, gustFrequency: 0.3 } as const;
 const PICK = 0.12; // m: how close to a line a click counts (the strands move fast: generous)
+const BALL = 0.15, STRAND_RADIUS = 0.01; // m
+const THROW_EVERY = 1.3, THROW_SPEED = 4.5; // s, m/s
+const GRAVITY = 9.81;
 
 const ropes: SceneDef = {
   name: 'ropes',
   title: 'ropes and hair',
-  hint: 'Ropes trail the sliding bar and blow in the wind; click one to push it along the ray (drag to orbit).',
+  hint: 'Ropes trail the sliding bar and blow in the wind; balls are thrown through them; click one to push it along the ray (drag to orbit).',
   controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
   defaults: { settlingTime: 1.0, dampingRatio: 0.4, inertia: 1, hitStrength: 0.2, helpers: false },
   stage: { camera: [1.4, 1.9, 4.8], target: [0, 1.5, 0] },
 
   async setup(ctx) {
     const stage = ctx.stage!;
-    const options = { wind: true, sway: true };
-    let current: { wind(): void; push(ray: Raycaster): void } | null = null;
+    const options = { wind: true, sway: true, balls: true, collide: new URLSearchParams(location.search).get('collide') !== '0' };
+    let current: { wind(): void; push(ray: Raycaster): void; collide(): void } | null = null;
     ctx.gui.add(options, 'wind').name('wind').onChange(() => current?.wind());
     ctx.gui.add(options, 'sway').name('bar slides');
+    ctx.gui.add(options, 'balls').name('throw balls');
+    ctx.gui.add(options, 'collide').name('balls collide').onChange(() => current?.collide());
     stage.raycaster.params.Line.threshold = PICK;
     stage.onClick((ray) => current?.push(ray));
     const bar = new Mesh(new BoxGeometry(BAR_WIDTH + 0.2, 0.06, 0.06), new MeshStandardMaterial({ color: 0x8a8f99, metalness: 0.6, roughness: 0.4 }));
@@ -57,9 +65,53 @@ const ropes: SceneDef = {
       stage.scene.add(...lines, ...tips, helper);
       const wind = (): void => world.setWind(options.wind ? { ...WIND, direction: [...WIND.direction] } : null);
       wind();
+      // The ball: thrown from the camera's side through the curtain, on a ballistic path.
+      const ball = new Mesh(new SphereGeometry(BALL, 24, 16), new MeshStandardMaterial({ color: 0xd9d2c3, roughness: 0.5 }));
+      ball.castShadow = true;
+      ball.visible = false;
+      stage.scene.add(ball);
+      const velocity = new Vector3();
+      let flight = -1, throws = 0;  // s since the throw, -1: waiting
+      let nextThrow = 0.5;
+      const throwBall = (): void => {
+        const x = 0.9 * Math.sin(2.4 * throws++);  // across the curtain, a different place each time
+        ball.position.set(x, 1.45, 2.2);
+        velocity.set(0, 1.6, -THROW_SPEED);  // through the curtain at about 1.55 m, where every strand hangs
+        ball.visible = true;
+        flight = 0;
+        collider.teleport();  // picked up at the start: no sweep from where it fell
+        ctx.hit();
+      };
+      ball.position.set(0, -10, 0);  // out of the way until thrown
+      const collider = new ObjectCollider(world, ball, { radius: BALL });
+      const collide = (): void => {
+        for (const rope of strands) {
+          for (let j = 0; j < rope.segments; j++) {
+            rope.tree.setJointParams(j, { collisionRadius: STRAND_RADIUS, collisionMask: options.collide ? -1 : 0 });
+          }
+        }
+      };
+      collide();
+      // Strand segments inside the ball now (the demo's own geometry check: 0 when colliding).
+      const a0 = new Vector3(), a1 = new Vector3(), q = new Vector3();
+      const penetrations = (): number => {
+        if (!ball.visible) return 0;
+        let n = 0;
+        for (const rope of strands) {
+          const joints = rope.tree.jointPositions, tails = rope.tree.tailPositions;
+          for (let j = 0; j < rope.segments; j++) {
+            a0.fromArray(joints, 3 * j);
+            a1.fromArray(tails, 3 * j);
+            const d = a1.clone().sub(a0), t = Math.min(1, Math.max(0, q.copy(ball.position).sub(a0).dot(d) / d.lengthSq()));
+            if (a0.clone().addScaledVector(d, t).distanceTo(ball.position) < BALL + STRAND_RADIUS - 0.002) n++;
+          }
+        }
+        return n;
+      };
       const push = [0, 0, 0];
       current = {
         wind,
+        collide,
         push(ray) {
           const hits: Intersection[] = ray.intersectObjects([...lines, ...tips], false);
           const at = hits[0];
@@ -76,15 +128,32 @@ const ropes: SceneDef = {
 
       return {
         trees: strands.map((r) => r.tree),
-        targets: { 'rope0.tip': (out) => (tip(0, out), true) },
+        targets: {
+          'rope0.tip': (out) => (tip(0, out), true),
+          ball: (out) => { out.copy(ball.position); return ball.visible && Math.abs(ball.position.z) < 0.3; },  // at the curtain
+        },
         animate(dt) {
           if (options.sway) time += dt;
           bar.position.x = SWAY * Math.sin((2 * Math.PI * time) / PERIOD);
+          if (flight >= 0) {
+            flight += dt;
+            velocity.y -= GRAVITY * dt;
+            ball.position.addScaledVector(velocity, dt);
+            if (ball.position.z < -3) { flight = -1; ball.visible = false; ball.position.set(0, -10, 0); nextThrow = THROW_EVERY; }
+          } else if (options.balls && (nextThrow -= dt) <= 0) {
+            throwBall();
+          }
+          collider.update();  // where the ball is this frame: the step sweeps it from the last one
         },
         step(dt) {
           strands.forEach((rope, i) => rope.setAnchor(anchor(i, a))); // this frame's anchor: the ropes trail it
           world.step(dt);
           for (const line of lines) line.update();
+        },
+        updateStatus() {
+          status.contacts = world.stats().contacts;
+          status.penetrations = penetrations();
+          (status as { ballZ?: number }).ballZ = ball.visible ? ball.position.z : undefined;
         },
         draw() {
           tips.forEach((m, i) => tip(i, m.position));
@@ -95,7 +164,10 @@ const ropes: SceneDef = {
         },
         dispose() {
           current = null;
-          stage.scene.remove(...lines, ...tips, helper);
+          stage.scene.remove(...lines, ...tips, helper, ball);
+          collider.dispose();
+          ball.geometry.dispose();
+          ball.material.dispose();
           for (const line of lines) line.dispose();
           for (const m of tips) { m.geometry.dispose(); m.material.dispose(); }
           helper.dispose();

@@ -34,6 +34,10 @@ export interface PendulaStatus {
   notice: string | null;
   /** The characters scene only: the largest |swing error| over each rig's pendulums now, rad. */
   deviation?: Record<string, number>;
+  /** The ropes scene only: joints in contact with the thrown ball during the last step. */
+  contacts?: number;
+  /** The ropes scene only: strand segments inside the ball now (0 while the balls collide). */
+  penetrations?: number;
 }
 
 /** The one status object, also `window.__pendula`. */

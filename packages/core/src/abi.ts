@@ -117,6 +117,7 @@ export interface Exports {
   pdl_World_AddCollider(world: number, def: Ptr): number;
   pdl_Collider_Destroy(collider: number): Status;
   pdl_Collider_SetTransform(collider: number, position: Ptr, rotation: Ptr): Status;
+  pdl_Collider_Teleport(collider: number, position: Ptr, rotation: Ptr): Status;
   pdl_World_SnapshotSize(world: number): number;
   pdl_World_Snapshot(world: number, out: Ptr, bytes: number): Status;
   pdl_World_Restore(world: number, input: Ptr, bytes: number): Status;

@@ -53,6 +53,17 @@ export class Collider {
     heap.check(heap.exports.pdl_Collider_SetTransform(id, heap.scratch, heap.scratch + 24));
   }
 
+  /** The same as `setTransform`, with no sweep: the next step starts it there (a respawn). */
+  teleport(position: Vec3, rotation: Quat): void {
+    const id = this.alive();
+    checkVector(position, 3, 'position');
+    checkVector(rotation, 4, 'rotation');
+    const heap = this.world.heap;
+    heap.writeF64(heap.scratch, position, 3);
+    heap.writeF64(heap.scratch + 24, rotation, 4);
+    heap.check(heap.exports.pdl_Collider_Teleport(id, heap.scratch, heap.scratch + 24));
+  }
+
   /** Removes it from its world. Safe to call twice. */
   dispose(): void {
     if (this.id === 0) return;

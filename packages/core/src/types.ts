@@ -127,7 +127,7 @@ export interface StepStats {
    * step: its substeps were longer than `maxStep`.
    */
   requestedSubsteps: number;
-  /** Joints in contact with a collider at the end of the step. */
+  /** Joints in contact with a collider during the step (the most at any substep). */
   contacts: number;
 }
 

@@ -73,6 +73,12 @@ export class ObjectCollider {
     this.collider.setTransform(_position, _rotation);
   }
 
+  /** Reads the object's world transform with no sweep (it was moved there, not thrown there). */
+  teleport(): void {
+    this.place();
+    this.collider.teleport(_position, _rotation);
+  }
+
   /** The collider's world transform now, into `position` and `quaternion` (for drawing it). */
   worldTransform(position: Vector3, quaternion: Quaternion): void {
     this.place();

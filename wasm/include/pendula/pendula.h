@@ -303,8 +303,8 @@ float* pdl_Cloth_GetView(pdl_ClothId cloth, int32_t view);
 
 /* Work of the last step, 6 values: out[0] joints integrated (summed over substeps), out[1] trees
  * awake, out[2] trees asleep, out[3] substeps taken, out[4] substeps max_step asked for (more than
- * out[3] when max_substeps bounded the step), out[5] joints in contact with a collider at the end of
- * the step. For tests and profiling. */
+ * out[3] when max_substeps bounded the step), out[5] joints in contact with a collider during the
+ * step (the most at any substep). For tests and profiling. */
 pdl_Status pdl_World_GetStats(pdl_WorldId world, int32_t* out);
 
 /* Colliders keep the joints out of (or, the inside shapes, within) a volume. A joint collides with
@@ -345,6 +345,8 @@ pdl_Status pdl_Collider_Destroy(pdl_ColliderId collider);
 /* This frame's transform: of a world collider in the world, of a riding one in its joint's frame.
  * The next step moves it there from where it was, sweeping the trees it passes. */
 pdl_Status pdl_Collider_SetTransform(pdl_ColliderId collider, const double* position, const double* rotation);
+/* The same, with no sweep: the next step starts it there (a respawn, a ball picked up again). */
+pdl_Status pdl_Collider_Teleport(pdl_ColliderId collider, const double* position, const double* rotation);
 
 /* A tree of count joints, parents first. root_position (3) and root_rotation (4) may be null
  * (origin, identity). Returns 0 on failure. */
