@@ -1,6 +1,6 @@
 // Property-based tests (fast-check): random trees, parameters, pushes and time steps, both
 // integrators. Whatever the input, no NaN or Inf reaches an output, every error stays within its
-// maxAngle, and once the pushes stop every joint settles.
+// maxAngle, and once the pushes stop every joint settles; the same with random colliders.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import type { JointDef } from '@pendula/core';
@@ -76,4 +76,56 @@ describe('properties', () => {
       }), { numRuns: 60, seed: 20261213 });
     }, 120_000);
   }
+
+  // Issue 13: colliders of every shape, static and moving (some fast: metres in one step), against
+  // random trees with random collision radii and masks: outputs stay finite and within maxAngle.
+  // (Where the penetration is measured: the Collide suite and tests/three/colliders.test.ts.)
+  it('colliders: outputs finite and within maxAngle whatever the shapes, motions, radii and masks', async () => {
+    const p = await pendula();
+    const collider = fc.record({
+      shape: fc.constantFrom('sphere' as const, 'capsule' as const, 'plane' as const, 'insideSphere' as const, 'insideCapsule' as const),
+      radius: fc.double({ min: 0.02, max: 0.6, noNaN: true }),
+      halfLength: fc.double({ min: 0, max: 0.5, noNaN: true }),
+      position: vec(1.5),
+      rotation: vec(1).map(([x, y, z]) => { const n = Math.hypot(x, y, z, 1); return [x / n, y / n, z / n, 1 / n]; }),
+      group: fc.integer({ min: 0, max: 3 }),
+      moveTo: vec(2),
+    });
+    const collision = fc.array(fc.record({ radius: fc.double({ min: 0, max: 0.05, noNaN: true }), mask: fc.integer({ min: -1, max: 15 }) }), { minLength: 200, maxLength: 200 });
+    fc.assert(fc.property(tree, fc.array(collider, { minLength: 1, maxLength: 4 }), collision, pushes, steps, (joints, colliders, radii, hits, dts) => {
+      const world = p.createWorld({ sleep: true });
+      try {
+        const t = world.addTree({
+          joints: joints.map((j, i) => ({ ...j, collisionRadius: radii[i]!.radius, collisionMask: radii[i]!.mask })),
+          rootPosition: [0, 1, 0],
+        });
+        const made = colliders.map((c) => world.addCollider({
+          shape: c.shape, radius: c.radius, halfLength: c.halfLength, position: c.position, rotation: c.rotation, group: c.group,
+        }));
+        const check = (): void => {
+          for (const v of [t.outputRotations, t.tailPositions, t.jointPositions, t.errors, t.rates]) {
+            if (!finite(v)) throw new Error('a non-finite output');
+          }
+          const e = t.errors;
+          for (let j = 0; j < t.jointCount; j++) {
+            if (Math.hypot(e[2 * j]!, e[2 * j + 1]!) > joints[j]!.maxAngle! + 1e-4) throw new Error(`joint ${j} beyond maxAngle`);
+          }
+        };
+        for (const [k, dt] of dts.entries()) {
+          const h = hits[k];
+          if (h) t.perturb(h.joint % t.jointCount, h.d, { duration: h.duration });
+          // Half the colliders fly to a new place over the steps (some fast: 4 m in one step).
+          made.forEach((m, i) => {
+            const c = colliders[i]!;
+            if (i % 2 === 1) m.setTransform(c.position.map((x, a) => x + (c.moveTo[a]! * (k + 1)) / dts.length), c.rotation);
+          });
+          world.step(dt);
+          check();
+        }
+        for (let s = 0; s < 40; s++) { world.step(1 / 30); check(); }
+      } finally {
+        world.dispose();
+      }
+    }), { numRuns: 60, seed: 20261220 });
+  }, 120_000);
 });
