@@ -132,7 +132,9 @@ void run(Input& in) {
         pdl_JointParams p;
         pdl_DefaultJointParams(&p);
         pdl_Tree_GetJointParams(t, j, &p);
-        switch (in.small(5)) {
+        switch (in.small(7)) {
+          case 5: p.limit_swing[in.small(2)] = in.number(); break;
+          case 6: for (double& q : p.limit_rest) q = in.number(); break;
           case 0: p.settling_time = in.number(); break;
           case 1: p.damping_ratio = in.number(); break;
           case 2: p.target_space = in.small(3); break;

@@ -109,6 +109,9 @@ PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* 
   p->collision_radius = 0.0;
   p->collision_mask = -1;
   p->reserved_ = 0;
+  p->limit_swing[0] = p->limit_swing[1] = kPi;
+  p->limit_rest[0] = p->limit_rest[1] = p->limit_rest[2] = 0.0;
+  p->limit_rest[3] = 1.0;
 }
 
 PDL_EXPORT(pdl_DefaultJointDef) void pdl_DefaultJointDef(pdl_JointDef* d) {

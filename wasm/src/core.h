@@ -45,7 +45,7 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
 pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit);
 pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint);
 
-// What the step reads of a joint's parameters, in 24 bytes (pdl_JointParams is 80, in double):
+// What the step reads of a joint's parameters, in 52 bytes (pdl_JointParams is 128, in double):
 // the same values, converted once.
 struct JointHot {
   float max_angle;      // float(max_angle)
@@ -57,6 +57,9 @@ struct JointHot {
   uint8_t windy;        // wind > 0 (as the double compares)
   float radius;         // float(collision_radius)
   uint32_t mask;        // collision_mask, 0 for a kinematic joint (it does not collide)
+  uint8_t limited;      // a swing limit: limit_swing below pi (and not kinematic)
+  float limit_inv[2];   // 1 / limit_swing, 1/rad
+  Q4 limit_rest;        // float(limit_rest), normalised
 };
 
 // Coupling 'tree': the share of a tree's deadline that the driven parts take, at most, to pass a

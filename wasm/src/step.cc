@@ -50,6 +50,34 @@ inline void clamp_swing(float max_angle, float* a, float* b, float* va, float* v
   if (dr > 0.f) { dv[0] -= dr * ra; dv[1] -= dr * rb; }
 }
 
+// An anatomical limit (limit_swing, limit_rest): the bar stays in the elliptical cone of
+// half-angles limit_swing about the rest axes of L = D_parent limit_rest, the parent's output frame
+// turned by the joint's rest rotation, whatever the target space. Past the edge the error (in F,
+// the target frame) is put back on it, radially in the cone's own coordinates, and the part of
+// the rate that points out of the cone is dropped: an inelastic stop, no bounce.
+inline void limit_swing(const JointHot& prm, Q4 dp, Q4 f, const float* axes, float* a, float* b, float* va, float* vb) {
+  const V3 X = vload(axes), Y = vload(axes + 3), Z = vload(axes + 6);
+  auto in_frame = [&](V3 g) { return add(add(mul(X, g.x), mul(Y, g.y)), mul(Z, g.z)); };  // G -> the joint's frame
+  auto to_axes = [&](V3 v) { return V3{dot(v, X), dot(v, Y), dot(v, Z)}; };             // the joint's frame -> G
+  const Q4 l = qmul(dp, prm.limit_rest);
+  const Q4 lf = qmul(qconj(l), f);  // F in L
+  float la, lb;
+  swing_error(to_axes(qrot(lf, in_frame(swing_bar_f(*a, *b)))), &la, &lb);
+  const float ua = la * prm.limit_inv[0], ub = lb * prm.limit_inv[1];
+  const float r2 = ua * ua + ub * ub;
+  if (!(r2 > 1.f)) return;
+  const float k = 1.f / sqrt_f(r2);
+  float na, nb;
+  swing_error(to_axes(qrot(qconj(lf), in_frame(swing_bar_f(la * k, lb * k)))), &na, &nb);
+  const float da = na - *a, db = nb - *b, d2 = da * da + db * db;  // back into the cone
+  *a = na;
+  *b = nb;
+  if (!(d2 > 0.f)) return;
+  const float q = 1.f / sqrt_f(d2), ia = da * q, ib = db * q;
+  const float vin = *va * ia + *vb * ib;
+  if (vin < 0.f) { *va -= vin * ia; *vb -= vin * ib; }  // moving out: stopped
+}
+
 // Below this an error or a rate is exactly zero: keeps subnormals out of the arithmetic
 // (1e-30 rad is no motion at any scale).
 constexpr float kFlush = 1e-30f;
@@ -551,6 +579,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         ++t->integrated;
       }
     }
+    if (prm.limited) limit_swing(prm, dp, f, axes, &a, &b, &va, &vb);
     if (driven) { t->drv[2 * i] = drv[0]; t->drv[2 * i + 1] = drv[1]; t->drv_rate[2 * i] = drv_rate[0]; t->drv_rate[2 * i + 1] = drv_rate[1]; }
     if (a != a0 || b != b0) moved = true;
     t->err[2 * i] = a; t->err[2 * i + 1] = b;

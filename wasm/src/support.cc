@@ -210,6 +210,12 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t j) {
   if ((s = check_range(p.wind, 0.0, 1e3, PDL_FIELD_WIND, j))) return s;
   if ((s = check_range(p.collision_radius, 0.0, 1e3, PDL_FIELD_COLLISION_RADIUS, j))) return s;
   if (p.reserved_ != 0) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_JOINT, j, -1, p.reserved_, 0, 0);
+  for (int c = 0; c < 2; ++c) {
+    const double v = p.limit_swing[c];
+    if (!is_finite(v)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_LIMIT_SWING, j, c, v, 1e-3, kPi);
+    if (v < 1e-3 || v > kPi) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_LIMIT_SWING, j, c, v, 1e-3, kPi);
+  }
+  if ((s = check_rotation(p.limit_rest, PDL_FIELD_LIMIT_REST, j))) return s;
   if ((s = check_enum(p.target_space, 2, PDL_FIELD_TARGET_SPACE, j))) return s;
   if ((s = check_enum(p.kinematic, 2, PDL_FIELD_KINEMATIC, j))) return s;
   return PDL_OK;

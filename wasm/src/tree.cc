@@ -152,6 +152,10 @@ void tree_derive_hot(Tree* t, int32_t j) {
   h.windy = p.wind > 0.0 ? 1 : 0;
   h.radius = float(p.collision_radius);
   h.mask = p.kinematic ? 0u : uint32_t(p.collision_mask);
+  h.limited = !p.kinematic && (p.limit_swing[0] < kPi || p.limit_swing[1] < kPi) ? 1 : 0;
+  h.limit_inv[0] = float(1.0 / p.limit_swing[0]);
+  h.limit_inv[1] = float(1.0 / p.limit_swing[1]);
+  h.limit_rest = qnormalize(Q4{float(p.limit_rest[0]), float(p.limit_rest[1]), float(p.limit_rest[2]), float(p.limit_rest[3])});
 }
 
 void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_JointParams& p) {

@@ -30,7 +30,7 @@ export const FIELD_NAMES = [
   'snapshot', 'snapshot.magic', 'snapshot.version', 'snapshot.checksum', 'snapshot.trees', 'snapshot.treeId',
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
   'maxSubsteps', 'collisionRadius', 'collisionMask', 'collider', 'shape', 'radius', 'halfLength', 'group',
-  'snapshot.colliders',
+  'snapshot.colliders', 'limitSwing', 'limitRest',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -50,10 +50,10 @@ export const WORLD_DEF = {
   maxSubsteps: 40,
 } as const;
 export const JOINT_PARAMS = {
-  size: 80, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
-  targetSpace: 56, kinematic: 60, collisionRadius: 64, collisionMask: 72,
+  size: 128, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
+  targetSpace: 56, kinematic: 60, collisionRadius: 64, collisionMask: 72, limitSwing: 80, limitRest: 96,
 } as const;
-export const JOINT_DEF = { size: 136, offset: 0, tail: 24, params: 48, parent: 128 } as const;
+export const JOINT_DEF = { size: 184, offset: 0, tail: 24, params: 48, parent: 176 } as const;
 export const COLLIDER_DEF = {
   size: 88, position: 0, rotation: 24, radius: 56, halfLength: 64, shape: 72, group: 76, tree: 80, joint: 84,
 } as const;

@@ -204,6 +204,18 @@ export interface JointParams {
    * -1 (or 0xffffffff) is every group, 0 none. A kinematic joint never collides. @default -1
    */
   collisionMask?: number;
+  /**
+   * An anatomical limit, rad, each in [1e-3, π]: the half-angles of an elliptical cone, about the
+   * rest X and Z axes (the two swing angles), that the bar stays in relative to the parent's
+   * output, in both target spaces (`maxAngle` still bounds the error). A push past it is stopped
+   * at its edge (the outward rate is dropped). [π, π]: none. @default [π, π]
+   */
+  limitSwing?: readonly [number, number];
+  /**
+   * The rest local rotation, in the parent's output frame, that the cone is about: the bind pose
+   * (`PendulumRig` sets each bone's). Turn it to offset the cone's axis. @default [0, 0, 0, 1]
+   */
+  limitRest?: Quat;
 }
 
 /** One joint of a new tree. */
@@ -265,6 +277,8 @@ export const DEFAULT_JOINT_PARAMS: Readonly<Required<JointParams>> = Object.free
   kinematic: false,
   collisionRadius: 0,
   collisionMask: -1,
+  limitSwing: Object.freeze([Math.PI, Math.PI]) as readonly [number, number],
+  limitRest: Object.freeze([0, 0, 0, 1]) as Quat,
 });
 
 /** The defaults of the world options. */

@@ -1,4 +1,5 @@
 import { JOINT_PARAMS } from './abi.js';
+import type { Quat } from './types.js';
 import { describe, invalidArgument, PendulaError } from './errors.js';
 import type { JointParams } from './types.js';
 
@@ -69,7 +70,7 @@ export function checkJointIndex(joint: unknown, count: number): asserts joint is
 
 export const PARAM_KEYS = [
   'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'targetSpace', 'kinematic',
-  'collisionRadius', 'collisionMask',
+  'collisionRadius', 'collisionMask', 'limitSwing', 'limitRest',
 ] as const;
 
 const NUMERIC = ['settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'collisionRadius'] as const;
@@ -94,6 +95,14 @@ export function writeJointParams(f64: Float64Array, i32: Int32Array, base: numbe
     if (typeof p.kinematic !== 'boolean') throw invalidArgument(prefix + 'kinematic', 'a boolean', p.kinematic);
     i32[(base + JOINT_PARAMS.kinematic) >> 2] = p.kinematic ? 1 : 0;
   }
+  if (p.limitSwing !== undefined) {
+    checkVector(p.limitSwing, 2, prefix + 'limitSwing');
+    for (let c = 0; c < 2; c++) f64[((base + JOINT_PARAMS.limitSwing) >> 3) + c] = p.limitSwing[c]!;
+  }
+  if (p.limitRest !== undefined) {
+    checkVector(p.limitRest, 4, prefix + 'limitRest');
+    for (let c = 0; c < 4; c++) f64[((base + JOINT_PARAMS.limitRest) >> 3) + c] = p.limitRest[c]!;
+  }
   if (p.collisionMask !== undefined) {
     // 32 bits: -1 or 0xffffffff for every group (a signed or an unsigned reading of the same bits).
     i32[(base + JOINT_PARAMS.collisionMask) >> 2] = integerInRange(p.collisionMask, prefix + 'collisionMask', -(2 ** 31), 2 ** 32 - 1) | 0;
@@ -114,5 +123,7 @@ export function readJointParams(f64: Float64Array, i32: Int32Array, base: number
     kinematic: i32[(base + JOINT_PARAMS.kinematic) >> 2] === 1,
     collisionRadius: f64[(base + JOINT_PARAMS.collisionRadius) >> 3]!,
     collisionMask: i32[(base + JOINT_PARAMS.collisionMask) >> 2]!,
+    limitSwing: [f64[(base + JOINT_PARAMS.limitSwing) >> 3]!, f64[((base + JOINT_PARAMS.limitSwing) >> 3) + 1]!],
+    limitRest: [0, 1, 2, 3].map((c) => f64[((base + JOINT_PARAMS.limitRest) >> 3) + c]!) as unknown as Quat,
   };
 }

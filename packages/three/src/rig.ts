@@ -315,7 +315,8 @@ export class PendulumRig {
           const tail = this.tailOf(b, children.get(b)!, size, s, pb ? barLength[this.jointOfBone.get(pb)! - first[t]!]! : 0, options);
           const bar = Math.hypot(tail[0]!, tail[1]!, tail[2]!);
           barLength.push(bar);
-          const params: JointParams = { ...options.defaults };
+          // The rest pose is the cone of an anatomical limit (limitSwing): its local rotation now.
+        const params: JointParams = { limitRest: [b.quaternion.x, b.quaternion.y, b.quaternion.z, b.quaternion.w], ...options.defaults };
           if (!pb) params.kinematic = options.rootKinematic ?? true;
           else if (bar < pinBelow) {
             params.kinematic = true;         // pinned to its animated local rotation:

@@ -115,6 +115,8 @@ typedef enum pdl_Field {
   PDL_FIELD_SNAPSHOT_COLLIDERS = 65,  /* another collider count (component -1; value: the snapshot's, min = max:
                                          the world's), or collider `component` is another (shape, size,
                                          group or the joint it rides on) */
+  PDL_FIELD_LIMIT_SWING = 66,
+  PDL_FIELD_LIMIT_REST = 67,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -178,7 +180,7 @@ typedef struct pdl_WorldDef {
   int32_t reserved_;  /* 0; set by pdl_DefaultWorldDef */
 } pdl_WorldDef;
 
-/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 80 bytes. */
+/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 128 bytes. */
 typedef struct pdl_JointParams {
   double settling_time; /* Ts, s, in [1e-3, 1e3]. Default 0.5. */
   double damping_ratio; /* zeta, in [1e-3, 1e3]; < 1 underdamped, 1 critical. Default 0.5. */
@@ -194,9 +196,16 @@ typedef struct pdl_JointParams {
   int32_t collision_mask;  /* bit g set: collides with the colliders of group g (0..31). Default -1
                               (every group); 0 collides with nothing. */
   int32_t reserved_;       /* 0; set by pdl_DefaultJointParams */
+  double limit_swing[2];   /* rad, each in [1e-3, pi]: an anatomical limit, the half-angles of an
+                              elliptical cone about the rest X and Z axes (the two swing angles)
+                              that the bar stays in relative to the parent's output (in both target
+                              spaces; maxAngle still bounds the error). pi, pi: none. Default pi, pi. */
+  double limit_rest[4];    /* unit quaternion: the rest local rotation in the parent's output frame
+                              that the cone is about (the bind pose; rotate it to offset the cone's
+                              axis). Default identity. */
 } pdl_JointParams;
 
-/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 136 bytes. */
+/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 184 bytes. */
 typedef struct pdl_JointDef {
   double offset[3];     /* m, position in the parent's frame (a root: in the root transform's frame) */
   double tail[3];       /* m, the pendulum bar in the joint's own frame; length >= 1e-6 */
