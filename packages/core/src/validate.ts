@@ -52,6 +52,9 @@ export function iterationsValue(value: unknown, path: string): number {
 /** Throws unless v is an array-like of n numbers (NaN is left for the core to name). */
 export function checkVector(v: unknown, n: number, path: string): asserts v is ArrayLike<number> {
   const ok = v !== null && typeof v === 'object' && (v as ArrayLike<unknown>).length === n;
+  // A typed array of numbers holds nothing else: no element check (reading a Float64Array's
+  // elements for typeof boxed each one, 48 bytes per call: found by check-scenes.mjs).
+  if (ok && (v instanceof Float64Array || v instanceof Float32Array)) return;
   if (ok) {
     for (let i = 0; i < n; i++) {
       if (typeof (v as ArrayLike<unknown>)[i] !== 'number') throw invalidArgument(`${path}[${i}]`, 'a number', (v as ArrayLike<unknown>)[i]);
