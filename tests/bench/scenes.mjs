@@ -258,9 +258,9 @@ function characterScene() {
 
 /**
  * character-92 with 200 hair joints (10 strands of 20 from the back of the head, inertia 1) and 16
- * body capsules riding on its hips, spine, neck, head, legs, clavicles and arms (group 1). The hair
- * and the character's own secondary chains (ponytail, locks, tail, coat tails) collide with them;
- * the skeleton does not (mask 0), so the body plays its walk exactly.
+ * body capsules riding on its hips, spine, neck, head, legs, clavicles and arms. The hair and the
+ * character's own secondary chains (ponytail, locks, tail, coat tails) collide with them (groups
+ * below); the skeleton does not (mask 0), so the body plays its walk exactly.
  */
 function collidersScene() {
   const F = 120;
@@ -269,13 +269,17 @@ function collidersScene() {
   const body = 54;  // the skeleton's joints come first
   for (let k = 0; k < 10; k++) {
     const a = ((k - 4.5) / 4.5) * 1.2;  // strands across the back of the head
-    chain(joints, motion, 5, [0.08 * Math.sin(a), 0.1, -0.08 * Math.cos(a)], [0.004 * Math.sin(a), -0.03, -0.006], 20,
+    chain(joints, motion, 5, [0.125 * Math.sin(a), 0.1, -0.125 * Math.cos(a)], [0.004 * Math.sin(a), -0.03, -0.006], 20,
       { settlingTime: (i) => 0.8 * 0.97 ** i, dampingRatio: 0.3, inertia: 1, mass: 0.01 },
       (t, i) => [0.02 * s(t + 0.3 * i + k), 0, 0]);
   }
+  // Groups: 1 the limbs and upper body, 2 the head (the hair's roots are on it), 3 the hips and the
+  // lower spine (the tail and coat tails hang from inside them: nothing collides with group 3).
+  // The character's own chains collide with group 1, the hair with groups 1 and 2.
+  const hair = 92;
   joints.forEach((j, i) => {
     if (i < body) j.collisionMask = 0;
-    else { j.collisionMask = 1 << 1; j.collisionRadius = 0.008; }
+    else { j.collisionMask = i < hair ? 1 << 1 : (1 << 1) | (1 << 2); j.collisionRadius = 0.008; }
   });
   // [joint, radius]: capsules along the joint's bar (the head: a sphere about its middle).
   const capsules = [[0, 0.12], [1, 0.12], [2, 0.12], [3, 0.12], [4, 0.06], [5, 0.11], [10, 0.08], [11, 0.06], [13, 0.08],
@@ -288,8 +292,9 @@ function collidersScene() {
     const qn = Math.hypot(...q);
     const rotation = q.map((x) => x / qn);
     const middle = [t[0] / 2, t[1] / 2, t[2] / 2];
-    const options = joint === 5 ? { shape: 'sphere', radius, position: middle, group: 1 }
-      : { shape: 'capsule', radius, halfLength: len / 2, position: middle, rotation, group: 1 };
+    const group = joint === 5 ? 2 : joint <= 1 ? 3 : 1;
+    const options = joint === 5 ? { shape: 'sphere', radius, position: middle, group }
+      : { shape: 'capsule', radius, halfLength: len / 2, position: middle, rotation, group };
     return { tree: 0, joint, options };
   });
   return {
