@@ -16,7 +16,7 @@ export const WORLD_DEFAULTS = Object.freeze({
 export const JOINT_DEFAULTS = Object.freeze({
   settlingTime: 0.5, dampingRatio: 0.5, inertia: 0, mass: 1, weight: 1, maxAngle: Math.PI - 0.01, wind: 1,
   targetSpace: 'world', kinematic: false, collisionRadius: 0, collisionMask: -1, limitSwing: [Math.PI, Math.PI],
-  limitRest: [0, 0, 0, 1],
+  limitRest: [0, 0, 0, 1], twistSettlingTime: 0, twistDampingRatio: 0, limitTwist: [-Math.PI, Math.PI],
 });
 export const COLLIDER_DEFAULTS = Object.freeze({
   shape: 'sphere', radius: 0.1, halfLength: 0, position: [0, 0, 0], rotation: [0, 0, 0, 1], group: 0,

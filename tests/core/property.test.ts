@@ -33,7 +33,9 @@ const tree = fc.integer({ min: 1, max: 200 }).chain((n) => fc.tuple(
   };
 })));
 
-const pushes = fc.array(fc.record({ joint: fc.nat(), d: vec(1.5), duration: fc.constantFrom(0, 0, 0.1) }), { maxLength: 6 });
+const pushes = fc.array(fc.record({
+  joint: fc.nat(), d: vec(1.5), duration: fc.constantFrom(0, 0, 0.1), twist: fc.double({ min: -Math.PI, max: Math.PI, noNaN: true }),
+}), { maxLength: 6 });
 const steps = fc.array(fc.double({ min: 1e-4, max: 1, noNaN: true }), { minLength: 1, maxLength: 12 });
 
 describe('properties', () => {
@@ -46,7 +48,7 @@ describe('properties', () => {
           const t = world.addTree({ joints, rootPosition: [1, 2, 3] });
           const maxAngle = joints.map((j) => j.maxAngle!);
           const check = (): void => {
-            for (const v of [t.outputRotations, t.tailPositions, t.jointPositions, t.errors, t.rates, t.targetPositions]) {
+            for (const v of [t.outputRotations, t.tailPositions, t.jointPositions, t.errors, t.rates, t.targetPositions, t.twists]) {
               if (!finite(v)) throw new Error('a non-finite output');
             }
             const e = t.errors;
@@ -56,7 +58,7 @@ describe('properties', () => {
           };
           for (const [k, dt] of dts.entries()) {
             const h = hits[k];
-            if (h) t.perturb(h.joint % t.jointCount, h.d, { duration: h.duration });
+            if (h) t.perturb(h.joint % t.jointCount, h.d, { duration: h.duration, twist: h.twist });
             world.step(dt);
             check();
           }

@@ -215,7 +215,7 @@ inline void ParseJoint(Reader& r, pdl_JointDef* j) {
   for (int c = 0; c < 3; ++c) j->tail[c] = r.Num(5 + c, "tail");
   pdl_JointParams& p = j->params;
   r.KeyValues(8, "joint", "settlingTime, dampingRatio, inertia, mass, weight, maxAngle, wind, targetSpace, kinematic, "
-              "collisionRadius, collisionMask, limitSwing, limitRest",
+              "collisionRadius, collisionMask, limitSwing, limitRest, twistSettlingTime, twistDampingRatio, limitTwist",
               [&](const char* k, char* v) {
     if (!std::strcmp(k, "settlingTime")) p.settling_time = r.Num(v, k);
     else if (!std::strcmp(k, "dampingRatio")) p.damping_ratio = r.Num(v, k);
@@ -230,6 +230,9 @@ inline void ParseJoint(Reader& r, pdl_JointDef* j) {
     else if (!std::strcmp(k, "collisionMask")) p.collision_mask = int32_t(uint32_t(int64_t(r.Int(v, k, INT32_MIN, UINT32_MAX))));
     else if (!std::strcmp(k, "limitSwing")) r.Numbers(k, v, p.limit_swing, 2);
     else if (!std::strcmp(k, "limitRest")) r.Numbers(k, v, p.limit_rest, 4);
+    else if (!std::strcmp(k, "twistSettlingTime")) p.twist_settling_time = r.Num(v, k);
+    else if (!std::strcmp(k, "twistDampingRatio")) p.twist_damping_ratio = r.Num(v, k);
+    else if (!std::strcmp(k, "limitTwist")) r.Numbers(k, v, p.limit_twist, 2);
     else return false;
     return true;
   });

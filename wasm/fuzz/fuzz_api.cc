@@ -58,9 +58,10 @@ void check_tree(pdl_TreeId t) {
   if (pdl_Tree_UpdateTargets(t) != PDL_OK) __builtin_trap();  // (on demand)
   const float* views[] = {pdl_Tree_GetView(t, PDL_VIEW_OUTPUT_ROTATIONS), pdl_Tree_GetView(t, PDL_VIEW_TAIL_POSITIONS),
                           pdl_Tree_GetView(t, PDL_VIEW_JOINT_POSITIONS), pdl_Tree_GetView(t, PDL_VIEW_ERRORS),
-                          pdl_Tree_GetView(t, PDL_VIEW_RATES), pdl_Tree_GetView(t, PDL_VIEW_TARGET_POSITIONS)};
-  const int per[] = {4, 3, 3, 2, 2, 3};
-  for (int v = 0; v < 6; ++v) {
+                          pdl_Tree_GetView(t, PDL_VIEW_RATES), pdl_Tree_GetView(t, PDL_VIEW_TARGET_POSITIONS),
+                          pdl_Tree_GetView(t, PDL_VIEW_TWISTS)};
+  const int per[] = {4, 3, 3, 2, 2, 3, 2};
+  for (int v = 0; v < 7; ++v) {
     if (!views[v]) __builtin_trap();
     for (int32_t i = 0; i < per[v] * n; ++i)
       if (!isfinite(views[v][i])) __builtin_trap();
@@ -123,7 +124,11 @@ void run(Input& in) {
       case 3: pdl_Tree_Destroy(trees[in.small(kTrees)]); break;
       case 4: {
         for (int c = 0; c < 3; ++c) v[c] = in.number();
-        pdl_Tree_Perturb(trees[in.small(kTrees)], in.small(30) - 2, v, in.byte() & 1 ? in.number() : 0.0);
+        const pdl_TreeId pt = trees[in.small(kTrees)];
+        const int32_t pj = in.small(30) - 2;
+        const double pd = in.byte() & 1 ? in.number() : 0.0;
+        pdl_Tree_Perturb(pt, pj, v, pd);
+        if (in.byte() & 1) pdl_Tree_PerturbTwist(pt, pj, in.number(), pd);
         break;
       }
       case 5: {
@@ -132,9 +137,11 @@ void run(Input& in) {
         pdl_JointParams p;
         pdl_DefaultJointParams(&p);
         pdl_Tree_GetJointParams(t, j, &p);
-        switch (in.small(7)) {
+        switch (in.small(9)) {
           case 5: p.limit_swing[in.small(2)] = in.number(); break;
           case 6: for (double& q : p.limit_rest) q = in.number(); break;
+          case 7: p.limit_twist[in.small(2)] = in.number(); break;
+          case 8: p.twist_settling_time = in.number(); break;
           case 0: p.settling_time = in.number(); break;
           case 1: p.damping_ratio = in.number(); break;
           case 2: p.target_space = in.small(3); break;

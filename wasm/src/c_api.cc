@@ -112,6 +112,10 @@ PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* 
   p->limit_swing[0] = p->limit_swing[1] = kPi;
   p->limit_rest[0] = p->limit_rest[1] = p->limit_rest[2] = 0.0;
   p->limit_rest[3] = 1.0;
+  p->twist_settling_time = 0.0;
+  p->twist_damping_ratio = 0.0;
+  p->limit_twist[0] = -kPi;
+  p->limit_twist[1] = kPi;
 }
 
 PDL_EXPORT(pdl_DefaultJointDef) void pdl_DefaultJointDef(pdl_JointDef* d) {
@@ -356,6 +360,25 @@ pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displace
     const double sum = double(left[c]) + displacement[c];
     left[c] = float(sum > kLengthLimit ? kLengthLimit : sum < -kLengthLimit ? -kLengthLimit : sum);
   }
+  t->pushing = 1;
+  if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);
+  t->awake = 1;
+  return ok();
+}
+
+PDL_EXPORT(pdl_Tree_PerturbTwist)
+pdl_Status pdl_Tree_PerturbTwist(pdl_TreeId id, int32_t joint, double angle, double duration) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  if (joint < 0 || joint >= t->count)
+    return fail(PDL_ERR_UNKNOWN_JOINT, PDL_FIELD_JOINT, joint, -1, joint, 0, t->count - 1);
+  if (!is_finite(angle)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_TWIST, joint, -1, angle, -kPi, kPi);
+  if (abs_d(angle) > kPi) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TWIST, joint, -1, angle, -kPi, kPi);
+  if (!is_finite(duration)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
+  if (duration < 0.0 || duration > 60.0)
+    return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_DURATION, joint, -1, duration, 0, 60);
+  const double sum = double(t->twist_left[joint]) + angle;  // under way: add up, saturating
+  t->twist_left[joint] = float(sum > 2.0 * kPi ? 2.0 * kPi : sum < -2.0 * kPi ? -2.0 * kPi : sum);
   t->pushing = 1;
   if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);
   t->awake = 1;

@@ -45,7 +45,7 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
 pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit);
 pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint);
 
-// What the step reads of a joint's parameters, in 52 bytes (pdl_JointParams is 128, in double):
+// What the step reads of a joint's parameters, in 60 bytes (pdl_JointParams is 160, in double):
 // the same values, converted once.
 struct JointHot {
   float max_angle;      // float(max_angle)
@@ -58,6 +58,7 @@ struct JointHot {
   float radius;         // float(collision_radius)
   uint32_t mask;        // collision_mask, 0 for a kinematic joint (it does not collide)
   uint8_t limited;      // a swing limit: limit_swing below pi (and not kinematic)
+  float twist_min, twist_max;  // float(limit_twist)
   float limit_inv[2];   // 1 / limit_swing, 1/rad
   Q4 limit_rest;        // float(limit_rest), normalised
 };
@@ -96,6 +97,7 @@ struct Tree {
   uint32_t collide_mask;      // the groups some free joint collides with (OR of hot[].mask)
   float min_radius;           // the smallest collision radius of a joint that collides, m
   int32_t contacts;           // joints in contact during the last step (the most at any substep)
+  int32_t twist_pushed;       // take_pushes left twist hits for the next forward pass
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root
@@ -125,6 +127,12 @@ struct Tree {
   float* drv;               // 2n, rad: the part of err that the parent's motion drove (father
                             //     pursuit, coupling 'tree'); err - drv is the joint's own response
   float* drv_rate;          // 2n, rad/s: its part of rate
+  float* twist;             // 2n, the twist about the bar's axis (rad) and its rate (rad/s)
+  float* twist_left;        // n, twist still to apply, rad (spread over push_time as push_left)
+  float* twist_hit;         // n, this substep's share of it (read by the next forward pass)
+  double* w0t;              // n, rad/s, the twist's natural frequency
+  Transition* phit;         // n, its exact transition, cached for phit_h
+  float* phit_h;            // n
   float* push_left;         // 3n, displacement of the mass point still to apply, m
   float* push_time;         // n, s over which push_left is spread (0: at the next substep)
   float* memory;            // 3n, mass point at the end of the last step (inertia), m

@@ -20,6 +20,7 @@ constexpr double kInf = __builtin_inf();
 
 inline bool is_finite(double x) { return x - x == 0.0; }  // false for NaN and +-Inf
 inline double abs_d(double x) { return x < 0.0 ? -x : x; }
+inline float abs_f(float x) { return x < 0.f ? -x : x; }
 inline double sqrt_d(double x) { return __builtin_sqrt(x); }  // correctly rounded everywhere
 inline float sqrt_f(float x) { return __builtin_sqrtf(x); }
 inline double floor_d(double x) { return __builtin_floor(x); }  // exact everywhere

@@ -46,6 +46,14 @@ double free_settle_time(const Tree* t, int32_t joint, double band) {
     const double s = joint_settle_time(t->w0[i], t->params[i].damping_ratio, t->params[i].settling_time,
                                        t->err + 2 * i, t->rate + 2 * i, band);
     if (!(s <= worst)) worst = s;  // (NaN wins)
+    const float* w = t->twist + 2 * i;
+    if (w[0] != 0.f || w[1] != 0.f) {  // the twist: a 1D response of its own
+      const pdl_JointParams& p = t->params[i];
+      const float e[2] = {w[0], 0.f}, v[2] = {w[1], 0.f};
+      const double st = joint_settle_time(t->w0t[i], p.twist_damping_ratio > 0.0 ? p.twist_damping_ratio : p.damping_ratio,
+                                          p.twist_settling_time > 0.0 ? p.twist_settling_time : p.settling_time, e, v, band);
+      if (!(st <= worst)) worst = st;
+    }
   }
   return worst;
 }
@@ -57,6 +65,8 @@ float largest_error(const Tree* t, int32_t joint) {
     const float* e = t->err + 2 * i;
     const float m = sqrt_f(e[0] * e[0] + e[1] * e[1]);
     if (!(m <= worst)) worst = m;  // (NaN wins: never settled)
+    const float tw = abs_f(t->twist[2 * i]);
+    if (!(tw <= worst)) worst = tw;
   }
   return worst;
 }
@@ -75,8 +85,8 @@ namespace {
 // Every error, rate, driven part and the peak are finite.
 bool finite_state(const Tree* t) {
   if (!is_finite(t->peak)) return false;
-  for (int32_t i = 0; i < 2 * t->count; ++i)  // (a sum of four floats in double cannot overflow)
-    if (!is_finite(double(t->err[i]) + t->rate[i] + t->drv[i] + t->drv_rate[i])) return false;
+  for (int32_t i = 0; i < 2 * t->count; ++i)  // (a sum of five floats in double cannot overflow)
+    if (!is_finite(double(t->err[i]) + t->rate[i] + t->drv[i] + t->drv_rate[i] + t->twist[i])) return false;
   return true;
 }
 
@@ -100,7 +110,8 @@ double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
   const Wind calm{{0.f, 0.f, 0.f}, 0.0, 0.0, 0.0, 0};
   double left = 0.0;  // the longest push still to come, s
   for (int32_t i = 0; i < c->count; ++i)
-    if (c->push_left[3 * i] != 0.f || c->push_left[3 * i + 1] != 0.f || c->push_left[3 * i + 2] != 0.f)
+    if (c->push_left[3 * i] != 0.f || c->push_left[3 * i + 1] != 0.f || c->push_left[3 * i + 2] != 0.f ||
+        c->twist_left[i] != 0.f)
       if (double(c->push_time[i]) > left) left = double(c->push_time[i]);
   const double span = left + double(c->deadline) - (push_pending ? 0.0 : double(c->quiet));
   int32_t steps = int32_t(span * 240.0) + 2;

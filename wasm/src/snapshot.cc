@@ -16,9 +16,9 @@
 //     104 f64 wind strength, gustiness, gust frequency  128 i32 stats[6]
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
 //   per tree: 112 bytes of scalars (root and previous root transforms, iterations, aggregate,
-//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (128), w0 (8)
-//     and 44 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
-//     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4).
+//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (160), w0 (8)
+//     and 47 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
+//     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1).
 //   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
 //     f64 radius, half length, position[3], rotation[4] (as last set), the world position at the
 //     end of the last step[3]; f32 that rotation[4]; i32 fresh; u32 0.
@@ -62,7 +62,7 @@ constexpr FloatArray kArrays[] = {
     {&Tree::push_time, 1, kValue},   {&Tree::memory, 3, kValue},      {&Tree::last_input, 4, kAny},
     {&Tree::local_in, 4, kAny},      {&Tree::local_out, 4, kFinite},  {&Tree::tail_pos, 3, kValue},
     {&Tree::joint_pos, 3, kValue},   {&Tree::target_pos, 3, kValue},  {&Tree::anim_rot, 4, kRotation},
-    {&Tree::dev_rot, 4, kRotation},
+    {&Tree::dev_rot, 4, kRotation},  {&Tree::twist, 2, kValue},      {&Tree::twist_left, 1, kValue},
 };
 constexpr size_t floats_per_joint() {
   size_t n = 0;
@@ -70,9 +70,9 @@ constexpr size_t floats_per_joint() {
   return n;
 }
 constexpr size_t kFloatsPerJoint = floats_per_joint();
-static_assert(kFloatsPerJoint == 44, "the layout in the comment above");
+static_assert(kFloatsPerJoint == 47, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
-static_assert(sizeof(pdl_JointParams) == 128, "the snapshot stores pdl_JointParams raw");
+static_assert(sizeof(pdl_JointParams) == 160, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
 
 // The index of a collider's tree in its world (-1: a world collider).
@@ -319,6 +319,13 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
           if (sqrt_d(ea * ea + eb * eb) > p.max_angle + 1e-4) return bad_state(k, j);
         }
         if (a.member == &Tree::push_time && !(float_at(at, 0) >= 0.f && float_at(at, 0) <= 60.f)) return bad_state(k, j);
+        if (a.member == &Tree::twist_left && !(abs_d(double(float_at(at, 0))) <= 2.0 * kPi + 1e-5)) return bad_state(k, j);
+        if (a.member == &Tree::twist) {  // within the joint's twist range
+          pdl_JointParams p;
+          memcpy(&p, params + sizeof(pdl_JointParams) * size_t(j), sizeof p);
+          const double tw = float_at(at, 0);
+          if (!(tw >= p.limit_twist[0] - 1e-5 && tw <= p.limit_twist[1] + 1e-5)) return bad_state(k, j);
+        }
         if (a.member == &Tree::push_left)
           for (int c = 0; c < 3; ++c)
             if (abs_d(double(float_at(at, size_t(c)))) > kLengthLimit) return bad_state(k, j);
@@ -477,7 +484,11 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     memcpy(t->params, r.take(sizeof(pdl_JointParams) * n), sizeof(pdl_JointParams) * n);
     memcpy(t->w0, r.take(sizeof(double) * n), sizeof(double) * n);
     for (size_t j = 0; j < n; ++j) {
-      t->phi_h[j] = t->verlet_h[j] = t->phif_h[j] = 0.f;
+      t->phi_h[j] = t->verlet_h[j] = t->phif_h[j] = t->phit_h[j] = 0.f;
+      const pdl_JointParams& p = t->params[j];  // the twist's frequency, as tree_set_params makes it
+      t->w0t[j] = natural_frequency(p.twist_settling_time > 0.0 ? p.twist_settling_time : p.settling_time,
+                                    p.twist_damping_ratio > 0.0 ? p.twist_damping_ratio : p.damping_ratio,
+                                    w->def.settling == PDL_SETTLING_PAPER, w->def.tolerance);
       tree_derive_hot(t, int32_t(j));
     }
     tree_update_flags(t, w->def);

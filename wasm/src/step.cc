@@ -99,6 +99,14 @@ inline const Transition& own_transition(Tree* t, int32_t i, float h) {
   }
   return t->phi[i];
 }
+inline const Transition& twist_transition(Tree* t, int32_t i, float h) {
+  if (t->phit_h[i] != h) {
+    const pdl_JointParams& p = t->params[i];
+    t->phit[i] = exact_transition(t->w0t[i], p.twist_damping_ratio > 0.0 ? p.twist_damping_ratio : p.damping_ratio, h);
+    t->phit_h[i] = h;
+  }
+  return t->phit[i];
+}
 inline const Transition& follow_transition(Tree* t, int32_t i, float h) {
   if (t->phif_h[i] != h) {
     t->phif[i] = exact_transition(t->wf[i], 1.0, h);
@@ -293,19 +301,38 @@ inline JointSwing joint_swing(const float* axes, float a, float b) {
 // anchor `anchor`: shared by the pre-pose and the forward pass, so that the same inputs give
 // the same bits in both.
 // `local` receives the swing's local rotation (identity for a zero error).
-inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b, Q4* dev, V3* tip,
+// The twist tw about the bar's rest axis (Y of the joint's rest frame, in the joint's frame).
+inline Q4 twist_of(const float* axes, float tw) {
+  double sd, cd;
+  sincos_d(0.5 * double(tw), &sd, &cd);  // (pmath's: the same bits everywhere)
+  const float sh = float(sd), ch = float(cd);
+  return Q4{axes[3] * sh, axes[4] * sh, axes[5] * sh, ch};
+}
+
+// The local rotation of swing (a, b) then twist tw (about the bar, which the twist leaves alone).
+inline Q4 joint_local(const float* axes, float a, float b, float tw) {
+  const Q4 s = a == 0.f && b == 0.f ? qidentity() : joint_swing(axes, a, b).local;
+  return tw == 0.f ? s : qmul(s, twist_of(axes, tw));
+}
+
+inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b, float tw, Q4* dev, V3* tip,
                     Q4* local) {
   const float* axes = t->axes + 9 * i;
   if (a == 0.f && b == 0.f) {
-    *dev = f;
     *tip = add(anchor, mul(qrot(f, vload(axes + 3)), t->tail_length[i]));
-    *local = qidentity();
+    if (tw == 0.f) {
+      *dev = f;
+      *local = qidentity();
+    } else {
+      *local = twist_of(axes, tw);
+      *dev = qmul(f, *local);
+    }
     return;
   }
   const JointSwing js = joint_swing(axes, a, b);
-  *dev = qmul(f, js.local);
+  *local = tw == 0.f ? js.local : qmul(js.local, twist_of(axes, tw));
+  *dev = qmul(f, *local);
   *tip = add(anchor, mul(qrot(f, js.bar), t->tail_length[i]));
-  *local = js.local;
 }
 
 // A point relative to the root, in world space: the root position is kept in double, so that
@@ -341,7 +368,7 @@ void pre_pose(Tree* t, bool hold, const float* input) {
     const Q4 f = prm.parent_space ? qmul(dp, q) : w;
     Q4 dev, local;
     V3 b1;
-    deviate(t, i, f, anchor, t->err[2 * i], t->err[2 * i + 1], &dev, &b1, &local);
+    deviate(t, i, f, anchor, t->err[2 * i], t->err[2 * i + 1], t->twist[2 * i], &dev, &b1, &local);
     qstore(t->anim_rot + 4 * i, w);
     qstore(t->pre_rot + 4 * i, dev);
     vstore(t->pre_pos + 3 * i, anchor);
@@ -373,26 +400,34 @@ void reuse_pose(Tree* t) {
 // This substep's share of each joint's push, spread over its duration; whether there is any.
 bool take_pushes(Tree* t, float h) {
   if (!t->pushing) return false;  // (the hits are read only when this returns true)
-  bool any = false, left_over = false;
+  bool any = false, left_over = false, twisted = false;
   for (int32_t i = 0; i < t->count; ++i) {
     float* left = t->push_left + 3 * i;
     float* hit = t->hit + 3 * i;
-    if (is_zero3(left)) { hit[0] = hit[1] = hit[2] = 0.f; continue; }
+    float& tleft = t->twist_left[i];
+    float& thit = t->twist_hit[i];
+    if (is_zero3(left) && tleft == 0.f) { hit[0] = hit[1] = hit[2] = 0.f; thit = 0.f; continue; }
     float& time = t->push_time[i];
     if (time > h) {
       const float k = h / time;
       for (int c = 0; c < 3; ++c) { hit[c] = left[c] * k; left[c] -= hit[c]; }
+      thit = tleft * k;
+      tleft -= thit;
       time -= h;
     } else {
       for (int c = 0; c < 3; ++c) { hit[c] = left[c]; left[c] = 0.f; }
+      thit = tleft;
+      tleft = 0.f;
       time = 0.f;
     }
-    if (t->hot[i].kinematic) hit[0] = hit[1] = hit[2] = 0.f;  // absorbed
+    if (t->hot[i].kinematic) { hit[0] = hit[1] = hit[2] = 0.f; thit = 0.f; }  // absorbed
     any = any || !is_zero3(hit);
-    left_over = left_over || !is_zero3(left);
+    twisted = twisted || thit != 0.f;
+    left_over = left_over || !is_zero3(left) || tleft != 0.f;
   }
   t->pushing = left_over ? 1 : 0;
-  return any;
+  t->twist_pushed = twisted ? 1 : 0;
+  return any || twisted;
 }
 
 // 2. Son pursuit. hits[i]: the displacement of joint i's own mass point (3n), or null.
@@ -580,6 +615,26 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
       }
     }
     if (prm.limited) limit_swing(prm, dp, f, axes, &a, &b, &va, &vb);
+    // The twist about the bar: a jump where take_pushes left one, then its own damped spring.
+    const float tw0 = t->twist[2 * i];
+    float tw = tw0, tv = t->twist[2 * i + 1];
+    if (prm.kinematic) {
+      tw = tv = 0.f;
+    } else {
+      if (t->twist_pushed) tw += t->twist_hit[i];
+      if (advance && (tw != 0.f || tv != 0.f)) {
+        const Transition& m = twist_transition(t, i, h);
+        const float tw1 = m.p00 * tw + m.p01 * tv, tv1 = m.p10 * tw + m.p11 * tv;
+        tw = flush(tw1);
+        tv = flush(tv1);
+      }
+      if (tw < prm.twist_min) { tw = prm.twist_min; if (tv < 0.f) tv = 0.f; }  // its range: an inelastic stop
+      if (tw > prm.twist_max) { tw = prm.twist_max; if (tv > 0.f) tv = 0.f; }
+    }
+    if (tw != tw0) moved = true;
+    t->twist[2 * i] = tw;
+    t->twist[2 * i + 1] = tv;
+    if (abs_f(tw) > t->peak) t->peak = abs_f(tw);
     if (driven) { t->drv[2 * i] = drv[0]; t->drv[2 * i + 1] = drv[1]; t->drv_rate[2 * i] = drv_rate[0]; t->drv_rate[2 * i + 1] = drv_rate[1]; }
     if (a != a0 || b != b0) moved = true;
     t->err[2 * i] = a; t->err[2 * i + 1] = b;
@@ -587,12 +642,12 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     const float mag2 = a * a + b * b;
     if (mag2 > t->peak * t->peak) t->peak = sqrt_f(mag2);
 
-    const bool zero = a == 0.f && b == 0.f;
+    const bool zero = a == 0.f && b == 0.f && tw == 0.f;
     Q4 dev, local;
     V3 tip;
     bool have_local = true;
     if (moved) {
-      deviate(t, i, f, anchor, a, b, &dev, &tip, &local);
+      deviate(t, i, f, anchor, a, b, tw, &dev, &tip, &local);
     } else {  // the pre-pose's frame and mass point, as they are
       dev = qload(t->pre_rot + 4 * i);
       tip = vload(t->mass + 3 * i);
@@ -617,7 +672,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
       if (zero && finite) { out[0] = in[0]; out[1] = in[1]; out[2] = in[2]; out[3] = in[3]; }
       else {
         const Q4 qn = parent_space ? q : qnormalize(qload(in));
-        if (!have_local) local = joint_swing(axes, a, b).local;
+        if (!have_local) local = joint_local(axes, a, b, tw);
         qstore(out, zero ? qn : qmul(qn, local));
       }
     } else {
@@ -626,6 +681,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     world_point(r, anchor, t->joint_pos + 3 * i);
     world_point(r, tip, t->tail_pos + 3 * i);
   }
+  t->twist_pushed = 0;  // the twist hits are in twist[] now
 }
 
 // The positions that pushes aim at (iterations > 1): the mass point plus the push.
@@ -670,11 +726,14 @@ bool try_sleep(Tree* t) {
     // (Written so that NaN compares as not settled: a broken state must never snap to rest.)
     if (!(e[0] * e[0] + e[1] * e[1] <= kSleepAngle * kSleepAngle)) return false;
     if (!(v[0] * v[0] + v[1] * v[1] <= lim * lim)) return false;
+    const float* w = t->twist + 2 * i;
+    if (!(abs_f(w[0]) <= kSleepAngle) || !(abs_f(w[1]) <= kSleepAngle * float(t->w0t[i]))) return false;
   }
   memset(t->err, 0, sizeof(float) * 2 * size_t(t->count));
   memset(t->rate, 0, sizeof(float) * 2 * size_t(t->count));
   memset(t->drv, 0, sizeof(float) * 2 * size_t(t->count));
   memset(t->drv_rate, 0, sizeof(float) * 2 * size_t(t->count));
+  memset(t->twist, 0, sizeof(float) * 2 * size_t(t->count));
   t->awake = 0;
   t->peak = 0.f;
   return true;
@@ -750,6 +809,8 @@ bool tree_has_pushes(const Tree* t) {
   if (!t->pushing) return false;
   for (int32_t i = 0; i < 3 * t->count; ++i)
     if (t->push_left[i] != 0.f) return true;
+  for (int32_t i = 0; i < t->count; ++i)
+    if (t->twist_left[i] != 0.f) return true;
   return false;
 }
 
@@ -1001,6 +1062,7 @@ bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double m
   float* e = t->err + 2 * j;
   float* v = t->rate + 2 * j;
   t->drv[2 * j] = t->drv[2 * j + 1] = t->drv_rate[2 * j] = t->drv_rate[2 * j + 1] = 0.f;  // all its own now
+  t->twist[2 * j] = t->twist[2 * j + 1] = 0.f;  // (the twist is not carried into the new frame)
   if (kinematic) {
     e[0] = e[1] = v[0] = v[1] = 0.f;
   } else {

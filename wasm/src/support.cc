@@ -216,6 +216,15 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t j) {
     if (v < 1e-3 || v > kPi) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_LIMIT_SWING, j, c, v, 1e-3, kPi);
   }
   if ((s = check_rotation(p.limit_rest, PDL_FIELD_LIMIT_REST, j))) return s;
+  if (p.twist_settling_time != 0.0 && (s = check_range(p.twist_settling_time, 1e-3, 1e3, PDL_FIELD_TWIST_SETTLING_TIME, j))) return s;
+  if (p.twist_damping_ratio != 0.0 && (s = check_range(p.twist_damping_ratio, 1e-3, 1e3, PDL_FIELD_TWIST_DAMPING_RATIO, j))) return s;
+  for (int c = 0; c < 2; ++c) {
+    const double v = p.limit_twist[c];
+    if (!is_finite(v)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_LIMIT_TWIST, j, c, v, -kPi, kPi);
+    if (v < -kPi || v > kPi) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_LIMIT_TWIST, j, c, v, -kPi, kPi);
+  }
+  if (p.limit_twist[0] > p.limit_twist[1])
+    return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_LIMIT_TWIST, j, 0, p.limit_twist[0], -kPi, p.limit_twist[1]);
   if ((s = check_enum(p.target_space, 2, PDL_FIELD_TARGET_SPACE, j))) return s;
   if ((s = check_enum(p.kinematic, 2, PDL_FIELD_KINEMATIC, j))) return s;
   return PDL_OK;

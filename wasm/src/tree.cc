@@ -41,6 +41,12 @@ void carve(Tree* t, Carver& c) {
   c.take(t->rate, 2 * n);
   c.take(t->drv, 2 * n);
   c.take(t->drv_rate, 2 * n);
+  c.take(t->twist, 2 * n);
+  c.take(t->twist_left, n);
+  c.take(t->twist_hit, n);
+  c.take(t->w0t, n);
+  c.take(t->phit, n);
+  c.take(t->phit_h, n);
   c.take(t->push_left, 3 * n);
   c.take(t->push_time, n);
   c.take(t->memory, 3 * n);
@@ -155,6 +161,8 @@ void tree_derive_hot(Tree* t, int32_t j) {
   h.limited = !p.kinematic && (p.limit_swing[0] < kPi || p.limit_swing[1] < kPi) ? 1 : 0;
   h.limit_inv[0] = float(1.0 / p.limit_swing[0]);
   h.limit_inv[1] = float(1.0 / p.limit_swing[1]);
+  h.twist_min = float(p.limit_twist[0]);
+  h.twist_max = float(p.limit_twist[1]);
   h.limit_rest = qnormalize(Q4{float(p.limit_rest[0]), float(p.limit_rest[1]), float(p.limit_rest[2]), float(p.limit_rest[3])});
 }
 
@@ -163,6 +171,10 @@ void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_Joint
   tree_derive_hot(t, j);
   t->w0[j] = natural_frequency(p.settling_time, p.damping_ratio,
                                wd.settling == PDL_SETTLING_PAPER, wd.tolerance);
+  t->w0t[j] = natural_frequency(p.twist_settling_time > 0.0 ? p.twist_settling_time : p.settling_time,
+                                p.twist_damping_ratio > 0.0 ? p.twist_damping_ratio : p.damping_ratio,
+                                wd.settling == PDL_SETTLING_PAPER, wd.tolerance);
+  t->phit_h[j] = 0.f;
   t->phi_h[j] = 0.f;     // the transition is rebuilt at the next step
   t->pose_valid = 0;
   t->verlet_h[j] = 0.f;
@@ -213,6 +225,7 @@ float* tree_view(Tree* t, int32_t view) {
     case PDL_VIEW_ERRORS: return t->err;
     case PDL_VIEW_RATES: return t->rate;
     case PDL_VIEW_TARGET_POSITIONS: return t->target_pos;
+    case PDL_VIEW_TWISTS: return t->twist;
     default: return nullptr;
   }
 }

@@ -30,7 +30,7 @@ export const FIELD_NAMES = [
   'snapshot', 'snapshot.magic', 'snapshot.version', 'snapshot.checksum', 'snapshot.trees', 'snapshot.treeId',
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
   'maxSubsteps', 'collisionRadius', 'collisionMask', 'collider', 'shape', 'radius', 'halfLength', 'group',
-  'snapshot.colliders', 'limitSwing', 'limitRest',
+  'snapshot.colliders', 'limitSwing', 'limitRest', 'twistSettlingTime', 'twistDampingRatio', 'limitTwist', 'twist',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -42,6 +42,7 @@ export enum View {
   Errors = 4,
   Rates = 5,
   TargetPositions = 6,
+  Twists = 7,
 }
 
 /** Byte layouts, checked against `pdl_SizeOf` at load. */
@@ -50,10 +51,11 @@ export const WORLD_DEF = {
   maxSubsteps: 40,
 } as const;
 export const JOINT_PARAMS = {
-  size: 128, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
+  size: 160, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
   targetSpace: 56, kinematic: 60, collisionRadius: 64, collisionMask: 72, limitSwing: 80, limitRest: 96,
+  twistSettlingTime: 128, twistDampingRatio: 136, limitTwist: 144,
 } as const;
-export const JOINT_DEF = { size: 184, offset: 0, tail: 24, params: 48, parent: 176 } as const;
+export const JOINT_DEF = { size: 216, offset: 0, tail: 24, params: 48, parent: 208 } as const;
 export const COLLIDER_DEF = {
   size: 88, position: 0, rotation: 24, radius: 56, halfLength: 64, shape: 72, group: 76, tree: 80, joint: 84,
 } as const;
@@ -105,6 +107,7 @@ export interface Exports {
   pdl_Tree_JointCount(tree: number): number;
   pdl_Tree_SetRootTransform(tree: number, position: Ptr, rotation: Ptr): Status;
   pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr, duration: number): Status;
+  pdl_Tree_PerturbTwist(tree: number, joint: number, angle: number, duration: number): Status;
   pdl_Tree_Teleport(tree: number, position: Ptr, rotation: Ptr): Status;
   pdl_Tree_SetOptions(tree: number, iterations: number, aggregate: number): Status;
   pdl_Tree_SettleTime(tree: number, joint: number): number;

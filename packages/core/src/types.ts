@@ -110,6 +110,11 @@ export interface PerturbOptions {
    * @default 0
    */
   duration?: number;
+  /**
+   * A twist of the joint's bar about its own axis, rad, within ±π, spread like the displacement
+   * (twists under way add up, saturating at ±2π). @default 0
+   */
+  twist?: number;
 }
 
 /** Work done by the last `world.step()`, for tests and profiling. */
@@ -216,6 +221,16 @@ export interface JointParams {
    * (`PendulumRig` sets each bone's). Turn it to offset the cone's axis. @default [0, 0, 0, 1]
    */
   limitRest?: Quat;
+  /**
+   * The twist's settling time, s, in [1e-3, 1e3], or 0 for the swing's `settlingTime`. The twist is
+   * a third degree of freedom about the bar's own axis, pushed by `perturb(..., { twist })` and by
+   * the adapter's off-axis hits. @default 0
+   */
+  twistSettlingTime?: number;
+  /** The twist's damping ratio, in [1e-3, 1e3], or 0 for the swing's. @default 0 */
+  twistDampingRatio?: number;
+  /** The twist's range [min, max], rad, within [-π, π]: an inelastic stop. @default [-π, π] */
+  limitTwist?: readonly [number, number];
 }
 
 /** One joint of a new tree. */
@@ -279,6 +294,9 @@ export const DEFAULT_JOINT_PARAMS: Readonly<Required<JointParams>> = Object.free
   collisionMask: -1,
   limitSwing: Object.freeze([Math.PI, Math.PI]) as readonly [number, number],
   limitRest: Object.freeze([0, 0, 0, 1]) as Quat,
+  twistSettlingTime: 0,
+  twistDampingRatio: 0,
+  limitTwist: Object.freeze([-Math.PI, Math.PI]) as readonly [number, number],
 });
 
 /** The defaults of the world options. */

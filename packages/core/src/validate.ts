@@ -73,10 +73,13 @@ export function checkJointIndex(joint: unknown, count: number): asserts joint is
 
 export const PARAM_KEYS = [
   'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'targetSpace', 'kinematic',
-  'collisionRadius', 'collisionMask', 'limitSwing', 'limitRest',
+  'collisionRadius', 'collisionMask', 'limitSwing', 'limitRest', 'twistSettlingTime', 'twistDampingRatio', 'limitTwist',
 ] as const;
 
-const NUMERIC = ['settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'collisionRadius'] as const;
+const NUMERIC = [
+  'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'collisionRadius', 'twistSettlingTime',
+  'twistDampingRatio',
+] as const;
 
 /**
  * Writes the given fields of p over a pdl_JointParams at byte address base (prefilled with the
@@ -101,6 +104,10 @@ export function writeJointParams(f64: Float64Array, i32: Int32Array, base: numbe
   if (p.limitSwing !== undefined) {
     checkVector(p.limitSwing, 2, prefix + 'limitSwing');
     for (let c = 0; c < 2; c++) f64[((base + JOINT_PARAMS.limitSwing) >> 3) + c] = p.limitSwing[c]!;
+  }
+  if (p.limitTwist !== undefined) {
+    checkVector(p.limitTwist, 2, prefix + 'limitTwist');
+    for (let c = 0; c < 2; c++) f64[((base + JOINT_PARAMS.limitTwist) >> 3) + c] = p.limitTwist[c]!;
   }
   if (p.limitRest !== undefined) {
     checkVector(p.limitRest, 4, prefix + 'limitRest');
@@ -128,5 +135,8 @@ export function readJointParams(f64: Float64Array, i32: Int32Array, base: number
     collisionMask: i32[(base + JOINT_PARAMS.collisionMask) >> 2]!,
     limitSwing: [f64[(base + JOINT_PARAMS.limitSwing) >> 3]!, f64[((base + JOINT_PARAMS.limitSwing) >> 3) + 1]!],
     limitRest: [0, 1, 2, 3].map((c) => f64[((base + JOINT_PARAMS.limitRest) >> 3) + c]!) as unknown as Quat,
+    twistSettlingTime: f64[(base + JOINT_PARAMS.twistSettlingTime) >> 3]!,
+    twistDampingRatio: f64[(base + JOINT_PARAMS.twistDampingRatio) >> 3]!,
+    limitTwist: [f64[(base + JOINT_PARAMS.limitTwist) >> 3]!, f64[((base + JOINT_PARAMS.limitTwist) >> 3) + 1]!],
   };
 }

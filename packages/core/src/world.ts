@@ -13,7 +13,7 @@ import {
 } from './validate.js';
 
 const TREE_KEYS = ['joints', 'rootPosition', 'rootRotation', 'iterations', 'aggregate'] as const;
-const PERTURB_KEYS = ['duration'] as const;
+const PERTURB_KEYS = ['duration', 'twist'] as const;
 const WIND_KEYS = ['direction', 'strength', 'gustiness', 'gustFrequency', 'seed'] as const;
 const _defaultWindDirection: readonly number[] = Object.freeze([1, 0, 0]);
 const JOINT_KEYS = ['parent', 'offset', 'tail', ...PARAM_KEYS] as const;
@@ -409,7 +409,7 @@ export class Tree {
     const buffer = heap.memoryBuffer;
     if (buffer !== this.buffer) {
       const n = this.jointCount;
-      const per = [4, 4, 3, 3, 2, 2, 3];
+      const per = [4, 4, 3, 3, 2, 2, 3, 2];
       this.views = per.map((k, v) => new Float32Array(buffer, heap.exports.pdl_Tree_GetView(id, v), k * n));
       this.buffer = buffer;
     }
@@ -436,6 +436,9 @@ export class Tree {
    * anchor, m, 3 per joint: the paper's figure 3b draws these against `tailPositions`. Computed
    * from the current pose when read (the step does not: only debug drawing needs them).
    */
+  /** out: 2 per joint, the twist about the bar's axis (rad) and its rate (rad/s). */
+  get twists(): Float32Array { return this.view(View.Twists); }
+
   get targetPositions(): Float32Array {
     const view = this.view(View.TargetPositions);
     this.world.heap.exports.pdl_Tree_UpdateTargets(this.id);  // on demand: the step does not
@@ -465,17 +468,24 @@ export class Tree {
     const id = this.alive();
     checkJointIndex(joint, this.jointCount);
     checkVector(displacement, 3, 'displacement');
-    let duration = 0;
+    let duration = 0, twist = 0;
     if (options !== undefined) {
-      if (options === null || typeof options !== 'object') throw invalidArgument('options', 'an object { duration }', options);
-      for (const key in options) if (key !== 'duration') checkOptions(options, PERTURB_KEYS, 'options');  // (no allocation)
+      if (options === null || typeof options !== 'object') throw invalidArgument('options', 'an object { duration?, twist? }', options);
+      for (const key in options) if (key !== 'duration' && key !== 'twist') checkOptions(options, PERTURB_KEYS, 'options');  // (no allocation)
       const d = options.duration;
       if (d !== undefined && typeof d !== 'number') throw invalidArgument('duration', 'a number of seconds', d);
       if (d !== undefined) duration = d;
+      const w = options.twist;
+      if (w !== undefined && typeof w !== 'number') throw invalidArgument('twist', 'a number of rad', w);
+      if (w !== undefined) twist = w;
     }
     const heap = this.world.heap;
+    // All or nothing: a twist the core would refuse is refused first (by the core, which then
+    // changes nothing); past the displacement's checks the twist cannot fail.
+    if (!(Math.abs(twist) <= Math.PI)) heap.check(heap.exports.pdl_Tree_PerturbTwist(id, joint, twist, duration), this.jointCount);
     heap.writeF64(heap.scratch, displacement, 3);
     heap.check(heap.exports.pdl_Tree_Perturb(id, joint, heap.scratch, duration), this.jointCount);
+    if (twist !== 0) heap.check(heap.exports.pdl_Tree_PerturbTwist(id, joint, twist, duration), this.jointCount);
   }
 
   /**

@@ -106,6 +106,7 @@ const _dir = /*@__PURE__*/ new Vector3();
 const _position = [0, 0, 0];
 const _rotation = [0, 0, 0, 1];
 const _displacement = [0, 0, 0];
+const _hitOptions = { duration: 0, twist: 0 };
 
 function rigError(message: string, field?: string, value?: unknown): PendulaError {
   return new PendulaError('INVALID_ARGUMENT', message, field, value);
@@ -618,9 +619,24 @@ export class PendulumRig {
     const { bones, weights } = this.skinningAt(intersection, _hitBones, _hitWeights);
     _dir.copy(direction).normalize();
     for (let i = 0; i < bones.length; i++) {
-      const k = strength * weights[i]!;
-      _displacement[0] = _dir.x * k; _displacement[1] = _dir.y * k; _displacement[2] = _dir.z * k;
-      this.perturbJoint(this.jointOfBone.get(bones[i]!)!, _displacement, options);
+      const share = strength * weights[i]!;
+      _displacement[0] = _dir.x * share; _displacement[1] = _dir.y * share; _displacement[2] = _dir.z * share;
+      // An off-axis hit also twists the bone: the push's moment about the bar's axis over the
+      // point's distance from it (a tangential push of d at radius r turns it by d / r).
+      const j = this.jointOfBone.get(bones[i]!)!;
+      let t = this.firstJoint.length - 1;
+      while (this.firstJoint[t]! > j) t--;
+      const tree = this.trees[t]!, k = j - this.firstJoint[t]!;
+      const ja = tree.jointPositions, tb = tree.tailPositions;
+      _a.set(tb[3 * k]! - ja[3 * k]!, tb[3 * k + 1]! - ja[3 * k + 1]!, tb[3 * k + 2]! - ja[3 * k + 2]!).normalize();  // the axis
+      _b.copy(intersection.point).sub(_c.set(ja[3 * k]!, ja[3 * k + 1]!, ja[3 * k + 2]!));
+      _b.addScaledVector(_a, -_b.dot(_a));  // the point's offset from the axis
+      const r2 = _b.lengthSq();
+      _c.set(_displacement[0]!, _displacement[1]!, _displacement[2]!);
+      const twist = r2 > 1e-12 ? Math.max(-Math.PI / 2, Math.min(Math.PI / 2, _b.cross(_c).dot(_a) / r2)) : 0;
+      _hitOptions.duration = options?.duration ?? 0;
+      _hitOptions.twist = twist;
+      tree.perturb(k, _displacement, _hitOptions);
     }
     if (this.lastHit) {
       this.lastHit.point.copy(intersection.point);

@@ -117,6 +117,10 @@ typedef enum pdl_Field {
                                          group or the joint it rides on) */
   PDL_FIELD_LIMIT_SWING = 66,
   PDL_FIELD_LIMIT_REST = 67,
+  PDL_FIELD_TWIST_SETTLING_TIME = 68,
+  PDL_FIELD_TWIST_DAMPING_RATIO = 69,
+  PDL_FIELD_LIMIT_TWIST = 70,
+  PDL_FIELD_TWIST = 71,  /* pdl_Tree_PerturbTwist's angle */
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -180,7 +184,7 @@ typedef struct pdl_WorldDef {
   int32_t reserved_;  /* 0; set by pdl_DefaultWorldDef */
 } pdl_WorldDef;
 
-/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 128 bytes. */
+/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 160 bytes. */
 typedef struct pdl_JointParams {
   double settling_time; /* Ts, s, in [1e-3, 1e3]. Default 0.5. */
   double damping_ratio; /* zeta, in [1e-3, 1e3]; < 1 underdamped, 1 critical. Default 0.5. */
@@ -203,9 +207,14 @@ typedef struct pdl_JointParams {
   double limit_rest[4];    /* unit quaternion: the rest local rotation in the parent's output frame
                               that the cone is about (the bind pose; rotate it to offset the cone's
                               axis). Default identity. */
+  double twist_settling_time; /* s, in [1e-3, 1e3], or 0: the swing's. The twist is a third degree of
+                                 freedom about the bar's axis, driven by pdl_Tree_PerturbTwist (and
+                                 by the adapter's off-axis hits). Default 0. */
+  double twist_damping_ratio; /* in [1e-3, 1e3], or 0: the swing's. Default 0. */
+  double limit_twist[2];      /* rad, min <= max in [-pi, pi]: the twist's range. Default -pi, pi. */
 } pdl_JointParams;
 
-/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 184 bytes. */
+/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 216 bytes. */
 typedef struct pdl_JointDef {
   double offset[3];     /* m, position in the parent's frame (a root: in the root transform's frame) */
   double tail[3];       /* m, the pendulum bar in the joint's own frame; length >= 1e-6 */
@@ -371,6 +380,10 @@ pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId tree, const double* position, co
  * another is under way on the same joint adds its displacement (the sum saturating at 1e6 m per
  * component) and takes the longer time left. */
 pdl_Status pdl_Tree_Perturb(pdl_TreeId tree, int32_t joint, const double* displacement, double duration);
+/* Twists joint's bar about its own axis by angle (rad, within +-pi), from the next step on, spread
+ * over duration seconds as pdl_Tree_Perturb's displacement (twists under way add up, saturating at
+ * +-2 pi); the twist then springs back with the joint's twist settling time and damping. */
+pdl_Status pdl_Tree_PerturbTwist(pdl_TreeId tree, int32_t joint, double angle, double duration);
 /* Moves the root to a new transform, carrying the inertia memory along rigidly: no reaction.
  * Errors, rates and pushes under way are kept. */
 pdl_Status pdl_Tree_Teleport(pdl_TreeId tree, const double* position, const double* rotation);
@@ -399,6 +412,7 @@ typedef enum pdl_View {
   PDL_VIEW_TARGET_POSITIONS = 6, /* out, 3 per joint: where the mass point would be on its target
                                     direction (zero error), from the deviated anchor, m, world;
                                     filled on demand by pdl_Tree_UpdateTargets (debug drawing) */
+  PDL_VIEW_TWISTS = 7,           /* out, 2 per joint: the twist about the bar's axis, rad, and its rate, rad/s */
   PDL_VIEW_COUNT_
 } pdl_View;
 float* pdl_Tree_GetView(pdl_TreeId tree, int32_t view); /* null for an invalid id or view */
