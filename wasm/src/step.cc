@@ -52,10 +52,12 @@ inline void clamp_swing(float max_angle, float* a, float* b, float* va, float* v
 
 // An anatomical limit (limit_swing, limit_rest): the bar stays in the elliptical cone of
 // half-angles limit_swing about the rest axes of L = D_parent limit_rest, the parent's output frame
-// turned by the joint's rest rotation, whatever the target space. Past the edge the error (in F,
-// the target frame) is put back on it, radially in the cone's own coordinates, and the part of
-// the rate that points out of the cone is dropped: an inelastic stop, no bounce.
-inline void limit_swing(const JointHot& prm, Q4 dp, Q4 f, const float* axes, float* a, float* b, float* va, float* vb) {
+// turned by the joint's rest rotation, whatever the target space. The edge is soft: over the outer
+// kSoftZone of the cone (in its normalised radius) the rate's outward part is braked evenly to stop
+// at the edge, with no jump; a joint still past the edge (a push's jump) is put back on it
+// (radially, in the cone's coordinates) and loses its outward rate: an inelastic stop.
+constexpr float kSoftZone = 0.15f;
+inline void limit_swing(const JointHot& prm, Q4 dp, Q4 f, const float* axes, float h, float* a, float* b, float* va, float* vb) {
   const V3 X = vload(axes), Y = vload(axes + 3), Z = vload(axes + 6);
   auto in_frame = [&](V3 g) { return add(add(mul(X, g.x), mul(Y, g.y)), mul(Z, g.z)); };  // G -> the joint's frame
   auto to_axes = [&](V3 v) { return V3{dot(v, X), dot(v, Y), dot(v, Z)}; };             // the joint's frame -> G
@@ -65,17 +67,36 @@ inline void limit_swing(const JointHot& prm, Q4 dp, Q4 f, const float* axes, flo
   swing_error(to_axes(qrot(lf, in_frame(swing_bar_f(*a, *b)))), &la, &lb);
   const float ua = la * prm.limit_inv[0], ub = lb * prm.limit_inv[1];
   const float r2 = ua * ua + ub * ub;
-  if (!(r2 > 1.f)) return;
-  const float k = 1.f / sqrt_f(r2);
-  float na, nb;
-  swing_error(to_axes(qrot(qconj(lf), in_frame(swing_bar_f(la * k, lb * k)))), &na, &nb);
-  const float da = na - *a, db = nb - *b, d2 = da * da + db * db;  // back into the cone
+  if (!(r2 > (1.f - kSoftZone) * (1.f - kSoftZone))) return;
+  const float rho = sqrt_f(r2);
+  // The cone point a little farther out along its radius, in F: the outward direction there.
+  float oa, ob;
+  swing_error(to_axes(qrot(qconj(lf), in_frame(swing_bar_f(la * 1.01f, lb * 1.01f)))), &oa, &ob);
+  float na = *a, nb = *b;
+  if (rho > 1.f) {
+    swing_error(to_axes(qrot(qconj(lf), in_frame(swing_bar_f(la / rho, lb / rho)))), &na, &nb);
+    oa -= na; ob -= nb;
+  } else {
+    oa -= *a; ob -= *b;
+  }
+  const float o2 = oa * oa + ob * ob;
   *a = na;
   *b = nb;
-  if (!(d2 > 0.f)) return;
-  const float q = 1.f / sqrt_f(d2), ia = da * q, ib = db * q;
-  const float vin = *va * ia + *vb * ib;
-  if (vin < 0.f) { *va -= vin * ia; *vb -= vin * ib; }  // moving out: stopped
+  if (!(o2 > 0.f)) return;
+  const float q = 1.f / sqrt_f(o2), ia = oa * q, ib = ob * q;  // outward, in F's error coordinates
+  const float vout = *va * ia + *vb * ib;
+  if (!(vout > 0.f)) return;
+  // In the zone: the deceleration that stops it exactly at the edge, v^2 / 2d (d: how far the edge
+  // is along the radius); a joint braked so decelerates evenly, its rate changing by that over h
+  // each substep, never in one jump. Past the edge: stopped.
+  float cut = vout;
+  if (rho < 1.f) {
+    const float d = (1.f - rho) / rho * sqrt_f(la * la + lb * lb);
+    const float dv = vout * vout / (2.f * d) * h;
+    if (dv < vout) cut = dv;
+  }
+  *va -= cut * ia;
+  *vb -= cut * ib;
 }
 
 // Below this an error or a rate is exactly zero: keeps subnormals out of the arithmetic
@@ -614,7 +635,7 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         ++t->integrated;
       }
     }
-    if (prm.limited) limit_swing(prm, dp, f, axes, &a, &b, &va, &vb);
+    if (prm.limited) limit_swing(prm, dp, f, axes, h, &a, &b, &va, &vb);
     // The twist about the bar: a jump where take_pushes left one, then its own damped spring.
     const float tw0 = t->twist[2 * i];
     float tw = tw0, tv = t->twist[2 * i + 1];

@@ -136,6 +136,35 @@ TEST(Limits, ALimitedJointStillSettlesOnTime) {
   }
 }
 
+// The soft edge: a joint swung into its limit by its own dynamics (a gust of wind: the rate
+// carries it, not a push's jumps, which the hard stop takes) is braked over the outer 15% of the
+// cone, so its rate changes smoothly: at 240 Hz the largest change of the rate in one frame is a
+// small share of the speed it arrived with (a hard stop drops all of it in one frame), and it
+// never passes the edge by more than 1 degree.
+TEST(Limits, TheEdgeIsSoft) {
+  pendula::World world;
+  std::vector<pdl_JointDef> j = chain(2, 0.4, 0.4, 1, PDL_SPACE_PARENT);
+  j[1].params.damping_ratio = 0.5;
+  pendula::Tree t = world.add_tree(j.data(), 2);
+  const pdl_WindDef wind = {{1, 0, 0}, 40.0, 0.0, 0.0};  // about 0.8 rad of equilibrium, unlimited
+  ASSERT_EQ(pdl_World_SetWind(world.id(), &wind, 1), PDL_OK);
+  double speed = 0, jump = 0, last = 0, most = 0;
+  for (int f = 0; f < 240; ++f) {
+    ASSERT_EQ(pdl_World_Step(world.id(), 1.0 / 240), PDL_OK);
+    const pendula::FloatSpan v = t.rates(), e = t.errors();
+    const double rate = std::hypot(double(v[2]), double(v[3])), angle = std::hypot(double(e[2]), double(e[3]));
+    if (angle < 0.4 * 0.85) speed = std::fmax(speed, rate);  // before the zone
+    else jump = std::fmax(jump, std::fabs(rate - last));
+    last = rate;
+    most = std::fmax(most, angle);
+  }
+  std::printf("soft edge: arrives at %.3f rad/s, the largest change of its rate in one 240 Hz frame in the zone %.3f rad/s; the most %.4f rad (limit 0.4)\n",
+              speed, jump, most);
+  EXPECT_GT(speed, 0.5);
+  EXPECT_LT(jump, 0.25 * speed);
+  EXPECT_LE(most, 0.4 + 1 * kDegree);
+}
+
 TEST(Limits, BadLimitsAreRefusedByName) {
   pendula::World world;
   std::vector<pdl_JointDef> j = chain(2, 0.3, 0.3, 1, PDL_SPACE_WORLD);
