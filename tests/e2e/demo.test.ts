@@ -196,6 +196,34 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     expect(seen['0']!.penetrations).toBeGreaterThan(0);
   }, 120_000);
 
+  it('mocap: with "body colliders" on the ponytail stays out of the body; off, it swings through it', async () => {
+    // Issue 13, point 5: the toggle changes the penetration count (ponytail mass points inside the
+    // body's fitted capsules, measured by the page), over the same 150 frames of the clip.
+    const seen: Record<string, { contacts: number; penetrations: number }> = {};
+    for (const colliders of ['1', '0']) {
+      const { page, logs } = await open(`mocap&colliders=${colliders}`);
+      const start = (await status(page)).frames;
+      let contacts = 0, penetrations = 0, s = await status(page);
+      const end = Date.now() + 60_000;  // a guard only: it waits on the page's frames
+      while (s.frames < start + 150 && Date.now() < end) {
+        contacts = Math.max(contacts, s.contacts ?? 0);
+        penetrations = Math.max(penetrations, s.penetrations ?? 0);
+        await page.waitForTimeout(20);
+        s = await status(page);
+      }
+      seen[colliders] = { contacts, penetrations };
+      expect(s.errors).toEqual([]);
+      expect(logs).toEqual([]);
+      await page.screenshot({ path: join(shots, `mocap-colliders-${colliders}.png`) });
+      await page.close();
+    }
+    console.log(`e2e mocap ponytail: ${JSON.stringify(seen)}`);
+    expect(seen['1']!.contacts).toBeGreaterThan(0);
+    expect(seen['1']!.penetrations).toBe(0);
+    expect(seen['0']!.contacts).toBe(0);
+    expect(seen['0']!.penetrations).toBeGreaterThan(0);
+  }, 180_000);
+
   it('cloth: a poke deviates the sheet, then every chain sleeps again', async () => {
     const { page, logs } = await open('cloth');
     const before = await status(page);

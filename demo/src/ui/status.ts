@@ -34,9 +34,9 @@ export interface PendulaStatus {
   notice: string | null;
   /** The characters scene only: the largest |swing error| over each rig's pendulums now, rad. */
   deviation?: Record<string, number>;
-  /** The ropes scene only: joints in contact with the thrown ball during the last step. */
+  /** The ropes and mocap scenes: joints in contact with a collider during the last step. */
   contacts?: number;
-  /** The ropes scene only: strand segments inside the ball now (0 while the balls collide). */
+  /** Ropes: strand segments inside the ball now; mocap: ponytail mass points inside the body (0 with colliders on). */
   penetrations?: number;
 }
 
