@@ -216,7 +216,7 @@ int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const f
     const V3 sweep = sub(c1, c0);
     const float swept = length(sweep);
     for (int32_t i = 0; i < count; ++i) {
-      const JointHot& h = t->hot[i];
+      const JointCollide& h = t->collide[i];
       if (!(h.mask & bit)) continue;
       if (!all && !t->changed[i]) continue;
       if (bounded) {

@@ -45,8 +45,8 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t joint);
 pdl_Status check_vector(const double* v, int n, pdl_Field field, int32_t joint, double limit);
 pdl_Status check_rotation(const double* q, pdl_Field field, int32_t joint);
 
-// What the step reads of a joint's parameters, in 60 bytes (pdl_JointParams is 160, in double):
-// the same values, converted once.
+// What the step reads of a joint's parameters, in 16 bytes (pdl_JointParams is 160, in double):
+// the same values, converted once. Kept small: the forward pass reads it for every joint.
 struct JointHot {
   float max_angle;      // float(max_angle)
   float wind;           // float(wind)
@@ -55,12 +55,20 @@ struct JointHot {
   uint8_t parent_space; // target_space == PDL_SPACE_PARENT
   uint8_t holds;        // inertia > 0 and not kinematic (as the double compares)
   uint8_t windy;        // wind > 0 (as the double compares)
+};
+
+// What contacts read of a joint (collide.cc), apart from JointHot: 8 bytes.
+struct JointCollide {
   float radius;         // float(collision_radius)
   uint32_t mask;        // collision_mask, 0 for a kinematic joint (it does not collide)
-  uint8_t limited;      // a swing limit: limit_swing below pi (and not kinematic)
+};
+
+// What limits and the twist's range read of a joint, apart: 36 bytes.
+struct JointLimit {
+  uint32_t limited;     // a swing limit: limit_swing below pi (and not kinematic)
+  float inv[2];         // 1 / limit_swing, 1/rad
+  Q4 rest;              // float(limit_rest), normalised
   float twist_min, twist_max;  // float(limit_twist)
-  float limit_inv[2];   // 1 / limit_swing, 1/rad
-  Q4 limit_rest;        // float(limit_rest), normalised
 };
 
 // Coupling 'tree': the share of a tree's deadline that the driven parts take, at most, to pass a
@@ -98,6 +106,8 @@ struct Tree {
   float min_radius;           // the smallest collision radius of a joint that collides, m
   int32_t contacts;           // joints in contact during the last step (the most at any substep)
   int32_t twist_pushed;       // take_pushes left twist hits for the next forward pass
+  int32_t twisting;           // some twist (or its rate) may be nonzero: the forward pass reads them
+  int32_t limited;            // some joint has a swing limit (limit[].limited)
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root
@@ -112,6 +122,8 @@ struct Tree {
   // parameters (as given, for round trips) and what the step derives from them
   pdl_JointParams* params;  // n
   JointHot* hot;            // n, of params, for the step
+  JointCollide* collide;    // n, of params, for contacts
+  JointLimit* limit;        // n, of params, for limits
   double* w0;               // n, rad/s
   Transition* phi;          // n, exact transition cached for phi_h
   float* phi_h;             // n, the h phi was made for; 0 = stale

@@ -478,6 +478,7 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     t->quiet = s.quiet;
     t->fresh = s.fresh;
     t->pose_valid = 0;  // the step's scratch (dev_pos) is not in the snapshot
+    t->twisting = 1;    // (its twists are read again; the next forward pass knows whether any is left)
     t->pushing = 1;     // (recomputed by the next step from push_left)
     // The parameters and w0 (checked: what tree_set_params would compute); the transition
     // caches are rebuilt by the next step.

@@ -57,17 +57,25 @@ inline void clamp_swing(float max_angle, float* a, float* b, float* va, float* v
 // at the edge, with no jump; a joint still past the edge (a push's jump) is put back on it
 // (radially, in the cone's coordinates) and loses its outward rate: an inelastic stop.
 constexpr float kSoftZone = 0.15f;
-inline void limit_swing(const JointHot& prm, Q4 dp, Q4 f, const float* axes, float h, float* a, float* b, float* va, float* vb) {
+// (Out of line: a rare path, kept out of the forward pass's loop.)
+// (The error and rate go in and out by value: taking their addresses in the forward pass's loop
+// cost 13% of the octopus's step, even with no limit.)
+struct ErrorRate { float a, b, va, vb; };
+__attribute__((noinline)) ErrorRate limit_swing(const JointLimit& prm, Q4 dp, Q4 f, const float* axes, float h, ErrorRate in) {
+  float* a = &in.a;
+  float* b = &in.b;
+  float* va = &in.va;
+  float* vb = &in.vb;
   const V3 X = vload(axes), Y = vload(axes + 3), Z = vload(axes + 6);
   auto in_frame = [&](V3 g) { return add(add(mul(X, g.x), mul(Y, g.y)), mul(Z, g.z)); };  // G -> the joint's frame
   auto to_axes = [&](V3 v) { return V3{dot(v, X), dot(v, Y), dot(v, Z)}; };             // the joint's frame -> G
-  const Q4 l = qmul(dp, prm.limit_rest);
+  const Q4 l = qmul(dp, prm.rest);
   const Q4 lf = qmul(qconj(l), f);  // F in L
   float la, lb;
   swing_error(to_axes(qrot(lf, in_frame(swing_bar_f(*a, *b)))), &la, &lb);
-  const float ua = la * prm.limit_inv[0], ub = lb * prm.limit_inv[1];
+  const float ua = la * prm.inv[0], ub = lb * prm.inv[1];
   const float r2 = ua * ua + ub * ub;
-  if (!(r2 > (1.f - kSoftZone) * (1.f - kSoftZone))) return;
+  if (!(r2 > (1.f - kSoftZone) * (1.f - kSoftZone))) return in;
   const float rho = sqrt_f(r2);
   // The cone point a little farther out along its radius, in F: the outward direction there.
   float oa, ob;
@@ -82,10 +90,10 @@ inline void limit_swing(const JointHot& prm, Q4 dp, Q4 f, const float* axes, flo
   const float o2 = oa * oa + ob * ob;
   *a = na;
   *b = nb;
-  if (!(o2 > 0.f)) return;
+  if (!(o2 > 0.f)) return in;
   const float q = 1.f / sqrt_f(o2), ia = oa * q, ib = ob * q;  // outward, in F's error coordinates
   const float vout = *va * ia + *vb * ib;
-  if (!(vout > 0.f)) return;
+  if (!(vout > 0.f)) return in;
   // In the zone: the deceleration that stops it exactly at the edge, v^2 / 2d (d: how far the edge
   // is along the radius); a joint braked so decelerates evenly, its rate changing by that over h
   // each substep, never in one jump. Past the edge: stopped.
@@ -97,6 +105,7 @@ inline void limit_swing(const JointHot& prm, Q4 dp, Q4 f, const float* axes, flo
   }
   *va -= cut * ia;
   *vb -= cut * ib;
+  return in;
 }
 
 // Below this an error or a rate is exactly zero: keeps subnormals out of the arithmetic
@@ -389,7 +398,7 @@ void pre_pose(Tree* t, bool hold, const float* input) {
     const Q4 f = prm.parent_space ? qmul(dp, q) : w;
     Q4 dev, local;
     V3 b1;
-    deviate(t, i, f, anchor, t->err[2 * i], t->err[2 * i + 1], t->twist[2 * i], &dev, &b1, &local);
+    deviate(t, i, f, anchor, t->err[2 * i], t->err[2 * i + 1], t->twisting ? t->twist[2 * i] : 0.f, &dev, &b1, &local);
     qstore(t->anim_rot + 4 * i, w);
     qstore(t->pre_rot + 4 * i, dev);
     vstore(t->pre_pos + 3 * i, anchor);
@@ -490,7 +499,7 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits, bool cont
     const int32_t p = t->parent[i];
     // A fixed anchor; and a contact's pull stops at a joint that collides with nothing (the body a
     // strand of hair lies on is not pushed by it).
-    if (p < 0 || t->params[p].kinematic || is_zero3(&drag.x) || (contact && t->hot[p].mask == 0)) continue;
+    if (p < 0 || t->params[p].kinematic || is_zero3(&drag.x) || (contact && t->collide[p].mask == 0)) continue;
     // The pull reaches the parent at the point where this joint attaches: its anchor.
     V3 s, d;
     pull_about(vload(t->pre_pos + 3 * p), anchor, drag, &s, &d);
@@ -510,8 +519,38 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits, bool cont
 // `input`: the animated local rotations of this substep (local_in, or between the last frame's and
 // this one's); `fade`: the factors of the driven parts over the first and the second half of this
 // substep (coupling 'tree').
-void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
-                  const float* input, const float* fade) {
+// Joint i's twist over a pass (forward_pass, while some twist may be nonzero): a jump where
+// take_pushes left one, then its own damped spring when advancing, within its range. *tw: the
+// twist now, returned. (Out of line: most trees never twist.)
+__attribute__((noinline)) float step_twist(Tree* t, int32_t i, float h, bool advance) {
+  const float tw0 = t->twist[2 * i];
+  float tw = tw0, tv = t->twist[2 * i + 1];
+  if (t->hot[i].kinematic) {
+    tw = tv = 0.f;
+  } else {
+    if (t->twist_pushed) tw += t->twist_hit[i];
+    if (advance && (tw != 0.f || tv != 0.f)) {
+      const Transition& m = twist_transition(t, i, h);
+      const float tw1 = m.p00 * tw + m.p01 * tv, tv1 = m.p10 * tw + m.p11 * tv;
+      tw = flush(tw1);
+      tv = flush(tv1);
+    }
+    const JointLimit& lim = t->limit[i];
+    if (tw < lim.twist_min) { tw = lim.twist_min; if (tv < 0.f) tv = 0.f; }  // its range: an inelastic stop
+    if (tw > lim.twist_max) { tw = lim.twist_max; if (tv > 0.f) tv = 0.f; }
+  }
+  t->twist[2 * i] = tw;
+  t->twist[2 * i + 1] = tv;
+  if (abs_f(tw) > t->peak) t->peak = abs_f(tw);
+  (void)tw0;
+  return tw;
+}
+
+// kExtras: the tree has swing limits or twists (compiled out of the common instantiation: even a
+// cold call in this loop cost 13% of the octopus's step).
+template <bool kExtras>
+void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
+                       const float* input, const float* fade) {
   const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
   const bool coupled = wd.coupling == PDL_COUPLING_TREE;
   const int32_t n = t->count;
@@ -520,6 +559,8 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
   // 1 / h would overflow for subnormal h, making a zero drift 0 * inf = NaN: found by the fuzzer).
   const bool drift = advance && h > kMinDriftStep;
   const float inv_h = drift ? 1.f / h : 0.f;
+  const bool twisting = kExtras && (t->twisting || t->twist_pushed);
+  bool any_twist = false;
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
     const JointHot& prm = t->hot[i];
@@ -635,27 +676,19 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
         ++t->integrated;
       }
     }
-    if (prm.limited) limit_swing(prm, dp, f, axes, h, &a, &b, &va, &vb);
-    // The twist about the bar: a jump where take_pushes left one, then its own damped spring.
-    const float tw0 = t->twist[2 * i];
-    float tw = tw0, tv = t->twist[2 * i + 1];
-    if (prm.kinematic) {
-      tw = tv = 0.f;
-    } else {
-      if (t->twist_pushed) tw += t->twist_hit[i];
-      if (advance && (tw != 0.f || tv != 0.f)) {
-        const Transition& m = twist_transition(t, i, h);
-        const float tw1 = m.p00 * tw + m.p01 * tv, tv1 = m.p10 * tw + m.p11 * tv;
-        tw = flush(tw1);
-        tv = flush(tv1);
-      }
-      if (tw < prm.twist_min) { tw = prm.twist_min; if (tv < 0.f) tv = 0.f; }  // its range: an inelastic stop
-      if (tw > prm.twist_max) { tw = prm.twist_max; if (tv > 0.f) tv = 0.f; }
+    if (kExtras && t->limited && t->limit[i].limited) {
+      const ErrorRate r = limit_swing(t->limit[i], dp, f, axes, h, ErrorRate{a, b, va, vb});
+      a = r.a; b = r.b; va = r.va; vb = r.vb;
     }
-    if (tw != tw0) moved = true;
-    t->twist[2 * i] = tw;
-    t->twist[2 * i + 1] = tv;
-    if (abs_f(tw) > t->peak) t->peak = abs_f(tw);
+    // The twist about the bar: a jump where take_pushes left one, then its own damped spring.
+    // (Read only while some twist may be nonzero: most trees never twist.)
+    float tw = 0.f;
+    if (kExtras && twisting) {
+      const float tw0 = t->twist[2 * i];
+      tw = step_twist(t, i, h, advance);
+      if (tw != tw0) moved = true;
+      if (tw != 0.f || t->twist[2 * i + 1] != 0.f) any_twist = true;
+    }
     if (driven) { t->drv[2 * i] = drv[0]; t->drv[2 * i + 1] = drv[1]; t->drv_rate[2 * i] = drv_rate[0]; t->drv_rate[2 * i + 1] = drv_rate[1]; }
     if (a != a0 || b != b0) moved = true;
     t->err[2 * i] = a; t->err[2 * i + 1] = b;
@@ -702,7 +735,16 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
     world_point(r, anchor, t->joint_pos + 3 * i);
     world_point(r, tip, t->tail_pos + 3 * i);
   }
-  t->twist_pushed = 0;  // the twist hits are in twist[] now
+  if (kExtras) {
+    t->twist_pushed = 0;  // the twist hits are in twist[] now
+    if (twisting) t->twisting = any_twist ? 1 : 0;
+  }
+}
+
+void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
+                  const float* input, const float* fade) {
+  if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade);
+  else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade);
 }
 
 // The positions that pushes aim at (iterations > 1): the mass point plus the push.

@@ -91,7 +91,7 @@ inline double atan2_up(double y, double x) {
 // 5e-9 on [0, 1]. Written homogeneous in (s^2, dy^2), so t^2 is never formed.
 // Beyond 45 degrees: the general atan2. For d along -Y exactly (the antipode) the direction is
 // ambiguous: +X is chosen.
-inline void swing_error(V3 d, float* a, float* b) {
+__attribute__((always_inline)) inline void swing_error(V3 d, float* a, float* b) {
   const double dx = d.x, dy = d.y, dz = d.z;
   const double r = dx * dx + dz * dz, y2 = dy * dy;
   double k;

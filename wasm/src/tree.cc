@@ -29,6 +29,8 @@ void carve(Tree* t, Carver& c) {
   c.take(t->axes, 9 * n);
   c.take(t->params, n);
   c.take(t->hot, n);
+  c.take(t->collide, n);
+  c.take(t->limit, n);
   c.take(t->w0, n);
   c.take(t->phi, n);
   c.take(t->phi_h, n);
@@ -156,14 +158,16 @@ void tree_derive_hot(Tree* t, int32_t j) {
   h.parent_space = p.target_space == PDL_SPACE_PARENT ? 1 : 0;
   h.holds = p.inertia > 0.0 && !p.kinematic ? 1 : 0;
   h.windy = p.wind > 0.0 ? 1 : 0;
-  h.radius = float(p.collision_radius);
-  h.mask = p.kinematic ? 0u : uint32_t(p.collision_mask);
-  h.limited = !p.kinematic && (p.limit_swing[0] < kPi || p.limit_swing[1] < kPi) ? 1 : 0;
-  h.limit_inv[0] = float(1.0 / p.limit_swing[0]);
-  h.limit_inv[1] = float(1.0 / p.limit_swing[1]);
-  h.twist_min = float(p.limit_twist[0]);
-  h.twist_max = float(p.limit_twist[1]);
-  h.limit_rest = qnormalize(Q4{float(p.limit_rest[0]), float(p.limit_rest[1]), float(p.limit_rest[2]), float(p.limit_rest[3])});
+  JointCollide& c = t->collide[j];
+  c.radius = float(p.collision_radius);
+  c.mask = p.kinematic ? 0u : uint32_t(p.collision_mask);
+  JointLimit& l = t->limit[j];
+  l.limited = !p.kinematic && (p.limit_swing[0] < kPi || p.limit_swing[1] < kPi) ? 1u : 0u;
+  l.inv[0] = float(1.0 / p.limit_swing[0]);
+  l.inv[1] = float(1.0 / p.limit_swing[1]);
+  l.rest = qnormalize(Q4{float(p.limit_rest[0]), float(p.limit_rest[1]), float(p.limit_rest[2]), float(p.limit_rest[3])});
+  l.twist_min = float(p.limit_twist[0]);
+  l.twist_max = float(p.limit_twist[1]);
 }
 
 void tree_set_params(Tree* t, const pdl_WorldDef& wd, int32_t j, const pdl_JointParams& p) {
@@ -185,9 +189,11 @@ void tree_update_flags(Tree* t, const pdl_WorldDef& wd) {
   t->deadline = 0.f;
   t->collide_mask = 0u;
   t->min_radius = 0.f;
+  t->limited = 0;
+  for (int32_t i = 0; i < t->count; ++i) if (t->limit[i].limited) t->limited = 1;
   bool first = true;
   for (int32_t i = 0; i < t->count; ++i) {
-    const JointHot& h = t->hot[i];
+    const JointCollide& h = t->collide[i];
     if (!h.mask) continue;
     t->collide_mask |= h.mask;
     if (first || h.radius < t->min_radius) t->min_radius = h.radius;
