@@ -44,24 +44,23 @@ export class Collider {
    * The next step moves it there from where it was, sweeping what it passes. Allocates nothing.
    */
   setTransform(position: Vec3, rotation: Quat): void {
-    const id = this.alive();
-    checkVector(position, 3, 'position');
-    checkVector(rotation, 4, 'rotation');
-    const heap = this.world.heap;
-    heap.writeF64(heap.scratch, position, 3);
-    heap.writeF64(heap.scratch + 24, rotation, 4);
-    heap.check(heap.exports.pdl_Collider_SetTransform(id, heap.scratch, heap.scratch + 24));
+    this.send(position, rotation, false);
   }
 
   /** The same as `setTransform`, with no sweep: the next step starts it there (a respawn). */
   teleport(position: Vec3, rotation: Quat): void {
+    this.send(position, rotation, true);
+  }
+
+  private send(position: Vec3, rotation: Quat, teleport: boolean): void {
     const id = this.alive();
     checkVector(position, 3, 'position');
     checkVector(rotation, 4, 'rotation');
     const heap = this.world.heap;
     heap.writeF64(heap.scratch, position, 3);
     heap.writeF64(heap.scratch + 24, rotation, 4);
-    heap.check(heap.exports.pdl_Collider_Teleport(id, heap.scratch, heap.scratch + 24));
+    const set = teleport ? heap.exports.pdl_Collider_Teleport : heap.exports.pdl_Collider_SetTransform;
+    heap.check(set(id, heap.scratch, heap.scratch + 24));
   }
 
   /** Removes it from its world. Safe to call twice. */
