@@ -1,7 +1,7 @@
 // PendulumRig on procedural skinned columns: structure, exact playback, hits from raycasts on the
 // animated surface, return to the animation, scale, no allocation per frame.
 import { describe, expect, it } from 'vitest';
-import { AnimationMixer, Group, Quaternion, Raycaster, Vector3 } from 'three';
+import { AnimationMixer, Group, Quaternion, Raycaster, Skeleton, Vector3 } from 'three';
 import { PendulaError, type World } from '@pendula/core';
 import { PendulumRig, PendulumRigHelper } from '@pendula/three';
 import { allocationsDuring } from '../allocations.js';
@@ -100,6 +100,32 @@ describe('playback and hits', () => {
     expect(errorOf(rig, 1)).toBeGreaterThan(1e-4);          // its father is pulled (son pursuit)
     expect(errorOf(rig, 3)).toBeGreaterThan(1e-3);          // its son follows (father pursuit)
     expect(errorOf(rig, 0)).toBe(0);                        // the kinematic root does not move
+    w.dispose();
+  });
+
+  it('raycasts and hits every mesh skinned to its bones, whatever its Skeleton object and bone order', async () => {
+    // Issue 18, point 1: SkeletonUtils.clone gives each mesh of a model its own Skeleton over the
+    // same bones; the rig gathered its meshes by skeleton identity, so the BCN man's head and legs
+    // could not be hit. Here a second mesh lists the same bones in reverse order.
+    const w = await world({ sleep: false });
+    const { mesh, bones } = skinnedColumn(4, 0.5);
+    const group = new Group();
+    group.add(mesh);
+    const other = mesh.clone() as typeof mesh;  // (a SkinnedMesh clone shares the skeleton: rebind it)
+    other.geometry = mesh.geometry.clone();
+    const index = other.geometry.getAttribute('skinIndex');
+    for (let v = 0; v < index.count; v++) for (let k = 0; k < 4; k++) index.setComponent(v, k, 3 - index.getComponent(v, k));
+    other.position.x = 1;  // beside the first, bound to the same bones
+    group.add(other);
+    group.updateMatrixWorld(true);
+    other.bind(new Skeleton([...bones].reverse()), mesh.bindMatrix);
+    const rig = new PendulumRig(w, mesh);
+    expect(rig.meshes).toContain(other);
+    const hits = rig.raycast(new Raycaster(new Vector3(1, 1.5, 5), new Vector3(0, 0, -1)));  // the second mesh, at bone 3's height
+    expect(hits[0]?.object).toBe(other);
+    const { bones: hitBones } = rig.skinningAt(hits[0]!);
+    expect(hitBones.map((b) => b.name).sort()).toEqual(['bone2', 'bone3']);  // the bones skinning y = 1.5, by the mesh's own order
+    expect(rig.hit(hits[0]!, new Vector3(0, 0, -1), 0.1)).toBe(2);
     w.dispose();
   });
 

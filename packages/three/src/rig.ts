@@ -195,7 +195,6 @@ export class PendulumRig {
   private readonly updateMatrices: boolean;
   private readonly firstJoint: Int32Array;  // per tree: index of its first bone in `bones`
   private readonly jointOfBone = new Map<Object3D, number>();
-  private readonly skinJoint: Int32Array;   // skeleton bone index -> rig joint, -1 if none
   private readonly skinWeight: Float32Array; // scratch of hit(): weight per skeleton bone
   private readonly parentWorld: (Object3D | null)[] = [];
   // What apply() last wrote into each bone (NaN: nothing): a bone still holding it was not
@@ -237,7 +236,13 @@ export class PendulumRig {
     if (this.mesh) {
       let top: Object3D = this.mesh;
       while (top.parent) top = top.parent;
-      top.traverse((o) => { if ((o as SkinnedMesh).isSkinnedMesh && (o as SkinnedMesh).skeleton === skeleton) meshes.push(o as SkinnedMesh); });
+      // Every mesh skinned to these bones, whatever its Skeleton object (SkeletonUtils.clone gives
+      // each mesh of a model its own, over the same bones: the head and legs of a cloned character).
+      const mine = new Set<Object3D>(skeleton?.bones ?? []);
+      top.traverse((o) => {
+        const m = o as SkinnedMesh;
+        if (m.isSkinnedMesh && (m.skeleton === skeleton || m.skeleton.bones.some((b) => mine.has(b)))) meshes.push(m);
+      });
     }
     this.meshes = meshes;
 
@@ -349,9 +354,7 @@ export class PendulumRig {
     this.trees = trees;
 
     const skinBones = skeleton ? skeleton.bones : [];
-    this.skinJoint = new Int32Array(skinBones.length).fill(-1);
-    skinBones.forEach((b, k) => { this.skinJoint[k] = this.jointOfBone.get(b) ?? -1; });
-    this.skinWeight = new Float32Array(skinBones.length);
+    this.skinWeight = new Float32Array(Math.max(skinBones.length, ...this.meshes.map((m) => m.skeleton.bones.length)));
     this.written = new Float32Array(4 * ordered.length).fill(Number.NaN);
     this.boneScale = Float64Array.from(ordered, (b) => scaleOf.get(b) ?? 1);
     this.capture();
@@ -548,7 +551,7 @@ export class PendulumRig {
     const mesh = this.mesh;
     if (!mesh) throw rigError('this rig has no SkinnedMesh: use hitBone()', 'target');
     const object = intersection.object as SkinnedMesh;
-    if (object !== mesh && object.skeleton !== mesh.skeleton) {
+    if (object !== mesh && !this.meshes.includes(object)) {
       throw rigError('the intersection is not with a mesh skinned by this rig', 'intersection.object', object.name);
     }
     const face = intersection.face;
@@ -582,9 +585,10 @@ export class PendulumRig {
     }
     bones.length = 0;
     weights.length = 0;
+    // By the hit mesh's own skeleton: another mesh of the model may list the bones in another order.
     const skin = object.skeleton.bones;
-    for (let k = 0; k < acc.length; k++) {
-      if (acc[k]! <= 0 || this.skinJoint[k]! < 0) continue;
+    for (let k = 0; k < skin.length; k++) {
+      if (acc[k]! <= 0 || !this.jointOfBone.has(skin[k]!)) continue;
       bones.push(skin[k]!);
       weights.push(acc[k]! / total);
     }
