@@ -224,6 +224,31 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     expect(seen['0']!.penetrations).toBeGreaterThan(0);
   }, 180_000);
 
+  it("characters: a click on the BCN man's chest, head and thigh moves him (each a mesh of its own)", async () => {
+    // Issue 18, point 1: the demo clones him with SkeletonUtils.clone, which gives the Head and
+    // Legs meshes Skeleton objects of their own; the rig raycast only the torso's.
+    const { page, logs } = await open('characters');
+    const moved: Record<string, number> = {};
+    for (const name of ['bcn.chest', 'bcn.head', 'bcn.thigh']) {
+      await until(page, `${name} on screen and the BCN man at rest`, (s) => !!s.targets[name] && (s.deviation?.bcn ?? 1) < 0.01, 30);
+      // He moves fast (his clip) and a headless page draws a few frames a second: a point read
+      // from one frame may be off him by the next, so a click that misses is tried again (5 times).
+      const before = await status(page);
+      let hit = false;
+      for (let attempt = 0; attempt < 5 && !hit; attempt++) {
+        const [x, y] = (await status(page)).targets[name]!;
+        await page.mouse.click(x, y);
+        hit = await until(page, `the click on ${name} to register`, (t) => t.hits > before.hits, 2).then(() => true, () => false);
+      }
+      expect(hit, name).toBe(true);
+      const s = await until(page, `the BCN man to deviate after ${name}`, (t) => (t.deviation?.bcn ?? 0) > 0.02, 10);
+      moved[name] = s.deviation!.bcn!;
+    }
+    console.log(`e2e BCN clicks, deviation after each: ${JSON.stringify(moved)}`);
+    expect(logs).toEqual([]);
+    await page.close();
+  }, 180_000);
+
   it('cloth: a poke deviates the sheet, then every chain sleeps again', async () => {
     const { page, logs } = await open('cloth');
     const before = await status(page);

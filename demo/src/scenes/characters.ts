@@ -29,11 +29,13 @@ const BAR_COLOR = 0x33dd66; // the response (green)
 const TARGET_COLOR = 0x7da2e8; // the animation's target directions (grey-blue)
 const HIT_SCALE = 2; // hit arrow length per metre of strength
 // Bones whose surface points are `status.targets` (bone, the child it ends at).
-const TARGETS = {
+const TARGETS: Record<string, readonly [who: 'ninja' | 'bcn', bone: string, end?: string]> = {
   'ninja.arm': ['ninja', 'Joint15', 'Joint16'],
   'ninja.chest': ['ninja', 'Joint4', 'Joint5'],
   'bcn.chest': ['bcn', 'B_Spine3', 'B_Spine4'],
-} as const;
+  'bcn.head': ['bcn', 'B_Neck'],  // (the Head mesh: skinned to the same bones under its own Skeleton)
+  'bcn.thigh': ['bcn', 'B_Hip_Left', 'B_Knee_Left'],  // (the Legs mesh)
+};
 
 /** A range of the ninja's single 25 fps clip (1-based, inclusive frames), from clips.json. */
 interface ClipRange { name: string; start: number; end: number; fps: number }
@@ -143,7 +145,7 @@ const characters: SceneDef = {
       for (const [name, [who, bone, end]] of Object.entries(TARGETS)) {
         const c = byName[who];
         const find = (n: string): Object3D => c.rig.bones.find((b) => b.name === n)!;
-        const target = new SkinnedTarget(c.meshes, find(bone), find(end));
+        const target = new SkinnedTarget(c.meshes, find(bone), end === undefined ? undefined : find(end));
         targets[name] = (out) => target.locate(stage.camera, out);
       }
 
