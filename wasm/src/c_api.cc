@@ -394,6 +394,14 @@ pdl_Status pdl_Tree_Teleport(pdl_TreeId id, const double* position, const double
   return ok();
 }
 
+PDL_EXPORT(pdl_Tree_Reset)
+pdl_Status pdl_Tree_Reset(pdl_TreeId id) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  tree_reset(t);
+  return ok();
+}
+
 PDL_EXPORT(pdl_Tree_SetOptions)
 pdl_Status pdl_Tree_SetOptions(pdl_TreeId id, int32_t iterations, int32_t aggregate) {
   Tree* t = get_tree(id);

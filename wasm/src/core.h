@@ -261,6 +261,7 @@ bool tree_has_pushes(const Tree* tree);  // some push is still to be applied
 void tree_targets(Tree* tree);  // fills target_pos from the current pose
 void tree_pose(Tree* tree);  // outputs of the current state and animation, without advancing
 void tree_teleport(Tree* tree, const double* position, Q4 rotation);
+void tree_reset(Tree* tree);  // no reaction left: zero errors, rates, twists and pushes; the output is the animation
 void tree_reexpress(Tree* tree, int32_t joint, const pdl_JointParams& next);
 double tree_settle_time(const Tree* tree, const pdl_WorldDef& world_def, int32_t joint);
 // The checksum a snapshot of `total` >= 24 bytes stores at byte 16 (over [0, 16) and [24, total)).

@@ -1111,6 +1111,27 @@ void tree_teleport(Tree* t, const double* position, Q4 rotation) {
   tree_pose(t);
 }
 
+void tree_reset(Tree* t) {
+  const size_t n = sizeof(float) * size_t(uint32_t(t->count));
+  memset(t->err, 0, 2 * n);
+  memset(t->rate, 0, 2 * n);
+  memset(t->drv, 0, 2 * n);
+  memset(t->drv_rate, 0, 2 * n);
+  memset(t->twist, 0, 2 * n);
+  memset(t->twist_left, 0, n);
+  memset(t->twist_hit, 0, n);
+  memset(t->push_time, 0, n);
+  memset(t->push_left, 0, 3 * n);
+  memset(t->hit, 0, 3 * n);
+  t->pushing = t->twist_pushed = t->twisting = 0;
+  t->peak = 0.f;
+  t->quiet = t->deadline;  // nothing is driven any more
+  t->contacts = 0;
+  t->awake = 1;  // (its next step finds nothing to do and sleeps)
+  t->fresh = 1;  // the next step takes its pose as the previous one: inertia does not react to the cut
+  tree_pose(t);  // the output is the animation now
+}
+
 namespace {
 
 // Gives joint j the error that keeps its bar's world direction (as of the last step) in the

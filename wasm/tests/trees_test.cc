@@ -211,6 +211,46 @@ TEST(Trees, TeleportDoesNotReact) {
   EXPECT_GT(err(t, 1), 0.01);
 }
 
+// A reset ends every reaction at once: mid-swing, with a push still under way and a twist, the
+// outputs are the animation at once, bit for bit, and stay so across a cut (a jump of the
+// root and of the animation that inertia would otherwise react to); the tree sleeps; a later
+// push reacts as on a fresh tree.
+TEST(Trees, ResetEndsEveryReaction) {
+  pendula::World world;
+  auto j = chain(4, 0.25);
+  for (auto& d : j) { d.params.inertia = 1.0; d.params.twist_settling_time = 0.3; }
+  pendula::Tree t = world.add_tree(j.data(), 4);
+  t.perturb(3, 0.2, 0, 0.1, 0.5);
+  ASSERT_EQ(pdl_Tree_PerturbTwist(t.id(), 2, 0.4, 0.5), PDL_OK);
+  for (int k = 0; k < 10; ++k) world.step(1.0 / 60);
+  ASSERT_GT(err(t, 3), 0.01);
+  ASSERT_EQ(pdl_Tree_Reset(t.id()), PDL_OK);
+  const pendula::FloatSpan out = t.output_rotations(), in = t.local_rotations();
+  for (int i = 0; i < 16; ++i) ASSERT_EQ(out[i], in[i]) << i;
+  for (int i = 0; i < 4; ++i) ASSERT_EQ(err(t, i), 0.0);
+  // The cut: the root jumps 3 m and turns, the animation turns joint 1 by 0.6 rad.
+  const double pos[3] = {3, 0, 0}, h = std::sqrt(0.5), rot[4] = {0, h, 0, h};
+  t.set_root_transform(pos, rot);
+  t.local_rotations()[4 + 2] = float(std::sin(0.3));
+  t.local_rotations()[4 + 3] = float(std::cos(0.3));
+  for (int k = 0; k < 60; ++k) {
+    world.step(1.0 / 60);
+    for (int i = 0; i < 16; ++i) ASSERT_EQ(out[i], in[i]) << "step " << k << ", component " << i;
+  }
+  EXPECT_TRUE(t.sleeping());
+  EXPECT_EQ(t.settle_time(), 0.0);
+  // Pushed again, it moves as a new tree there pushed the same way does.
+  pendula::Tree fresh = world.add_tree(j.data(), 4);
+  fresh.set_root_transform(pos, rot);
+  for (int i = 0; i < 16; ++i) fresh.local_rotations()[i] = in[i];
+  world.step(1.0 / 60);
+  t.perturb(3, 0.1, 0, 0);
+  fresh.perturb(3, 0.1, 0, 0);
+  for (int k = 0; k < 20; ++k) world.step(1.0 / 60);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(err(t, i), err(fresh, i), 1e-6) << i;
+  EXPECT_EQ(pdl_Tree_Reset(0), PDL_ERR_INVALID_HANDLE);
+}
+
 // Scale by 4 (exact in float): identical errors. At 1 km from the origin: identical errors.
 TEST(Trees, ScaleAndPositionInvariance) {
   auto run = [](double s, const double* root, std::vector<float>* errors, std::vector<float>* tails) {

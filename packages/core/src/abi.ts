@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 9;
+export const ABI_VERSION = 10;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -109,6 +109,7 @@ export interface Exports {
   pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr, duration: number): Status;
   pdl_Tree_PerturbTwist(tree: number, joint: number, angle: number, duration: number): Status;
   pdl_Tree_Teleport(tree: number, position: Ptr, rotation: Ptr): Status;
+  pdl_Tree_Reset(tree: number): Status;
   pdl_Tree_SetOptions(tree: number, iterations: number, aggregate: number): Status;
   pdl_Tree_SettleTime(tree: number, joint: number): number;
   pdl_Tree_IsSleeping(tree: number): number;

@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 9
+#define PDL_ABI_VERSION 10
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -387,6 +387,10 @@ pdl_Status pdl_Tree_PerturbTwist(pdl_TreeId tree, int32_t joint, double angle, d
 /* Moves the root to a new transform, carrying the inertia memory along rigidly: no reaction.
  * Errors, rates and pushes under way are kept. */
 pdl_Status pdl_Tree_Teleport(pdl_TreeId tree, const double* position, const double* rotation);
+/* Ends every reaction at once (a cut, a respawn, a new animation): errors, rates, twists and
+ * pushes under way become zero and the output is the animation; the next step takes its pose as
+ * the previous one, so inertia does not react to the jump. Parameters and colliders are kept. */
+pdl_Status pdl_Tree_Reset(pdl_TreeId tree);
 /* Per-tree overrides of the world's son-pursuit settings: iterations in [1, 16] and a
  * pdl_Aggregate, or -1 for the world's. */
 pdl_Status pdl_Tree_SetOptions(pdl_TreeId tree, int32_t iterations, int32_t aggregate);

@@ -47,6 +47,7 @@ class Tree {
   pdl_Status teleport(const double position[3], const double rotation[4]) const {
     return pdl_Tree_Teleport(id_, position, rotation);
   }
+  pdl_Status reset() const { return pdl_Tree_Reset(id_); }
   double settle_time(int32_t joint = -1) const { return pdl_Tree_SettleTime(id_, joint); }
   bool sleeping() const { return pdl_Tree_IsSleeping(id_) == 1; }
   pdl_Status set_root_transform(const double position[3], const double rotation[4]) const {
