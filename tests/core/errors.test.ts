@@ -30,7 +30,7 @@ describe('bad input', () => {
       [{ joints: [{ ...joint, parent: 2 ** 31 }] }, 'INVALID_STRUCTURE', /^joints\[0\]\.parent is 2147483648, which is not a joint/],
       [{ joints: [{ ...joint, parent: 1e21 }] }, 'INVALID_STRUCTURE', /^joints\[0\]\.parent is 1e\+21, which is not a joint/],
       [{ joints: [joint, { ...joint, parent: 0, tail: [0, 0, 0] }] }, 'OUT_OF_RANGE', /^joints\[1\]\.tail must have a length of at least 0\.000001 m, got 0$/],
-      [{ joints: [{ ...joint, tail: [0, -1] }] }, 'INVALID_ARGUMENT', /^joints\[0\]\.tail must be an array of 3 numbers, got \[0, -1\]$/],
+      [{ joints: [{ ...joint, tail: [0, -1] }] }, 'INVALID_ARGUMENT', /^joints\[0\]\.tail must be an array of 3 numbers or an \{ x, y, z \} object \(a Vector3\), got \[0, -1\]$/],
       [{ joints: [{ ...joint, offset: [0, NaN, 0] }] }, 'INVALID_ARGUMENT', /^joints\[0\]\.offset\[1\] must be a finite number, got NaN$/],
       [{ joints: [{ ...joint, settlingTime: -1 }] }, 'OUT_OF_RANGE', /^joints\[0\]\.settlingTime must be in \[0\.001, 1000\] s, got -1$/],
       [{ joints: [{ ...joint, dampingRatio: 0 }] }, 'OUT_OF_RANGE', /^joints\[0\]\.dampingRatio must be in \[0\.001, 1000\], got 0$/],
@@ -63,7 +63,7 @@ describe('bad input', () => {
     const [world, tree] = make();
     const [twin, twinTree] = make();
     const before = state(tree);
-    for (const dt of [0, -1, 1.5, NaN, Infinity]) {
+    for (const dt of [-1, NaN, Infinity]) {  // 0 and long dts are taken: gameloop.test.ts
       const e = thrown(() => world.step(dt));
       expect(e.field).toBe('dt');
       expect(e.message).toContain(`got ${dt}`);

@@ -30,7 +30,7 @@ describe('exact settling', () => {
     const p = await pendula();
     for (const zeta of [0.3, 1, 2]) {
       const at1s = (hz: number): [number, number] => {
-        const world = p.createWorld();
+        const world = p.createWorld({ maxDelta: 1 });  // 7 Hz frames are 0.14 s: over the default 0.1
         const tree = world.addTree({ joints: [{ parent: -1, tail: [0, -0.5, 0], settlingTime: 0.8, dampingRatio: zeta }] });
         tree.perturb(0, [0.2, 0, 0.1]);
         for (let k = 0; k < hz; k++) world.step(1 / hz);

@@ -1,7 +1,7 @@
 import { CLOTH_DEF } from './abi.js';
 import { describe, invalidArgument, PendulaError } from './errors.js';
 import type { Quat, Vec3 } from './types.js';
-import { checkOptions, checkVector, integerInRange } from './validate.js';
+import { checkOptions, checkVector, component, integerInRange } from './validate.js';
 import type { Tree, World } from './world.js';
 
 /** Options of `world.addCloth()`: the paper's cloth (section 4.2). */
@@ -156,7 +156,7 @@ export class Cloth {
     // Everything the chains' perturb would refuse, checked before the first one is pushed (a poke
     // is all or nothing: a refusal half-way used to leave some chains pushed).
     for (let i = 0; i < 3; i++) {  // (numbers already: checkVector)
-      const x = point[i]!, d = displacement[i]!;
+      const x = component(point, i), d = component(displacement, i);
       if (!Number.isFinite(x)) throw invalidArgument(`point[${i}]`, 'a finite number of m', x);
       if (!Number.isFinite(d)) throw invalidArgument(`displacement[${i}]`, 'a finite number of m', d);
       if (Math.abs(d) > 1e6) {
@@ -168,7 +168,8 @@ export class Cloth {
         `duration must be in [0, 60] s, got ${typeof duration === 'number' ? duration : describe(duration)}`, 'duration', duration);
     }
     let poked = 0;
-    const px = point[0]!, py = point[1]!, pz = point[2]!;
+    const px = component(point, 0), py = component(point, 1), pz = component(point, 2);
+    const dx0 = component(displacement, 0), dy0 = component(displacement, 1), dz0 = component(displacement, 2);
     for (let c = 0; c < this.trees.length; c++) {
       const tree = this.trees[c]!;
       const tails = tree.tailPositions;
@@ -181,7 +182,7 @@ export class Cloth {
       }
       if (best < 0) continue;
       const q = bestD / radius, k = (1 - q * q) * (1 - q * q);
-      _push[0] = displacement[0]! * k; _push[1] = displacement[1]! * k; _push[2] = displacement[2]! * k;
+      _push[0] = dx0 * k; _push[1] = dy0 * k; _push[2] = dz0 * k;
       _options.duration = duration;
       tree.perturb(best, _push, _options);
       poked++;
@@ -220,8 +221,8 @@ export function writeClothDef(f64: Float64Array, i32: Int32Array, def: number, o
     num(`${key}[0]`, v[0], at);
     num(`${key}[1]`, v[1], at + 8);
   };
-  if (o.position !== undefined) { checkVector(o.position, 3, 'position'); for (let c = 0; c < 3; c++) f64[((def + CLOTH_DEF.position) >> 3) + c] = o.position[c]!; }
-  if (o.rotation !== undefined) { checkVector(o.rotation, 4, 'rotation'); for (let c = 0; c < 4; c++) f64[((def + CLOTH_DEF.rotation) >> 3) + c] = o.rotation[c]!; }
+  if (o.position !== undefined) { checkVector(o.position, 3, 'position'); for (let c = 0; c < 3; c++) f64[((def + CLOTH_DEF.position) >> 3) + c] = component(o.position, c); }
+  if (o.rotation !== undefined) { checkVector(o.rotation, 4, 'rotation'); for (let c = 0; c < 4; c++) f64[((def + CLOTH_DEF.rotation) >> 3) + c] = component(o.rotation, c); }
   num('width', o.width, CLOTH_DEF.width);
   num('height', o.height, CLOTH_DEF.height);
   pair('settlingTime', o.settlingTime, CLOTH_DEF.settlingTime);

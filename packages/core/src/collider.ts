@@ -1,7 +1,7 @@
 import { COLLIDER_DEF } from './abi.js';
 import { invalidArgument, PendulaError } from './errors.js';
 import type { ColliderOptions, ColliderShape, Quat, Vec3 } from './types.js';
-import { checkOptions, checkVector, integerInRange } from './validate.js';
+import { checkOptions, checkVector, component, integerInRange } from './validate.js';
 import type { Tree, World } from './world.js';
 
 const COLLIDER_KEYS = ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group', 'tree', 'joint'] as const;
@@ -88,8 +88,8 @@ export function writeColliderDef(f64: Float64Array, i32: Int32Array, def: number
     const v = o[key];
     if (v !== undefined && typeof v !== 'number') throw invalidArgument(key, 'a number of m', v);
   }
-  if (o.position !== undefined) { checkVector(o.position, 3, 'position'); for (let c = 0; c < 3; c++) f64[((def + COLLIDER_DEF.position) >> 3) + c] = o.position[c]!; }
-  if (o.rotation !== undefined) { checkVector(o.rotation, 4, 'rotation'); for (let c = 0; c < 4; c++) f64[((def + COLLIDER_DEF.rotation) >> 3) + c] = o.rotation[c]!; }
+  if (o.position !== undefined) { checkVector(o.position, 3, 'position'); for (let c = 0; c < 3; c++) f64[((def + COLLIDER_DEF.position) >> 3) + c] = component(o.position, c); }
+  if (o.rotation !== undefined) { checkVector(o.rotation, 4, 'rotation'); for (let c = 0; c < 4; c++) f64[((def + COLLIDER_DEF.rotation) >> 3) + c] = component(o.rotation, c); }
   if (o.radius !== undefined) f64[(def + COLLIDER_DEF.radius) >> 3] = o.radius;
   if (o.halfLength !== undefined) f64[(def + COLLIDER_DEF.halfLength) >> 3] = o.halfLength;
   i32[(def + COLLIDER_DEF.shape) >> 2] = code;

@@ -1,5 +1,6 @@
 import { Status, type Exports } from './abi.js';
 import { errorFromCore, PendulaError, type ErrorContext } from './errors.js';
+import type { Quat, Vec3, XYZW } from './types.js';
 
 /** Bytes of permanent scratch: room for a joint's params and a few vectors. */
 const SCRATCH_BYTES = 256;
@@ -129,10 +130,18 @@ export class Heap {
   }
 
   /** Writes n numbers of v as doubles at byte address ptr (8-aligned). */
-  writeF64(ptr: number, v: ArrayLike<number>, n: number): void {
+  writeF64(ptr: number, v: Vec3 | Quat, n: number): void {
     const f64 = this.f64;
     const at = ptr >> 3;
-    for (let i = 0; i < n; i++) f64[at + i] = v[i] as number;
+    if (typeof (v as ArrayLike<number>).length === 'number') {
+      for (let i = 0; i < n; i++) f64[at + i] = (v as ArrayLike<number>)[i]!;
+      return;
+    }
+    const o = v as XYZW;  // named loads, as in checkVector: no boxing
+    f64[at] = o.x;
+    f64[at + 1] = o.y;
+    f64[at + 2] = o.z;
+    if (n === 4) f64[at + 3] = o.w;
   }
 }
 

@@ -38,6 +38,8 @@ export {
   type TargetSpace,
   type TreeDef,
   type Vec3,
+  type XYZ,
+  type XYZW,
   type WindOptions,
   type WorldOptions,
 } from './types.js';

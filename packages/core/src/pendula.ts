@@ -1,12 +1,12 @@
 import { WORLD_DEF, type Exports } from './abi.js';
-import { invalidArgument } from './errors.js';
+import { invalidArgument, PendulaError } from './errors.js';
 import { Heap } from './heap.js';
 import { aggregateCode, checkOptions, integerInRange, iterationsValue, settlingCode } from './validate.js';
-import type { Gains, GainsOptions, WorldOptions } from './types.js';
+import { DEFAULT_WORLD_OPTIONS, type Gains, type GainsOptions, type WorldOptions } from './types.js';
 import { World } from './world.js';
 
 const GAINS_KEYS = ['settling', 'tolerance'] as const;
-const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'maxSubsteps', 'iterations', 'aggregate', 'sleep', 'coupling'] as const;
+const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'maxSubsteps', 'iterations', 'aggregate', 'sleep', 'coupling', 'maxDelta'] as const;
 
 let warnedHeapInUse = false;
 
@@ -81,9 +81,17 @@ export class Pendula {
       if (code < 0) throw invalidArgument('coupling', "'tree' or 'joint'", options.coupling);
       i32[(def + WORLD_DEF.coupling) >> 2] = code;
     }
+    let maxDelta = DEFAULT_WORLD_OPTIONS.maxDelta;
+    if (options.maxDelta !== undefined) {
+      maxDelta = options.maxDelta;
+      if (typeof maxDelta !== 'number') throw invalidArgument('maxDelta', 'a number of seconds in (0, 1]', maxDelta);
+      if (!(maxDelta > 0 && maxDelta <= 1)) {
+        throw new PendulaError(Number.isNaN(maxDelta) ? 'INVALID_ARGUMENT' : 'OUT_OF_RANGE', `maxDelta must be in (0, 1] s, got ${maxDelta}`, 'maxDelta', maxDelta);
+      }
+    }
     const id = heap.exports.pdl_World_Create(def);
     if (!id) throw heap.lastError();
-    return new World(heap, id);
+    return new World(heap, id, maxDelta);
   }
 
   /** Bytes of the WASM heap in use by worlds, trees, cloths and scratch (for leak checks). */

@@ -1,8 +1,15 @@
 import type { Tree } from './world.js';
-/** A 3-vector [x, y, z]: an array, a typed array or any array-like of 3 numbers. */
-export type Vec3 = ArrayLike<number>;
-/** A unit quaternion [x, y, z, w] (three.js order), as an array-like of 4 numbers. */
-export type Quat = ArrayLike<number>;
+/** An object with numeric `x`, `y`, `z`: three.js's `Vector3`, or any `{ x, y, z }`. */
+export interface XYZ { readonly x: number; readonly y: number; readonly z: number }
+/** An object with numeric `x`, `y`, `z`, `w`: three.js's `Quaternion`, or any `{ x, y, z, w }`. */
+export interface XYZW extends XYZ { readonly w: number }
+/**
+ * A 3-vector: an array, a typed array or any array-like of 3 numbers [x, y, z], or an
+ * `{ x, y, z }` object such as three.js's `Vector3`. Read in place: passing one allocates nothing.
+ */
+export type Vec3 = ArrayLike<number> | XYZ;
+/** A unit quaternion [x, y, z, w] (three.js order): an array-like of 4 numbers, or an `{ x, y, z, w }` object such as `Quaternion`. */
+export type Quat = ArrayLike<number> | XYZW;
 
 /** How each swing component is integrated over a step. */
 export type Integrator = 'exact' | 'verlet';
@@ -80,6 +87,14 @@ export interface WorldOptions {
    * @default 'tree'
    */
   coupling?: Coupling;
+  /**
+   * The longest frame, s, in (0, 1]: `step(dt)` with a longer dt steps this instead, so the
+   * first frame after a tab switch, a breakpoint or a load (a raw `THREE.Clock` gives 1.35 s)
+   * does not swing every pendulum through a second of unseen motion. The simulation then runs
+   * behind the wall clock by the difference, as games clamp their frame time.
+   * @default 0.1
+   */
+  maxDelta?: number;
 }
 
 /** How the joints of a tree compose: see {@link WorldOptions.coupling}. */
@@ -310,4 +325,5 @@ export const DEFAULT_WORLD_OPTIONS: Readonly<Required<WorldOptions>> = Object.fr
   aggregate: 'sum',
   sleep: true,
   coupling: 'tree',
+  maxDelta: 0.1,
 });

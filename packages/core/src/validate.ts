@@ -1,7 +1,7 @@
 import { JOINT_PARAMS } from './abi.js';
-import type { Quat } from './types.js';
+import type { Quat, Vec3 } from './types.js';
 import { describe, invalidArgument, PendulaError } from './errors.js';
-import type { JointParams } from './types.js';
+import type { JointParams, XYZW } from './types.js';
 
 /**
  * The checks only TypeScript can make (types, option names, enum strings) before the core checks
@@ -49,19 +49,52 @@ export function iterationsValue(value: unknown, path: string): number {
   return integerInRange(value, path, 1, 16);
 }
 
-/** Throws unless v is an array-like of n numbers (NaN is left for the core to name). */
-export function checkVector(v: unknown, n: number, path: string): asserts v is ArrayLike<number> {
-  const ok = v !== null && typeof v === 'object' && (v as ArrayLike<unknown>).length === n;
+const XYZW = ['x', 'y', 'z', 'w'] as const;
+
+/**
+ * Throws unless v is an array-like of n numbers or, for n = 3 and 4, an object with numeric
+ * x, y, z (and w) (three.js's Vector3 and Quaternion). NaN is left for the core to name.
+ */
+export function checkVector(v: unknown, n: number, path: string): asserts v is Vec3 & Quat {
+  if (v === null || typeof v !== 'object') throw vectorError(v, n, path);
+  // A Vector3 has a length() method: only a numeric length makes an array-like.
+  const length = typeof (v as ArrayLike<unknown>).length === 'number' ? (v as ArrayLike<unknown>).length : undefined;
   // A typed array of numbers holds nothing else: no element check (reading a Float64Array's
   // elements for typeof boxed each one, 48 bytes per call: found by check-scenes.mjs).
-  if (ok && (v instanceof Float64Array || v instanceof Float32Array)) return;
-  if (ok) {
+  if (length === n && (v instanceof Float64Array || v instanceof Float32Array)) return;
+  if (length === n) {
     for (let i = 0; i < n; i++) {
       if (typeof (v as ArrayLike<unknown>)[i] !== 'number') throw invalidArgument(`${path}[${i}]`, 'a number', (v as ArrayLike<unknown>)[i]);
     }
     return;
   }
-  throw new PendulaError('INVALID_ARGUMENT', `${path} must be an array of ${n} numbers, got ${describe(v)}`, path, v);
+  if (length !== undefined || n < 3 || (n === 3 && (v as { isQuaternion?: boolean }).isQuaternion === true)) throw vectorError(v, n, path);
+  // One named load per component (a keyed load by a variable name goes megamorphic across
+  // Vector3, Quaternion and literals, and boxes every double it reads).
+  const o = v as XYZW;
+  if (typeof o.x !== 'number' || typeof o.y !== 'number' || typeof o.z !== 'number' || (n === 4 && typeof o.w !== 'number')) {
+    throw fieldError(o, n, path);
+  }
+}
+
+/** The error of an object with a missing or non-numeric component (the cold path of checkVector). */
+function fieldError(o: XYZW, n: number, path: string): PendulaError {
+  if (typeof o.x !== 'number') return vectorError(o, n, path);
+  const names = XYZW.slice(1, n);
+  const bad = names.find((name) => typeof o[name] !== 'number')!;
+  return invalidArgument(`${path}.${bad}`, 'a number', o[bad]);
+}
+
+function vectorError(v: unknown, n: number, path: string): PendulaError {
+  const object = n === 3 ? ' or an { x, y, z } object (a Vector3)' : n === 4 ? ' or an { x, y, z, w } object (a Quaternion)' : '';
+  return new PendulaError('INVALID_ARGUMENT', `${path} must be an array of ${n} numbers${object}, got ${describe(v)}`, path, v);
+}
+
+/** Component i of a vector that passed `checkVector`: an array-like's element, or its x, y, z, w. */
+export function component(v: Vec3 | Quat, i: number): number {
+  if (typeof (v as ArrayLike<number>).length === 'number') return (v as ArrayLike<number>)[i]!;
+  const o = v as XYZW;
+  return i === 0 ? o.x : i === 1 ? o.y : i === 2 ? o.z : o.w;
 }
 
 export function checkJointIndex(joint: unknown, count: number): asserts joint is number {
@@ -111,7 +144,7 @@ export function writeJointParams(f64: Float64Array, i32: Int32Array, base: numbe
   }
   if (p.limitRest !== undefined) {
     checkVector(p.limitRest, 4, prefix + 'limitRest');
-    for (let c = 0; c < 4; c++) f64[((base + JOINT_PARAMS.limitRest) >> 3) + c] = p.limitRest[c]!;
+    for (let c = 0; c < 4; c++) f64[((base + JOINT_PARAMS.limitRest) >> 3) + c] = component(p.limitRest, c);
   }
   if (p.collisionMask !== undefined) {
     // 32 bits: -1 or 0xffffffff for every group (a signed or an unsigned reading of the same bits).

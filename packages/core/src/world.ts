@@ -35,7 +35,7 @@ export class World {
   readonly options: Readonly<Required<WorldOptions>>;
 
   /** @internal Use `pendula.createWorld()`. */
-  constructor(heap: Heap, id: number) {
+  constructor(heap: Heap, id: number, maxDelta: number) {
     this.heap = heap;
     this.id = id;
     const def = heap.scratch;
@@ -51,6 +51,7 @@ export class World {
       aggregate: AGGREGATES[i32[(def + WORLD_DEF.aggregate) >> 2]!] as Aggregate,
       sleep: i32[(def + WORLD_DEF.sleep) >> 2] === 1,
       coupling: (['tree', 'joint'] as const)[i32[(def + WORLD_DEF.coupling) >> 2]!] as Coupling,
+      maxDelta,
     });
   }
 
@@ -142,12 +143,20 @@ export class World {
   }
 
   /**
-   * Advances every tree by dt seconds (split into equal substeps of at most `maxStep`).
-   * Allocates nothing; throws only for an invalid dt (in (0, 1] s) or a disposed world.
+   * Advances every tree by dt seconds (split into equal substeps of at most `maxStep`), what a
+   * game loop's clock gives: dt = 0 (a first frame, a paused clock) changes nothing and keeps
+   * the outputs; a dt over the world's `maxDelta` (default 0.1 s) steps `maxDelta`.
+   * Allocates nothing; throws only for a dt that is not a number >= 0 (NaN, negative, Infinity)
+   * or a disposed world.
    */
   step(dt: number): void {
     const id = this.alive();
-    if (typeof dt !== 'number') throw invalidArgument('dt', 'a number of seconds in (0, 1]', dt);
+    if (typeof dt !== 'number') throw invalidArgument('dt', 'a number of seconds >= 0', dt);
+    if (!(dt >= 0 && dt < Infinity)) {
+      throw new PendulaError(dt < 0 ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT', `dt must be a finite number of seconds >= 0, got ${dt}`, 'dt', dt);
+    }
+    if (dt === 0) return;
+    if (dt > this.options.maxDelta) dt = this.options.maxDelta;
     this.heap.checkStaleViews();
     const status = this.heap.exports.pdl_World_Step(id, dt);
     if (status !== 0) throw this.heap.lastError();
@@ -431,13 +440,13 @@ export class Tree {
   get errors(): Float32Array { return this.view(View.Errors); }
   /** Out: rate of the swing error, rad/s, 2 per joint. */
   get rates(): Float32Array { return this.view(View.Rates); }
+  /** Out: the twist about each bar's axis (rad) and its rate (rad/s), 2 per joint. */
+  get twists(): Float32Array { return this.view(View.Twists); }
   /**
    * Out: where each mass point would be on its target direction (zero error), from the deviated
    * anchor, m, 3 per joint: the paper's figure 3b draws these against `tailPositions`. Computed
    * from the current pose when read (the step does not: only debug drawing needs them).
    */
-  /** out: 2 per joint, the twist about the bar's axis (rad) and its rate (rad/s). */
-  get twists(): Float32Array { return this.view(View.Twists); }
 
   get targetPositions(): Float32Array {
     const view = this.view(View.TargetPositions);
@@ -501,6 +510,17 @@ export class Tree {
     heap.writeF64(pos, position, 3);
     heap.writeF64(rot, rotation, 4);
     heap.check(heap.exports.pdl_Tree_Teleport(id, pos, rot));
+  }
+
+  /**
+   * Ends every reaction at once (a cut, a respawn, a new animation): errors, rates, twists and
+   * pushes under way are dropped, and the outputs are the animation from now on; the next step
+   * takes its pose as the previous one, so inertia does not react to the jump either.
+   * Parameters and colliders are kept. Allocates nothing.
+   */
+  reset(): void {
+    const id = this.alive();
+    this.world.heap.check(this.world.heap.exports.pdl_Tree_Reset(id));
   }
 
   /**
