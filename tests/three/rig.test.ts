@@ -234,7 +234,7 @@ describe('playback and hits', () => {
     expect(() => rig.hitBone(other.bones[1]!, [1, 0, 0])).toThrow(/is not part of this rig/);
     // Issue 16: TypeErrors before.
     expect(() => rig.hitBone(null as never, [1, 0, 0])).toThrow(/^bone must be a bone of this rig, got null$/);
-    expect(() => rig.hitBone(bones[1]!, null as never)).toThrow(/^displacement must be a Vector3 or an array of 3 numbers, got null$/);
+    expect(() => rig.hitBone(bones[1]!, null as never)).toThrow(/^displacement must be an array of 3 numbers or an \{ x, y, z \} object \(a Vector3\), got null$/);
     expect(() => new PendulumRig(w, null as never)).toThrow(/^PendulumRig: target must be a SkinnedMesh, a Skeleton or a root Bone, got null$/);
     expect(rig.trees[0]!.settleTime()).toBe(0);  // nothing was pushed
     void bones;

@@ -1,6 +1,6 @@
-import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshStandardMaterial, Vector3 } from 'three';
+import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshStandardMaterial } from 'three';
 import type { Material } from 'three';
-import type { Cloth, ClothOptions, World } from '@pendula/core';
+import type { Cloth, ClothOptions, Vec3, World } from '@pendula/core';
 import { optionError } from './validate.js';
 
 /** Options of {@link PendulumCloth}: the sheet's (see `ClothOptions` of `@pendula/core`) and its look. */
@@ -8,9 +8,6 @@ export interface PendulumClothOptions extends ClothOptions {
   /** @default a two-sided MeshStandardMaterial */
   material?: Material;
 }
-
-const _p = [0, 0, 0];
-const _d = [0, 0, 0];
 
 /**
  * The paper's cloth as a `THREE.Mesh`: about 1,500 pendulums in vertical chains with horizontal
@@ -74,8 +71,8 @@ export class PendulumCloth extends Mesh<BufferGeometry, Material> {
    * Pokes the sheet at `point` (world) by `displacement` (world units), with a smooth falloff over
    * `radius`: the vertical chains near the point are pushed. Returns the chains poked.
    */
-  poke(point: Vector3 | ArrayLike<number>, displacement: Vector3 | ArrayLike<number>, radius: number, duration = 0): number {
-    return this.cloth.poke(toArray(point, _p, 'point'), toArray(displacement, _d, 'displacement'), radius, duration);
+  poke(point: Vec3, displacement: Vec3, radius: number, duration = 0): number {
+    return this.cloth.poke(point, displacement, radius, duration);
   }
 
   /** Steps its world by dt and updates the geometry (a world of its own). */
@@ -103,13 +100,4 @@ export class PendulumCloth extends Mesh<BufferGeometry, Material> {
     this.geometry.dispose();
     this.material.dispose();
   }
-}
-
-function toArray(v: Vector3 | ArrayLike<number>, out: number[], field: string): number[] {
-  if (v === null || typeof v !== 'object') throw optionError('', field, 'a Vector3 or an array of 3 numbers', v);
-  const x = v as Vector3;
-  if (x.isVector3) { out[0] = x.x; out[1] = x.y; out[2] = x.z; return out; }
-  const a = v as ArrayLike<number>;
-  out[0] = a[0]!; out[1] = a[1]!; out[2] = a[2]!;
-  return out;
 }

@@ -1,7 +1,7 @@
 import { Matrix4, Quaternion, Vector3, type Object3D } from 'three';
 import type { Collider, ColliderShape, World } from '@pendula/core';
 import type { BoneColliderOptions } from './rig.js';
-import { checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError } from './validate.js';
+import { checkOptionsObject, checkWorld, describe, numberOption, optionError, readVector } from './validate.js';
 
 const _p = /*@__PURE__*/ new Vector3();
 const _q = /*@__PURE__*/ new Quaternion();
@@ -43,9 +43,8 @@ export class ObjectCollider {
     checkOptionsObject(options, ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group'], P);
     this.radius = numberOption(options.radius, 0.1, P, 'radius');
     this.halfLength = numberOption(options.halfLength, 0, P, 'halfLength');
-    const position = options.position ?? [0, 0, 0], rotation = options.rotation ?? [0, 0, 0, 1];
-    checkNumbers(position, 3, P, 'position');
-    checkNumbers(rotation, 4, P, 'rotation');
+    const position = readVector(options.position ?? [0, 0, 0], 3, [0, 0, 0], P, 'position');
+    const rotation = readVector(options.rotation ?? [0, 0, 0, 1], 4, [0, 0, 0, 1], P, 'rotation');
     object.updateWorldMatrix(true, false);
     object.matrixWorld.decompose(_p, _q, _s);
     const scale = Math.abs(_s.x);

@@ -39,13 +39,36 @@ const _b = /*@__PURE__*/ new Vector3();
 const _t = /*@__PURE__*/ new Quaternion();
 
 const _origin = /*@__PURE__*/ new Vector3();
+
+/** Writes x at out[k..k+3), returns k + 3. */
+function put(out: Float32Array, k: number, x: Vector3): number {
+  out[k] = x.x; out[k + 1] = x.y; out[k + 2] = x.z;
+  return k + 3;
+}
+
+/** A circle of radius r about centre c in the plane of unit vectors u, v, as line segments. */
+function circle(out: Float32Array, k: number, c: Vector3, u: Vector3, v: Vector3, r: number): number {
+  for (let i = 0; i < SEGMENTS; i++) {
+    const a0 = (2 * Math.PI * i) / SEGMENTS, a1 = (2 * Math.PI * (i + 1)) / SEGMENTS;
+    k = put(out, k, _a.copy(c).addScaledVector(u, r * Math.cos(a0)).addScaledVector(v, r * Math.sin(a0)));
+    k = put(out, k, _a.copy(c).addScaledVector(u, r * Math.cos(a1)).addScaledVector(v, r * Math.sin(a1)));
+  }
+  return k;
+}
+
+/** Corner e (mod 4) of the plane's square, half size 0.5 m, about _c in the plane of _u, _w. */
+function corner(e: number): Vector3 {
+  const x = (e & 3) === 0 || (e & 3) === 3 ? -0.5 : 0.5, z = (e & 3) < 2 ? -0.5 : 0.5;
+  return _a.copy(_c).addScaledVector(_u, x).addScaledVector(_w, z);
+}
 const _dir = /*@__PURE__*/ new Vector3();
 
 /**
  * Draws a rig's pendulums as the paper's figure 3b: each bar from its anchor to its mass point,
  * each target direction from the same anchor, the mass points, and the last hit as an arrow.
- * Positions are world space: add the helper to the scene itself (not under a moved object),
- * and call `update()` after `rig.update()`.
+ * Positions are world space: add the helper to the scene itself (not under a moved object).
+ * Like three's `SkeletonHelper` it follows the rig by itself: the render's
+ * `scene.updateMatrixWorld()` redraws it from the rig's current pendulums.
  */
 export class PendulumRigHelper extends Object3D {
   readonly rig: PendulumRig;
@@ -91,8 +114,20 @@ export class PendulumRigHelper extends Object3D {
     this.update();
   }
 
-  /** Copies the rig's current pendulums into the lines. Allocates nothing. */
+  /** Redraws from the rig's current pendulums, then updates the matrices (the render calls it). */
+  override updateMatrixWorld(force?: boolean): void {
+    if (this.visible) this.redraw();
+    super.updateMatrixWorld(force);
+  }
+
+  /** Redraws now (the render does it anyway: for reading the geometry before the next render). */
   update(): void {
+    this.redraw();
+    super.updateMatrixWorld(true);
+  }
+
+  /** Copies the rig's current pendulums into the lines. */
+  private redraw(): void {
     const bars = this.bars.geometry.getAttribute('position') as BufferAttribute;
     const targets = this.targets.geometry.getAttribute('position') as BufferAttribute;
     const masses = this.masses.geometry.getAttribute('position') as BufferAttribute;
@@ -124,7 +159,6 @@ export class PendulumRigHelper extends Object3D {
       this.arrow.setLength(length, 0.25 * length, 0.12 * length);
       this.arrow.updateMatrix();
     }
-    this.updateMatrixWorld(true);
   }
 
   /** The rig's colliders as wire circles, where their bones are now (allocates only when colliders are added). */
@@ -140,15 +174,6 @@ export class PendulumRigHelper extends Object3D {
     const attr = this.colliderLines.geometry.getAttribute('position') as BufferAttribute;
     const out = attr.array as Float32Array;
     let k = 0;
-    const put = (x: Vector3): void => { out[k++] = x.x; out[k++] = x.y; out[k++] = x.z; };
-    // A circle of radius r about centre c in the plane of unit vectors u, v.
-    const circle = (c: Vector3, u: Vector3, v: Vector3, r: number): void => {
-      for (let i = 0; i < SEGMENTS; i++) {
-        const a0 = (2 * Math.PI * i) / SEGMENTS, a1 = (2 * Math.PI * (i + 1)) / SEGMENTS;
-        put(_a.copy(c).addScaledVector(u, r * Math.cos(a0)).addScaledVector(v, r * Math.sin(a0)));
-        put(_a.copy(c).addScaledVector(u, r * Math.cos(a1)).addScaledVector(v, r * Math.sin(a1)));
-      }
-    };
     for (const c of list) {
       if (c.collider.disposed) { k += 3 * wireVertices(c); continue; }
       c.bone.updateWorldMatrix(true, false);
@@ -162,25 +187,27 @@ export class PendulumRigHelper extends Object3D {
       _w.set(0, 0, 1).applyQuaternion(_q);
       const r = c.radius * scale, h = c.halfLength * scale;
       if (c.shape === 'plane') {
-        const e = 0.5;
-        const corner = (x: number, z: number): Vector3 => _a.copy(_c).addScaledVector(_u, x).addScaledVector(_w, z);
-        for (const [x0, z0, x1, z1] of [[-e, -e, e, -e], [e, -e, e, e], [e, e, -e, e], [-e, e, -e, -e]] as const) {
-          put(corner(x0, z0)); put(corner(x1, z1));
+        // A 1 m square in the plane (u, w) and its normal v, 0.25 m long.
+        for (let e = 0; e < 4; e++) {
+          k = put(out, k, corner(e));
+          k = put(out, k, corner(e + 1));
         }
-        put(_c); put(_a.copy(_c).addScaledVector(_v, 0.25));
+        k = put(out, k, _c);
+        k = put(out, k, _a.copy(_c).addScaledVector(_v, 0.25));
         continue;
       }
-      const ends = c.shape === 'capsule' || c.shape === 'insideCapsule' ? [-h, h] : [0];
-      for (const y of ends) {
-        _b.copy(_c).addScaledVector(_v, y);
-        circle(_b, _u, _v, r); circle(_b, _v, _w, r); circle(_b, _u, _w, r);
+      const capsule = c.shape === 'capsule' || c.shape === 'insideCapsule';
+      for (let end = 0; end < (capsule ? 2 : 1); end++) {
+        _b.copy(_c).addScaledVector(_v, capsule ? (end === 0 ? -h : h) : 0);
+        k = circle(out, k, _b, _u, _v, r);
+        k = circle(out, k, _b, _v, _w, r);
+        k = circle(out, k, _b, _u, _w, r);
       }
-      if (ends.length === 2) {
-        for (const side of [_u, _w]) {
-          for (const sign of [1, -1]) {
-            put(_a.copy(_c).addScaledVector(_v, -h).addScaledVector(side, sign * r));
-            put(_a.copy(_c).addScaledVector(_v, h).addScaledVector(side, sign * r));
-          }
+      if (capsule) {
+        for (let side = 0; side < 4; side++) {  // four lines along the sides, at +-u and +-w
+          const axis = side < 2 ? _u : _w, sign = side % 2 === 0 ? r : -r;
+          k = put(out, k, _a.copy(_c).addScaledVector(_v, -h).addScaledVector(axis, sign));
+          k = put(out, k, _a.copy(_c).addScaledVector(_v, h).addScaledVector(axis, sign));
         }
       }
     }

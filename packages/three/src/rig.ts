@@ -2,7 +2,7 @@ import { Matrix4, Quaternion, Skeleton, SkinnedMesh, Triangle, Vector3 } from 't
 import type { Bone } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
-import { booleanOption, checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError } from './validate.js';
+import { booleanOption, checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError, readVector } from './validate.js';
 import type { Aggregate, Collider, ColliderShape, JointDef, JointParams, PerturbOptions, Quat, Tree, Vec3, World } from '@pendula/core';
 
 /**
@@ -22,7 +22,8 @@ export interface PendulumRigOptions {
   bones?: BoneParamsOption;
   /**
    * Which child a bone with several children takes as its bar: a map from bone name to child
-   * name, or a function. @default the child with the largest subtree (the first on a tie)
+   * name, or a function. @default the child with the largest subtree; on a tie, the bar points
+   * at the tied children's centroid
    */
   primaryChild?: Readonly<Record<string, string>> | ((bone: Object3D, children: readonly Object3D[]) => Object3D | undefined);
   /**
@@ -86,10 +87,16 @@ export interface RigCollider {
   readonly rotation: readonly number[];
 }
 
-/** The last hit, for the helper's arrow (world space). */
+/**
+ * The last hit of a rig (`rig.lastHit`), in world space, for the helper's arrow. One object per
+ * rig, overwritten in place by every `hit()`: copy its vectors to keep them.
+ */
 export interface RigHit {
+  /** Where the ray met the body: the intersection's point, world space. */
   readonly point: Vector3;
+  /** The push's direction, world space, unit length. */
   readonly direction: Vector3;
+  /** The push's size as given to `hit()`, in world units. */
   strength: number;
 }
 
@@ -103,6 +110,8 @@ const _b = /*@__PURE__*/ new Vector3();
 const _c = /*@__PURE__*/ new Vector3();
 const _bary = /*@__PURE__*/ new Vector3();
 const _dir = /*@__PURE__*/ new Vector3();
+const _d = /*@__PURE__*/ new Vector3();
+const _w = /*@__PURE__*/ new Vector3();
 const _position = [0, 0, 0];
 const _rotation = [0, 0, 0, 1];
 const _displacement = [0, 0, 0];
@@ -190,11 +199,23 @@ export class PendulumRig {
   readonly trees: readonly Tree[];
   /** The last hit (world space), or null. */
   lastHit: RigHit | null = null;
+  /**
+   * The skeleton's size at construction: the diagonal of its joints' world bounding box, in world
+   * units. Strengths are world units; `0.1 * rig.size` pushes any model by the same share of its
+   * size, whatever its scale.
+   */
+  readonly size: number;
 
   private readonly roots: Object3D[] = [];
   private readonly updateMatrices: boolean;
   private readonly firstJoint: Int32Array;  // per tree: index of its first bone in `bones`
   private readonly jointOfBone = new Map<Object3D, number>();
+  // Per joint: the nearest joint at or above it that is free to move (not kinematic), or -1:
+  // where a push on it goes (a pinned bone rides on its parent).
+  private readonly movable: Int32Array;
+  private readonly treeOfJoint: Int32Array;
+  private readonly pushedAt: Int32Array;  // per joint: the hit that last pushed it (counts joints once)
+  private hits = 0;
   private readonly skinWeight: Float32Array; // scratch of hit(): weight per skeleton bone
   private readonly parentWorld: (Object3D | null)[] = [];
   // What apply() last wrote into each bone (NaN: nothing): a bone still holding it was not
@@ -206,6 +227,18 @@ export class PendulumRig {
   /** The colliders added with `addCollider`, in order. */
   readonly colliders: RigCollider[] = [];
 
+  /**
+   * Builds one tree of pendulums per root bone in `world`, one pendulum per bone (and per plain
+   * node between two bones), from the skeleton's current pose: build it in the rest pose, at the
+   * model's final scale. Until something perturbs it (a hit, or a moving root with `inertia`),
+   * `update(dt)` plays the animation exactly.
+   * @param world Where the trees live (`pendula.createWorld()`); several rigs may share one.
+   * @param target A `SkinnedMesh` (hits and raycasts need one: every mesh skinned to its bones
+   *   under the same root is raycast), its `Skeleton`, or a root `Bone` (the bones under it).
+   * @param options Per-bone parameters, bars and pinning: see {@link PendulumRigOptions}.
+   * @throws PendulaError `INVALID_ARGUMENT` for a target with no bones, a non-uniform scale or a
+   *   malformed option; the core's errors for out-of-range joint parameters.
+   */
   constructor(world: World, target: SkinnedMesh | Skeleton | Bone, options: PendulumRigOptions = {}) {
     this.world = world;
     checkRigOptions(world, options);
@@ -294,7 +327,8 @@ export class PendulumRig {
       lo.min(_p);
       hi.max(_p);
     }
-    const pinBelow = (options.pinShorterThan ?? 0.03) * hi.distanceTo(lo);
+    this.size = hi.distanceTo(lo);
+    const pinBelow = (options.pinShorterThan ?? 0.03) * this.size;
     const trees: Tree[] = [];
     try {
       for (let t = 0; t < this.roots.length; t++) {
@@ -357,7 +391,24 @@ export class PendulumRig {
     this.skinWeight = new Float32Array(Math.max(skinBones.length, ...this.meshes.map((m) => m.skeleton.bones.length)));
     this.written = new Float32Array(4 * ordered.length).fill(Number.NaN);
     this.boneScale = Float64Array.from(ordered, (b) => scaleOf.get(b) ?? 1);
+    this.treeOfJoint = new Int32Array(ordered.length);
+    for (let t = 0; t < trees.length; t++) this.treeOfJoint.fill(t, first[t]!, t + 1 < first.length ? first[t + 1]! : ordered.length);
+    this.movable = new Int32Array(ordered.length);
+    this.pushedAt = new Int32Array(ordered.length);
+    this.findMovable();
     this.capture();
+  }
+
+  /** `movable` from the joints' `kinematic` flags (parents come first). */
+  private findMovable(): void {
+    for (let t = 0; t < this.trees.length; t++) {
+      const tree = this.trees[t]!, from = this.firstJoint[t]!;
+      for (let j = 0; j < tree.jointCount; j++) {
+        const parent = this.bones[from + j]!.parent;
+        const p = j === 0 || !parent ? -1 : this.jointOfBone.get(parent)!;
+        this.movable[from + j] = tree.getJointParams(j).kinematic ? (p < 0 ? -1 : this.movable[p]!) : from + j;
+      }
+    }
   }
 
   /** The bar of bone b, in world units in its own frame. */
@@ -372,7 +423,21 @@ export class PendulumRig {
         throw rigError(`PendulumRig: primaryChild must return one of the children of bone '${b.name}' or undefined, got ${describe(primary)}`, 'primaryChild', primary);
       }
     } else if (choice && choice[b.name] !== undefined) primary = cs.find((c) => c.name === choice[b.name]);
-    if (primary === undefined && cs.length) primary = cs.reduce((best, c) => (size.get(c)! > size.get(best)! ? c : best), cs[0]!);
+    if (primary === undefined && cs.length) {
+      // The child with the largest subtree; on a tie (two ears, five fingers) the bar points at
+      // the tied children's centroid, so that it leans to no side.
+      const most = Math.max(...cs.map((c) => size.get(c)!));
+      const tied = cs.filter((c) => size.get(c) === most);
+      if (tied.length === 1) primary = tied[0];
+      else {
+        _dir.set(0, 0, 0);
+        let reach = 0;
+        for (const c of tied) { _dir.add(c.position); reach += c.position.length(); }
+        _dir.divideScalar(tied.length);
+        if (_dir.length() > 0.1 * (reach / tied.length)) return [_dir.x * scale, _dir.y * scale, _dir.z * scale];
+        // Tied children all round the bone (their centroid near it): a bar like a leaf's.
+      }
+    }
     if (primary && primary.position.lengthSq() > 0) {
       return [primary.position.x * scale, primary.position.y * scale, primary.position.z * scale];
     }
@@ -390,24 +455,29 @@ export class PendulumRig {
     return [_dir.x, _dir.y, _dir.z];
   }
 
+  /** Tree t's root transform now (from its root bone's parent), into `_position`, `_rotation`. */
+  private rootTransform(t: number): void {
+    const root = this.roots[t]!;
+    const parent = this.parentWorld[t]!;
+    if (parent) {
+      parent.updateWorldMatrix(true, false);
+      _m.copy(parent.matrixWorld);
+      _m.decompose(_p, _q, _s);
+      _p.copy(root.position).applyMatrix4(_m);
+    } else {
+      _p.copy(root.position);
+      _q.identity();
+    }
+    _position[0] = _p.x; _position[1] = _p.y; _position[2] = _p.z;
+    _rotation[0] = _q.x; _rotation[1] = _q.y; _rotation[2] = _q.z; _rotation[3] = _q.w;
+  }
+
   /** Copies the animated local rotations and each root's transform into the world. */
   capture(): void {
     const bones = this.bones;
     for (let t = 0; t < this.trees.length; t++) {
       const tree = this.trees[t]!;
-      const root = this.roots[t]!;
-      const parent = this.parentWorld[t]!;
-      if (parent) {
-        parent.updateWorldMatrix(true, false);
-        _m.copy(parent.matrixWorld);
-        _m.decompose(_p, _q, _s);
-        _p.copy(root.position).applyMatrix4(_m);
-      } else {
-        _p.copy(root.position);
-        _q.identity();
-      }
-      _position[0] = _p.x; _position[1] = _p.y; _position[2] = _p.z;
-      _rotation[0] = _q.x; _rotation[1] = _q.y; _rotation[2] = _q.z; _rotation[3] = _q.w;
+      this.rootTransform(t);
       tree.setRootTransform(_position, _rotation);
       const local = tree.localRotations;
       const from = this.firstJoint[t]!;
@@ -463,11 +533,83 @@ export class PendulumRig {
     }
   }
 
-  /** `capture()`, `world.step(dt)`, `apply()`: the whole frame of a rig alone in its world. */
+  /**
+   * `capture()`, `world.step(dt)`, `apply()`: the whole frame of a rig alone in its world. dt is
+   * what a game clock gives: 0 keeps the last outputs, a long frame is clamped to the world's
+   * `maxDelta` (0.1 s by default).
+   */
   update(dt: number): void {
     this.capture();
     this.world.step(dt);
     this.apply();
+  }
+
+  /**
+   * Call after moving the character somewhere without motion in between (a respawn, a cut, a
+   * seamless level shift): the trees follow their roots there with no reaction. Reactions under
+   * way go on from the new place; `reset()` ends them too.
+   */
+  teleport(): void {
+    for (let t = 0; t < this.trees.length; t++) {
+      this.rootTransform(t);
+      this.trees[t]!.teleport(_position, _rotation);
+    }
+  }
+
+  /**
+   * Ends every reaction at once and puts the bones back on the animation: errors, pushes and
+   * twists under way are dropped (each tree's `reset()`), and the next frame does not react to
+   * the jump from the last pose to the new one (a teleport, a new clip). Reads the bones' current
+   * (animated) rotations and their parents' transforms, as `capture()` does.
+   */
+  reset(): void {
+    this.capture();
+    for (const tree of this.trees) tree.reset();
+    this.apply();
+    this.lastHit = null;
+  }
+
+  /** Seconds until every tree of the rig settles (the largest `tree.settleTime()`), 0 when settled. */
+  settleTime(): number {
+    let most = 0;
+    for (const tree of this.trees) most = Math.max(most, tree.settleTime());
+    return most;
+  }
+
+  /** True when every tree of the rig is settled (`settleTime()` is 0). */
+  isSettled(): boolean {
+    for (const tree of this.trees) if (!tree.isSettled()) return false;
+    return true;
+  }
+
+  /** True while every tree sleeps: the bones play the animation and a step costs them nothing. */
+  get sleeping(): boolean {
+    for (const tree of this.trees) if (!tree.sleeping) return false;
+    return true;
+  }
+
+  /** The parameters of `bone`'s pendulum. */
+  getBoneParams(bone: Object3D): Required<JointParams> {
+    const { tree, joint } = this.boneJoint(bone, 'getBoneParams: ');
+    return tree.getJointParams(joint);
+  }
+
+  /**
+   * Changes some parameters of `bone`'s pendulum from the next step on, as `tree.setJointParams`
+   * does (the pose does not jump; on an invalid value nothing changes). Pinning a bone
+   * (`kinematic: true`) or freeing it also changes where pushes on its children go.
+   */
+  setBoneParams(bone: Object3D, params: JointParams): void {
+    const { tree, joint } = this.boneJoint(bone, 'setBoneParams: ');
+    tree.setJointParams(joint, params);
+    if (params !== null && typeof params === 'object' && 'kinematic' in params) this.findMovable();
+  }
+
+  private boneJoint(bone: Object3D, P: string): { tree: Tree; joint: number } {
+    if (bone === null || typeof bone !== 'object') throw rigError(`${P}bone must be a bone of this rig, got ${describe(bone)}`, 'bone', bone);
+    const found = this.treeJointOf(bone);
+    if (!found) throw rigError(`${P}bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
+    return found;
   }
 
   /**
@@ -486,9 +628,8 @@ export class PendulumRig {
     const scale = Math.abs(this.boneScale[j]!);
     const radius = numberOption(options.radius, 0.1, P, 'radius');
     const halfLength = numberOption(options.halfLength, 0, P, 'halfLength');
-    const position = options.position ?? [0, 0, 0], rotation = options.rotation ?? [0, 0, 0, 1];
-    checkNumbers(position, 3, P, 'position');
-    checkNumbers(rotation, 4, P, 'rotation');
+    const position = readVector(options.position ?? [0, 0, 0], 3, [0, 0, 0], P, 'position');
+    const rotation = readVector(options.rotation ?? [0, 0, 0, 1], 4, [0, 0, 0, 1], P, 'rotation');
     let t = this.firstJoint.length - 1;
     while (this.firstJoint[t]! > j) t--;
     const collider = this.world.addCollider({
@@ -503,43 +644,87 @@ export class PendulumRig {
     });
     this.colliders.push({
       bone, collider, shape: collider.shape, radius, halfLength,
-      position: Array.from(position), rotation: Array.from(rotation),
+      position, rotation,
     });
     return collider;
   }
 
-  /** The tree and joint of a bone's pendulum (for `tree.errors`, `settleTime(joint)`, ...), or null. */
+  /**
+   * The tree and joint of a bone's pendulum, or null: what `tree.errors`, `tree.settleTime(joint)`
+   * and `tree.getJointParams(joint)` take.
+   */
   treeJointOf(bone: Object3D): { tree: Tree; joint: number } | null {
     const j = this.jointOfBone.get(bone);
     if (j === undefined) return null;
-    let t = this.firstJoint.length - 1;
-    while (this.firstJoint[t]! > j) t--;
+    const t = this.treeOfJoint[j]!;
     return { tree: this.trees[t]!, joint: j - this.firstJoint[t]! };
   }
 
-  /** The joint (index into `bones`) of a bone, or -1. */
+  /** The index of a bone in `bones` (a rig-wide joint number, not a tree's joint), or -1. */
   jointOf(bone: Object3D): number {
     return this.jointOfBone.get(bone) ?? -1;
   }
 
-  /** Pushes the mass point of `bone`'s pendulum by `displacement` (world units). */
-  hitBone(bone: Object3D, displacement: Vector3 | ArrayLike<number>, options?: PerturbOptions): void {
+  /**
+   * Pushes the mass point of `bone`'s pendulum by `displacement` (world units; see `size`).
+   * A pinned bone (kinematic: the root, bones shorter than `pinShorterThan`) cannot turn, so
+   * the push goes to the nearest free bone above it, turned so that the pinned bone's mass point
+   * moves by the push (its part across that bone's reach), and twisted by its moment about the
+   * bar. Returns the number of pendulums pushed: 1, or 0 when no bone above can move.
+   */
+  hitBone(bone: Object3D, displacement: Vec3, options?: PerturbOptions): number {
     if (bone === null || typeof bone !== 'object') throw rigError(`bone must be a bone of this rig, got ${describe(bone)}`, 'bone', bone);
     const j = this.jointOfBone.get(bone);
     if (j === undefined) throw rigError(`bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
-    if (displacement === null || typeof displacement !== 'object') {
-      throw rigError(`displacement must be a Vector3 or an array of 3 numbers, got ${describe(displacement)}`, 'displacement', displacement);
-    }
-    const d = displacement as Vector3;
-    if (d.isVector3) { _displacement[0] = d.x; _displacement[1] = d.y; _displacement[2] = d.z; }
-    else { const a = displacement as ArrayLike<number>; _displacement[0] = a[0]!; _displacement[1] = a[1]!; _displacement[2] = a[2]!; }
-    this.perturbJoint(j, _displacement, options);
+    readVector(displacement, 3, _displacement, '', 'displacement');
+    checkPushes(_displacement, options);
+    const t = this.treeOfJoint[j]!, tree = this.trees[t]!, k = j - this.firstJoint[t]!;
+    const tails = tree.tailPositions;
+    _c.set(tails[3 * k]!, tails[3 * k + 1]!, tails[3 * k + 2]!);  // the pushed point: its mass point
+    this.hits++;
+    return this.push(j, _c, options?.duration ?? 0, options?.twist ?? 0) ? 1 : 0;
   }
 
-  private perturbJoint(j: number, displacement: ArrayLike<number>, options?: PerturbOptions): void {
-    let t = this.firstJoint.length - 1;
-    while (this.firstJoint[t]! > j) t--;
-    this.trees[t]!.perturb(j - this.firstJoint[t]!, displacement, options);
+  /**
+   * Pushes joint j by `_displacement`, applied at `point` (world). A free joint takes it on its
+   * mass point, plus `twist` and, for a point off its axis, the push's moment about it; a pinned
+   * one passes it to `movable[j]`, turned by the rotation that moves `point` by the push.
+   * Returns whether a joint was pushed for the first time in this hit (`hits`).
+   */
+  private push(j: number, point: Vector3, duration: number, twist: number): boolean {
+    const a = this.movable[j]!;
+    if (a < 0) return false;
+    const t = this.treeOfJoint[a]!, tree = this.trees[t]!, k = a - this.firstJoint[t]!;
+    const ja = tree.jointPositions, tb = tree.tailPositions;
+    _a.set(tb[3 * k]! - ja[3 * k]!, tb[3 * k + 1]! - ja[3 * k + 1]!, tb[3 * k + 2]! - ja[3 * k + 2]!);  // the bar
+    const bar = _a.length();
+    _a.divideScalar(bar);  // its axis
+    _b.copy(point).sub(_p.set(ja[3 * k]!, ja[3 * k + 1]!, ja[3 * k + 2]!));  // the point from the anchor
+    _d.set(_displacement[0]!, _displacement[1]!, _displacement[2]!);
+    if (a !== j) {
+      // The rotation w = r x d / |r|^2 moves the point r by d's part across r; the free bar
+      // turns with it (its mass point moves by w x bar) and twists by w's part along its axis.
+      const r2 = _b.lengthSq();
+      if (!(r2 > 1e-12)) return false;
+      _w.crossVectors(_b, _d).divideScalar(r2);
+      const angle = _w.length();
+      if (angle > Math.PI / 2) _w.multiplyScalar(Math.PI / 2 / angle);  // (a push beyond the reach turns it by at most 90 degrees)
+      twist += _w.dot(_a);
+      _d.crossVectors(_w, _a).multiplyScalar(bar);
+    } else {
+      // An off-axis push also twists the bone: its moment about the bar's axis over the point's
+      // distance from it (a tangential push of d at radius r turns it by d / r).
+      _b.addScaledVector(_a, -_b.dot(_a));
+      const r2 = _b.lengthSq();
+      if (r2 > 1e-12) twist += _b.cross(_d).dot(_a) / r2;
+    }
+    _hitDisplacement[0] = _d.x; _hitDisplacement[1] = _d.y; _hitDisplacement[2] = _d.z;
+    _hitOptions.duration = duration;
+    _hitOptions.twist = Math.max(-Math.PI / 2, Math.min(Math.PI / 2, twist));
+    tree.perturb(k, _hitDisplacement, _hitOptions);
+    const first = this.pushedAt[a] !== this.hits;
+    this.pushedAt[a] = this.hits;
+    return first;
   }
 
   /**
@@ -597,50 +782,37 @@ export class PendulumRig {
 
   /**
    * A hit where a ray met the body: every bone that skins the point is pushed along `direction`
-   * by `strength` (world units) times its skin weight there. Returns the number of bones pushed.
+   * by `strength` (world units: `0.1 * rig.size` is a tenth of the model's size at any scale)
+   * times its skin weight there, and twisted by the push's moment about its bar. The share of a
+   * pinned bone goes to the nearest free bone above it, as in `hitBone`. `options.duration`
+   * spreads the push; `options.twist` (rad) adds a twist, shared by the same weights. Returns the
+   * number of pendulums pushed (0 when only pinned bones with no free bone above skin the point).
    */
   hit(intersection: Intersection, direction: Vector3, strength: number, options?: PerturbOptions): number {
     if (typeof strength !== 'number' || !(strength >= 0) || !Number.isFinite(strength)) {
       throw rigError(`strength must be a finite number >= 0, got ${describe(strength)}`, 'strength', strength);
     }
+    if (strength > 1e6) throw new PendulaError('OUT_OF_RANGE', `strength must be at most 1000000 m, got ${strength}`, 'strength', strength);
     if (intersection === null || typeof intersection !== 'object' || !(intersection.point as Vector3 | undefined)?.isVector3) {
       throw rigError(`intersection must be a raycast Intersection (with a point), got ${describe(intersection)}`, 'intersection', intersection);
     }
     if (direction === null || typeof direction !== 'object' || !direction.isVector3) {
       throw rigError(`direction must be a Vector3, got ${describe(direction)}`, 'direction', direction);
     }
-    // What every bone's push must pass, checked before the first is pushed (a hit is all or
-    // nothing): a share of the strength along a unit direction, so at most the strength itself.
-    if (strength > 1e6) throw new PendulaError('OUT_OF_RANGE', `strength must be at most 1000000 m, got ${strength}`, 'strength', strength);
-    const duration = options?.duration;
-    if (duration !== undefined && (typeof duration !== 'number' || !(duration >= 0 && duration <= 60))) {
-      throw new PendulaError(typeof duration === 'number' && !Number.isNaN(duration) ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT',
-        `duration must be in [0, 60] s, got ${describe(duration)}`, 'duration', duration);
-    }
     if (direction.lengthSq() === 0 || !Number.isFinite(direction.lengthSq())) {
       throw rigError(`direction must be a finite non-zero vector, got (${direction.x}, ${direction.y}, ${direction.z})`, 'direction', direction.toArray());
     }
-    const { bones, weights } = this.skinningAt(intersection, _hitBones, _hitWeights);
     _dir.copy(direction).normalize();
+    _displacement[0] = _dir.x * strength; _displacement[1] = _dir.y * strength; _displacement[2] = _dir.z * strength;
+    checkPushes(_displacement, options);
+    const { bones, weights } = this.skinningAt(intersection, _hitBones, _hitWeights);
+    const duration = options?.duration ?? 0, twist = options?.twist ?? 0;
+    this.hits++;
+    let pushed = 0;
     for (let i = 0; i < bones.length; i++) {
       const share = strength * weights[i]!;
       _displacement[0] = _dir.x * share; _displacement[1] = _dir.y * share; _displacement[2] = _dir.z * share;
-      // An off-axis hit also twists the bone: the push's moment about the bar's axis over the
-      // point's distance from it (a tangential push of d at radius r turns it by d / r).
-      const j = this.jointOfBone.get(bones[i]!)!;
-      let t = this.firstJoint.length - 1;
-      while (this.firstJoint[t]! > j) t--;
-      const tree = this.trees[t]!, k = j - this.firstJoint[t]!;
-      const ja = tree.jointPositions, tb = tree.tailPositions;
-      _a.set(tb[3 * k]! - ja[3 * k]!, tb[3 * k + 1]! - ja[3 * k + 1]!, tb[3 * k + 2]! - ja[3 * k + 2]!).normalize();  // the axis
-      _b.copy(intersection.point).sub(_c.set(ja[3 * k]!, ja[3 * k + 1]!, ja[3 * k + 2]!));
-      _b.addScaledVector(_a, -_b.dot(_a));  // the point's offset from the axis
-      const r2 = _b.lengthSq();
-      _c.set(_displacement[0]!, _displacement[1]!, _displacement[2]!);
-      const twist = r2 > 1e-12 ? Math.max(-Math.PI / 2, Math.min(Math.PI / 2, _b.cross(_c).dot(_a) / r2)) : 0;
-      _hitOptions.duration = options?.duration ?? 0;
-      _hitOptions.twist = twist;
-      tree.perturb(k, _displacement, _hitOptions);
+      if (this.push(this.jointOfBone.get(bones[i]!)!, intersection.point, duration, twist * weights[i]!)) pushed++;
     }
     if (this.lastHit) {
       this.lastHit.point.copy(intersection.point);
@@ -649,7 +821,7 @@ export class PendulumRig {
     } else {
       this.lastHit = { point: intersection.point.clone(), direction: _dir.clone(), strength };
     }
-    return bones.length;
+    return pushed;
   }
 
   /**
@@ -677,4 +849,29 @@ export class PendulumRig {
 }
 
 const _hitBones: Bone[] = [];
+const _hitDisplacement = [0, 0, 0];
+
+/**
+ * Checks, before the first pendulum is pushed (a hit is all or nothing), what every push of a
+ * hit must pass: the whole displacement (each push is a share of it, or a turn of at most 90
+ * degrees) and the options.
+ */
+function checkPushes(displacement: readonly number[], options: PerturbOptions | undefined): void {
+  for (let c = 0; c < 3; c++) {
+    const d = displacement[c]!;
+    if (!Number.isFinite(d)) throw rigError(`displacement[${c}] must be a finite number, got ${d}`, `displacement[${c}]`, d);
+    if (Math.abs(d) > 1e6) throw new PendulaError('OUT_OF_RANGE', `displacement[${c}] must be within 1000000 m, got ${d}`, `displacement[${c}]`, d);
+  }
+  if (options === undefined) return;
+  checkOptionsObject(options, ['duration', 'twist'], '');
+  checkRange(options.duration, 0, 60, 'duration', '[0, 60] s');
+  checkRange(options.twist, -Math.PI, Math.PI, 'twist', '[-pi, pi] rad');
+}
+
+/** An optional number in [min, max]: NaN and non-numbers INVALID_ARGUMENT, others OUT_OF_RANGE. */
+function checkRange(value: unknown, min: number, max: number, field: string, range: string): void {
+  if (value === undefined || (typeof value === 'number' && value >= min && value <= max)) return;
+  throw new PendulaError(typeof value === 'number' && !Number.isNaN(value) ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT',
+    `${field} must be in ${range}, got ${describe(value)}`, field, value);
+}
 const _hitWeights: number[] = [];

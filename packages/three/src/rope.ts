@@ -1,6 +1,6 @@
 import { BufferAttribute, BufferGeometry, Line, LineBasicMaterial, type Material } from 'three';
 import { PendulaError, type JointDef, type Tree, type Vec3, type World } from '@pendula/core';
-import { checkNumbers, checkOptionsObject, checkWorld, numberOption } from './validate.js';
+import { checkOptionsObject, checkWorld, numberOption, readVector } from './validate.js';
 
 /** Options of {@link createRope}. */
 export interface RopeOptions {
@@ -70,7 +70,7 @@ export class Rope {
     const stiffen = options.stiffenTop === undefined ? true : options.stiffenTop;
     const top = typeof stiffen === 'boolean' ? (stiffen ? 0.25 : 1)
       : numberOption(stiffen, 0.25, P, 'stiffenTop', { min: 0, max: 1, above: true });
-    if (options.anchor !== undefined) checkNumbers(options.anchor, 3, P, 'anchor');
+    if (options.anchor !== undefined) readVector(options.anchor, 3, [0, 0, 0], P, 'anchor');
     if (options.maxAngle !== undefined) numberOption(options.maxAngle, 0, P, 'maxAngle');
     const step = length / segments;
     const joints: JointDef[] = [];
@@ -131,7 +131,7 @@ export class Rope {
  * const rope = createRope({ world, segments: 12, length: 1.2, anchor: [0, 2, 0] });
  * const line = new RopeLine(rope);
  * scene.add(line);
- * // each frame: rope.setAnchor(hand.position.toArray(_p)); world.step(dt); line.update();
+ * // each frame: rope.setAnchor(hand.position); world.step(dt); line.update();
  * ```
  */
 export function createRope(options: RopeOptions): Rope {

@@ -74,6 +74,27 @@ export function checkNumbers(value: unknown, n: number, prefix: string, field: s
   }
 }
 
+const XYZW = ['x', 'y', 'z', 'w'] as const;
+
+/**
+ * Copies a vector (n = 3) or a quaternion (n = 4), given as an array-like of n numbers or an
+ * `{ x, y, z[, w] }` object (a `Vector3`, a `Quaternion`), into `out`: each component a number.
+ */
+export function readVector(value: unknown, n: 3 | 4, out: number[], prefix: string, field: string): number[] {
+  const object = value !== null && typeof value === 'object';
+  // A Vector3 has a length() method: only a numeric length makes an array-like.
+  const array = object && typeof (value as ArrayLike<unknown>).length === 'number';
+  if (!object || (array && (value as ArrayLike<unknown>).length !== n)) {
+    throw optionError(prefix, field, `an array of ${n} numbers or ${n === 3 ? 'an { x, y, z } object (a Vector3)' : 'an { x, y, z, w } object (a Quaternion)'}`, value);
+  }
+  for (let i = 0; i < n; i++) {
+    const x = array ? (value as ArrayLike<unknown>)[i] : (value as Record<string, unknown>)[XYZW[i]!];
+    if (typeof x !== 'number') throw optionError(prefix, array ? `${field}[${i}]` : `${field}.${XYZW[i]!}`, 'a number', x);
+    out[i] = x;
+  }
+  return out;
+}
+
 function rangeText(min: number, max: number, above: boolean): string {
   if (min === -Infinity && max === Infinity) return '';
   if (max === Infinity) return ` ${above ? '>' : '>='} ${min}`;
