@@ -4,7 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import { Bone, Group, LineSegments, Quaternion, Raycaster, Scene, Vector3, type BufferAttribute } from 'three';
 import type { Tree, World } from '@pendula/core';
-import { PendulumRig, PendulumRigHelper } from '@pendula/three';
+import { createRope, PendulumCloth, PendulumRig, PendulumRigHelper } from '@pendula/three';
 import { pendula } from '../core/helpers.js';
 import { skinnedColumn } from './fixtures.js';
 
@@ -318,5 +318,33 @@ describe('the helper', () => {
     scene.updateMatrixWorld();
     expect(b[at + 3]).not.toBe(tree.tailPositions[3 * joint]);
     world.dispose();
+  });
+});
+
+describe('vectors in the adapter', () => {
+  it('rope anchors, cloth positions and pokes, collider offsets and hitBone take a Vector3 or an array alike', async () => {
+    const run = async (v: (x: number, y: number, z: number) => Vector3 | number[]): Promise<number[]> => {
+      const world = await newWorld();
+      const rope = createRope({ world, anchor: v(0, 2, 0), segments: 4 });
+      const cloth = new PendulumCloth(world, { columns: 4, rows: 4, position: v(1, 2, 0) });
+      const { mesh, bones } = skinnedColumn(3, 0.5);
+      const rig = new PendulumRig(world, mesh);
+      rig.addCollider(bones[1]!, { radius: 0.1, position: v(0, 0.2, 0) });
+      for (let k = 0; k < 5; k++) {
+        rope.setAnchor(v(0.02 * k, 2, 0));
+        if (k === 1) { cloth.poke(v(1, 1.5, 0), v(0.1, 0, 0), 0.5); rig.hitBone(bones[2]!, v(0.05, 0, 0)); }
+        rig.update(1 / 60);
+        cloth.update(0);
+      }
+      rope.teleport(v(3, 2, 0));
+      rig.update(1 / 60);
+      const out = [...Array.from(rope.tree.tailPositions), ...Array.from(cloth.cloth.vertices), ...Array.from(rig.trees[0]!.outputRotations), ...rig.colliders[0]!.position];
+      world.dispose();
+      return out;
+    };
+    const arrays = await run((x, y, z) => [x, y, z]);
+    const vectors = await run((x, y, z) => new Vector3(x, y, z));
+    expect(vectors).toEqual(arrays);
+    expect(arrays.some((x) => x !== 0)).toBe(true);
   });
 });
