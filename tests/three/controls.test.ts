@@ -105,8 +105,10 @@ describe('teleport and reset', () => {
       world.dispose();
       return most;
     };
-    expect(await swing(false)).toBeGreaterThan(0.5);
-    expect(await swing(true)).toBeLessThan(1e-6);
+    const without = await swing(false), withTeleport = await swing(true);
+    console.log(`teleport: 50 m and 1 rad with inertia 1: largest swing ${without.toFixed(3)} rad without teleport(), ${withTeleport.toExponential(1)} with`);
+    expect(without).toBeGreaterThan(0.5);
+    expect(withTeleport).toBeLessThan(1e-6);
   });
 
   it('reset(): ends a reaction at once, the next frame plays the animation bit for bit, and the rig sleeps', async () => {
@@ -208,6 +210,7 @@ describe('pushes on pinned bones', () => {
     expect(rig.hitBone(tip, [0.04, 0, 0])).toBe(1);
     world.step(1e-4);  // the push lands on the next step
     const moved = new Vector3().fromArray(tree.tailPositions, 3 * joint).sub(before);
+    console.log(`pinned tail tip pushed 40 mm: its mass point moved ${(1000 * moved.x).toFixed(1)} mm along, ${(1000 * Math.hypot(moved.y, moved.z)).toFixed(1)} mm across; tail4 turned ${boneDeviation(rig, bone('tail4')).toFixed(3)} rad`);
     expect(moved.x).toBeGreaterThan(0.04 * 0.9);
     expect(moved.x).toBeLessThan(0.04 * 1.1);
     expect(Math.hypot(moved.y, moved.z)).toBeLessThan(0.01);
@@ -266,6 +269,7 @@ describe('bars and strength', () => {
       return most;
     };
     const left = await peak(1), right = await peak(-1);
+    console.log(`tied bar: the head's bar (${bar.x.toFixed(6)}, ${bar.y.toFixed(6)}, ${bar.z.toFixed(6)}); the same push either way peaks at ${left.toFixed(4)} and ${right.toFixed(4)} rad`);
     expect(left).toBeGreaterThan(0.1);
     expect(Math.abs(left - right) / left).toBeLessThan(1e-3);
     helper.dispose();
@@ -287,6 +291,7 @@ describe('bars and strength', () => {
     };
     const [size1, angle1] = await swing(1);
     const [size100, angle100] = await swing(100);
+    console.log(`rig.size ${size1.toFixed(4)} and ${size100.toFixed(2)}; a push of 0.1 * size swings ${angle1.toFixed(5)} and ${angle100.toFixed(5)} rad`);
     expect(size100 / size1).toBeCloseTo(100, 9);
     expect(size1).toBeGreaterThan(1);
     expect(size1).toBeLessThan(2);

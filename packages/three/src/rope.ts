@@ -17,8 +17,8 @@ export interface RopeOptions {
   /** Damping ratio of every segment (< 1 swings past the vertical). @default 0.3 */
   dampingRatio?: number;
   /**
-   * How much each segment's mass point keeps its world position when the anchor moves, in
-   * [0, 1]: 1 trails a moving anchor like a real rope; 0 hangs rigidly from it and only
+   * How much each segment's mass point keeps its world position when the anchor moves, in the
+   * range [0, 1]. 1 trails a moving anchor like a real rope; 0 hangs rigidly from it and only
    * reacts to pushes. @default 1
    */
   inertia?: number;
