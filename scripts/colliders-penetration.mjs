@@ -1,4 +1,4 @@
-// The deepest penetration of the colliders-292 benchmark scene (README, "Performance" and
+// The deepest penetration of the colliders-292 benchmark scene (docs/performance.md and
 // "Colliders"): its hair and secondary joints against its 16 body capsules over 600 frames of the
 // bench loop (walking, hit twice a cycle). Run after `npm run build`: node scripts/colliders-penetration.mjs
 import { loadPendula } from '@pendula/core';

@@ -1,6 +1,6 @@
 // Draws the joint errors of a 10-joint rope hit at its top, under coupling 'tree' and 'joint', from
 // the CSV files that `build/native/pendula_composition --plot DIR` writes, into
-// tests/bench/rope-composition.svg (the README's "Trees that settle on time").
+// tests/bench/rope-composition.svg (docs/model.md, "Trees that settle on time").
 //   node scripts/plot-composition.mjs DIR
 import { readFileSync, writeFileSync } from 'node:fs';
 

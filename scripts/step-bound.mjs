@@ -1,4 +1,4 @@
-// The cost of one step against the world's substep bound (README, "Limits"): a 100,000-joint chain,
+// The cost of one step against the world's substep bound (docs/reliability.md, "Limits"): a 100,000-joint chain,
 // every joint with inertia 1 and its root moved each step, maxStep 1e-4, stepped by 0.01 and 0.1 s
 // under the default maxSubsteps (64) and under 10,000 (unbounded for dt <= 1 s).
 // Run after `npm run build`: node scripts/step-bound.mjs

@@ -582,3 +582,39 @@ describe('bad input specific to trees', () => {
     world.dispose();
   });
 });
+
+describe("the README's rope", () => {
+  it('hit on its sixth segment over 0.1 s: settles within its 1.2 s after the push, and nothing swings further than the push made it', async () => {
+    const world = (await pendula()).createWorld({ sleep: false });
+    const rope = world.addTree({
+      joints: Array.from({ length: 8 }, (_, i) => ({
+        parent: i - 1, offset: [0, i === 0 ? 0 : -0.25, 0], tail: [0, -0.25, 0], settlingTime: 1.2, dampingRatio: 0.3,
+      })),
+      rootPosition: [0, 2, 0],
+    });
+    const rest = Array.from(rope.tailPositions);
+    rope.perturb(5, [0.3, 0, 0], { duration: 0.1 });
+    const dt = 1 / 600;
+    const errors: number[] = [];
+    let peakMove = 0, pushMove = 0;
+    for (let k = 1; k <= 600 * 5; k++) {
+      world.step(dt);
+      let e = 0, d = 0;
+      for (let j = 0; j < 8; j++) {
+        e = Math.max(e, Math.hypot(rope.errors[2 * j]!, rope.errors[2 * j + 1]!));
+        d = Math.max(d, Math.hypot(...sub(at(rope.tailPositions, j), at(rest, j))));
+      }
+      errors.push(e);
+      peakMove = Math.max(peakMove, d);
+      if (k === 60) pushMove = d;  // the end of the push
+    }
+    const peak = Math.max(...errors);
+    let last = 0;
+    errors.forEach((e, k) => { if (e > 0.05 * peak) last = (k + 1) * dt; });
+    console.log(`README rope: within 5% of its peak error ${(last - 0.1).toFixed(3)} s after the push; largest mass-point move ${peakMove.toFixed(3)} m, ${pushMove.toFixed(3)} m at the end of the push`);
+    expect(last - 0.1).toBeLessThanOrEqual(1.2);
+    expect(last - 0.1).toBeGreaterThan(0.9);  // it does react for about its settling time
+    expect(peakMove).toBeLessThanOrEqual(pushMove * 1.001);
+    world.dispose();
+  });
+});

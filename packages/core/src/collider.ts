@@ -9,7 +9,8 @@ const SHAPES: readonly ColliderShape[] = ['sphere', 'capsule', 'plane', 'insideS
 
 /**
  * A collider of a world (from `world.addCollider()`): joints whose collision mask holds its group
- * are kept out of it (inside it, for the inside shapes). See the README, "Colliders".
+ * are kept out of it (inside it, for the inside shapes). See
+ * https://github.com/pendula/pendula/blob/main/docs/model.md#colliders
  */
 export class Collider {
   /** The world it belongs to. */

@@ -82,8 +82,8 @@ export interface WorldOptions {
    * never amplifies a push, and fades out smoothly over the second half of the deadline. A root,
    * or a joint under a kinematic parent, moves exactly as a lone pendulum. `'joint'`: ABI 7's
    * behaviour, each joint's own spring takes its father pursuit, so underdamped chains resonate
-   * (a 20-joint rope at ζ = 0.3 hit at the top: 20x the push, settled after 13.7 Ts; see the
-   * README, "Trees that settle on time").
+   * (a 20-joint rope at ζ = 0.3 hit at the top: 20x the push, settled after 13.7 Ts; see
+   * https://github.com/pendula/pendula/blob/main/docs/model.md#trees-that-settle-on-time).
    * @default 'tree'
    */
   coupling?: Coupling;
