@@ -15,6 +15,22 @@ const bounds = (v: ArrayLike<number>): { w: number; h: number } => {
   return { w: x1 - x0, h: y1 - y0 };
 };
 
+/** The sharpest bend (rad) between neighbouring edges of a vertex row: across the chains. */
+function acrossCrease(cloth: PendulumCloth): number {
+  const v = cloth.cloth.vertices, W = cloth.cloth.vertexColumns, H = cloth.cloth.vertexRows;
+  let most = 0;
+  for (let r = 0; r < H; r++) {
+    for (let c = 1; c + 1 < W; c++) {
+      const a = 3 * (r * W + c - 1), b = a + 3, e = b + 3;
+      const ux = v[b]! - v[a]!, uy = v[b + 1]! - v[a + 1]!, uz = v[b + 2]! - v[a + 2]!;
+      const wx = v[e]! - v[b]!, wy = v[e + 1]! - v[b + 1]!, wz = v[e + 2]! - v[b + 2]!;
+      const cos = (ux * wx + uy * wy + uz * wz) / Math.hypot(ux, uy, uz) / Math.hypot(wx, wy, wz);
+      most = Math.max(most, Math.acos(Math.max(-1, Math.min(1, cos))));
+    }
+  }
+  return most;
+}
+
 describe('PendulumCloth', () => {
   it('is about 1,500 pendulums hanging as a flat sheet of the given size', async () => {
     const cloth = await sheet({ width: 2, height: 1.5, position: [0, 2, 0] });
@@ -67,6 +83,52 @@ describe('PendulumCloth', () => {
     const back = cloth.geometry.getAttribute('position').array;
     for (let i = 0; i < back.length; i++) expect(Math.abs(back[i]! - rest[i]!)).toBeLessThan(1e-5);
     cloth.world.dispose();
+  });
+
+  it('keeps looking like cloth at any strength: the largest edge stretch under any poke or drag within 15%, no zig-zag crease', async () => {
+    // Issue 18, point 4: four 1 m pokes tore a notch in the hem, a drag left a beaded crease, a
+    // 0.6 m poke of radius 0.3 m stretched edges by 138% (before this change: 232%, 108% and 103% here).
+    const run = (pokes: [number[], number[], number][][]): { stretch: number; crease: number; moved: number } => {
+      const cloth = new PendulumCloth(world, { position: [0, 2, 0] });
+      cloth.update(0);
+      const rest = Float32Array.from(cloth.cloth.vertices);
+      let stretch = 0, crease = 0, moved = 0;
+      for (let f = 0; f < pokes.length + 180; f++) {
+        for (const [point, d, radius] of pokes[f] ?? []) cloth.poke(point, d, radius);
+        cloth.update(1 / 60);
+        stretch = Math.max(stretch, cloth.stretch);
+        crease = Math.max(crease, acrossCrease(cloth));
+        const v = cloth.cloth.vertices;
+        for (let i = 0; i < v.length; i += 3) moved = Math.max(moved, Math.hypot(v[i]! - rest[i]!, v[i + 1]! - rest[i + 1]!, v[i + 2]! - rest[i + 2]!));
+      }
+      cloth.dispose();
+      return { stretch, crease, moved };
+    };
+    const world = (await pendula()).createWorld();
+    const rows: string[] = [];
+    let worst = 0, worstCrease = 0;
+    const check = (name: string, pokes: [number[], number[], number][][], least: number): void => {
+      const { stretch, crease, moved } = run(pokes);
+      rows.push(`${name}: stretch ${(100 * stretch).toFixed(1)}%, crease ${(crease * 180 / Math.PI).toFixed(0)} deg, moved ${moved.toFixed(2)} m`);
+      expect(moved, name).toBeGreaterThan(least);  // it does press the sheet
+      worst = Math.max(worst, stretch);
+      worstCrease = Math.max(worstCrease, crease);
+    };
+    for (const [where, at] of [['middle', [0, 1.25, 0]], ['hem', [0.3, 0.55, 0]]] as const) {
+      for (const depth of [0.1, 0.3, 0.6, 1]) {
+        for (const radius of [0.1, 0.3, 0.5]) check(`${where} ${depth} m radius ${radius}`, [[[[...at], [0, 0, -depth], radius]]], 0.5 * depth);
+      }
+    }
+    for (const d of [[0.3, 0, 0], [0.6, 0, 0], [0.4, 0, -0.4]]) check(`along the sheet ${d}`, [[[[0, 1.25, 0], d, 0.3]]], 0.2);
+    check('four 1 m pokes along the hem', Array.from({ length: 61 }, (_, f) => (f % 20 === 0 ? [[[-0.3 + 0.01 * f, 0.6, 0], [0, 0, -1], 0.3]] : [])), 0.5);
+    for (const [depth, radius] of [[0.3, 0.3], [0.6, 0.3], [1, 0.5]]) {
+      // A drag: a poke a frame, moving 4 cm a frame across the sheet (2.4 m/s).
+      check(`drag ${depth} m radius ${radius}`, Array.from({ length: 41 }, (_, f) => [[[-0.8 + 0.04 * f, 1, 0], [0, 0, -depth], radius]]), 0.5 * depth);
+    }
+    console.log(`cloth pokes and drags:\n${rows.join('\n')}`);
+    expect(worst).toBeLessThan(0.15);
+    expect(worstCrease).toBeLessThan(0.5);  // rad, between neighbouring edges across the chains
+    world.dispose();
   });
 
   it("swinging horizontals ('pendulum') stretch more than rigid ones, for the same poke", async () => {

@@ -141,9 +141,16 @@ export class Cloth {
   }
 
   /**
-   * Pokes the sheet: every vertical chain with a node within `radius` (m) of `point` (world) is
-   * pushed at its nearest node by `displacement` (m, world) times a smooth falloff
-   * (1 - (d / radius)^2)^2. Returns the number of chains poked. Allocates nothing.
+   * Presses the sheet at `point` (world, m) by `displacement` (m, world), as a finger would:
+   * every vertical chain that passes within the poke's reach of the point is pushed at its node
+   * nearest the point on the sheet at rest (so a drag keeps pressing the same material point),
+   * until that node's displacement along the poke's direction reaches `displacement` times a
+   * smooth falloff, (1 - (d / reach)^2)^2; a node already pressed that deep is left as it is,
+   * so repeated pokes and drags do not add up. Pushes still under way (with a `duration`) do not
+   * count yet. The reach is `radius`, widened for deep pokes so that the cloth does not stretch:
+   * at least 3 times the depth across the sheet and 10 times the part along it (the sheet's edges
+   * then stretch by 12% at most: tests/three/cloth.test.ts). Returns the number of chains pushed.
+   * Allocates nothing.
    */
   poke(point: Vec3, displacement: Vec3, radius: number, duration = 0): number {
     this.alive();
@@ -167,22 +174,40 @@ export class Cloth {
       throw new PendulaError(typeof duration === 'number' && !Number.isNaN(duration) ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT',
         `duration must be in [0, 60] s, got ${typeof duration === 'number' ? duration : describe(duration)}`, 'duration', duration);
     }
-    let poked = 0;
     const px = component(point, 0), py = component(point, 1), pz = component(point, 2);
-    const dx0 = component(displacement, 0), dy0 = component(displacement, 1), dz0 = component(displacement, 2);
+    const dx = component(displacement, 0), dy = component(displacement, 1), dz = component(displacement, 2);
+    const depth = Math.sqrt(dx * dx + dy * dy + dz * dz);  // (Math.hypot allocates in V8)
+    if (!(depth > 0)) return 0;
+    const ux = dx / depth, uy = dy / depth, uz = dz / depth;
+    // The sheet's normal at rest: across the rod (first chain's anchor to the last's) times down.
+    const first = this.trees[0]!.jointPositions, last = this.trees[this.trees.length - 1]!.jointPositions;
+    let nx = -(last[2]! - first[2]!), nz = last[0]! - first[0]!;
+    const nl = Math.sqrt(nx * nx + nz * nz);
+    nx /= nl; nz /= nl;
+    const across = Math.abs(dx * nx + dz * nz), along = Math.sqrt(Math.max(0, depth * depth - across * across));
+    const reach = Math.max(radius, 3 * across, 10 * along);
+    const rows = this.vertexRows - 1;
+    let poked = 0;
     for (let c = 0; c < this.trees.length; c++) {
       const tree = this.trees[c]!;
-      const tails = tree.tailPositions;
-      const rows = this.vertexRows - 1;
-      let best = -1, bestD = radius;
+      const joints = tree.jointPositions, targets = tree.targetPositions, tails = tree.tailPositions;
+      // Walk the chain at rest: from its anchor, each node's target bar (its rest bar).
+      let rx = joints[0]!, ry = joints[1]!, rz = joints[2]!;
+      let best = -1, bestD = reach, bx = 0, by = 0, bz = 0;
       for (let r = 0; r < rows; r++) {
-        const dx = tails[3 * r]! - px, dy = tails[3 * r + 1]! - py, dz = tails[3 * r + 2]! - pz;
-        const d = Math.sqrt(dx * dx + dy * dy + dz * dz);  // (Math.hypot allocates in V8)
-        if (d < bestD) { bestD = d; best = r; }
+        rx += targets[3 * r]! - joints[3 * r]!;
+        ry += targets[3 * r + 1]! - joints[3 * r + 1]!;
+        rz += targets[3 * r + 2]! - joints[3 * r + 2]!;
+        const ex = rx - px, ey = ry - py, ez = rz - pz;
+        const d = Math.sqrt(ex * ex + ey * ey + ez * ez);
+        if (d < bestD) { bestD = d; best = r; bx = rx; by = ry; bz = rz; }
       }
       if (best < 0) continue;
-      const q = bestD / radius, k = (1 - q * q) * (1 - q * q);
-      _push[0] = dx0 * k; _push[1] = dy0 * k; _push[2] = dz0 * k;
+      const q = bestD / reach, k = (1 - q * q) * (1 - q * q);
+      const pressed = (tails[3 * best]! - bx) * ux + (tails[3 * best + 1]! - by) * uy + (tails[3 * best + 2]! - bz) * uz;
+      const push = k * depth - pressed;
+      if (!(push > 0)) continue;
+      _push[0] = ux * push; _push[1] = uy * push; _push[2] = uz * push;
       _options.duration = duration;
       tree.perturb(best, _push, _options);
       poked++;
