@@ -13,7 +13,7 @@ export interface PendulumRigHelperOptions {
   targetColor?: number;
   /** Colour of the last hit's arrow. @default 0xff3333 */
   hitColor?: number;
-  /** Length of the hit arrow in world units per unit of strength. @default 1 */
+  /** Length of the hit arrow in world units per unit of strength, at most a quarter of `rig.size`. @default 1 */
   hitScale?: number;
   /** Colour of the rig's colliders (`rig.addCollider`), drawn as wire circles. @default 0x33cc66 */
   colliderColor?: number;
@@ -150,7 +150,8 @@ export class PendulumRigHelper extends Object3D {
     const hit = this.rig.lastHit;
     this.arrow.visible = hit !== null && hit.strength > 0;
     if (hit && this.arrow.visible) {
-      const length = hit.strength * this.hitScale;
+      // (At most a quarter of the rig's size: a strength of 1 drew a 1 m arrow over a 1.8 m body.)
+      const length = Math.min(hit.strength * this.hitScale, 0.25 * this.rig.size);
       // The arrow ends at the hit point, coming from where the hit came from.
       _dir.copy(hit.direction);
       _origin.copy(hit.point).addScaledVector(_dir, -length);

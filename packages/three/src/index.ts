@@ -15,6 +15,7 @@ export { PendulumRig, type PendulumRigOptions, type BoneParamsOption, type BoneC
 export { ObjectCollider } from './collider.js';
 export { createBodyColliders, type BodyCollidersOptions } from './body.js';
 export { PendulumRigHelper, type PendulumRigHelperOptions } from './helper.js';
+export { hitDirection, type HitDirectionOptions } from './direction.js';
 export { createCapsuleBody, type CapsuleBodyOptions } from './capsule.js';
 export { PendulumCloth, type PendulumClothOptions } from './cloth.js';
 
