@@ -64,7 +64,12 @@ export class Cloth {
   readonly world: World;
   /** The vertical chains, left to right. */
   readonly trees: readonly Tree[];
+  /**
+   * Vertices across the sheet, in each row of `vertices` and `normals`: one per vertical chain
+   * plus `perSide` between two neighbours, `(columns - 1) * (perSide + 1) + 1` (46 by default).
+   */
   readonly vertexColumns: number;
+  /** Rows of vertices, top to bottom: one per node of a vertical chain, `rows + 1` (21 by default). */
   readonly vertexRows: number;
   /** Pendulums in the sheet. */
   readonly pendulumCount: number;

@@ -33,6 +33,7 @@ export {
   type Integrator,
   type JointDef,
   type JointParams,
+  type ResolvedJointParams,
   type Quat,
   type SettlingMode,
   type TargetSpace,

@@ -15,11 +15,45 @@
  */
 import { PendulaError } from './errors.js';
 import { wasmBase64 } from './generated/wasm-inline.js';
-import { loadPendula as loadFrom, type LoadOptions } from './loader.js';
+import { instantiate, type LoadOptions } from './load.js';
 import type { Pendula } from './pendula.js';
 
-// Everything but loadPendula, which the local export below replaces.
-export * from './index.js';
+// What index.ts exports, but for loadPendula, which is this file's own. Listed rather than
+// `export * from './index.js'`: index.ts imports loader.ts, whose
+// `new URL('../wasm/pendula.wasm', import.meta.url)` makes Vite and webpack emit the .wasm into
+// any build that reaches it, used or not. (The packaging test checks that both entries export
+// the same names, and that a Vite build of this entry holds no .wasm.)
+export type { LoadOptions, WasmSource } from './load.js';
+export { Pendula } from './pendula.js';
+export { World, Tree } from './world.js';
+export { Cloth, type ClothOptions } from './cloth.js';
+export { Collider } from './collider.js';
+export { PendulaError, type PendulaErrorCode } from './errors.js';
+export {
+  DEFAULT_JOINT_PARAMS,
+  DEFAULT_WORLD_OPTIONS,
+  type Aggregate,
+  type ColliderOptions,
+  type ColliderShape,
+  type PerturbOptions,
+  type StepStats,
+  type Gains,
+  type GainsOptions,
+  type Coupling,
+  type Integrator,
+  type JointDef,
+  type JointParams,
+  type ResolvedJointParams,
+  type Quat,
+  type SettlingMode,
+  type TargetSpace,
+  type TreeDef,
+  type Vec3,
+  type XYZ,
+  type XYZW,
+  type WindOptions,
+  type WorldOptions,
+} from './types.js';
 
 /** A base64 character's value, 0 to 63, or -1. No table: nothing is allocated. */
 function sextet(c: number): number {
@@ -71,6 +105,5 @@ function decodeBase64(text: string): Uint8Array<ArrayBuffer> {
  *   `ABI_MISMATCH` when it is not the version this package was built for.
  */
 export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
-  const given = options !== null && typeof options === 'object';  // (else loadFrom names the error)
-  return loadFrom(given && options.wasm === undefined ? { ...options, wasm: decodeBase64(wasmBase64) } : options);
+  return instantiate(options, () => decodeBase64(wasmBase64), '');
 }

@@ -1,65 +1,24 @@
-import { ABI_VERSION, CLOTH_DEF, COLLIDER_DEF, ERROR_INFO, JOINT_DEF, JOINT_PARAMS, WIND_DEF, WORLD_DEF, type Exports } from './abi.js';
-import { invalidArgument, PendulaError } from './errors.js';
-import { CoreExit } from './heap.js';
-import { Pendula } from './pendula.js';
-import { checkOptions } from './validate.js';
+import type { Pendula } from './pendula.js';
+import { instantiate, type LoadOptions } from './load.js';
 
-/** Where the module comes from. */
-export type WasmSource =
-  | BufferSource
-  | URL
-  | string
-  | Response
-  | PromiseLike<Response>
-  | WebAssembly.Module;
+export type { LoadOptions, WasmSource } from './load.js';
 
-/** Options of {@link loadPendula}. */
-export interface LoadOptions {
-  /**
-   * The compiled core: its bytes, a URL (or URL string) to fetch (or to read, for `file:` URLs
-   * in Node), a `Response`, or an already compiled `WebAssembly.Module`.
-   * @default the `pendula.wasm` shipped next to this package (`../wasm/pendula.wasm`)
-   */
-  wasm?: WasmSource;
-  /**
-   * The stale-view guard, for development: the memory of a disposed tree or cloth is filled with
-   * NaN and kept from reuse (up to 16 MB, oldest released first), so a typed array kept past
-   * `dispose()` reads NaN instead of another tree's state, and writing it makes the next
-   * `world.step()` throw `STALE_VIEW` instead of silently moving another tree. It costs memory
-   * and a scan of the held bytes per step: turn it on in development (`debug: import.meta.env.DEV`
-   * in Vite), not in production.
-   * @default false
-   */
-  debug?: boolean;
-}
+/**
+ * What to do when the default module is not where this file expects it: the usual cause is a
+ * bundler that moved this code into a bundle of its own and left `wasm/pendula.wasm` behind
+ * (esbuild, rollup, Vite 7's dev pre-bundling), which would otherwise surface as a bare ENOENT or
+ * 404.
+ */
+const DEFAULT_SOURCE_HINT =
+  ". @pendula/core looks for wasm/pendula.wasm next to its own files, and a bundler may have moved them: " +
+  "import { loadPendula } from '@pendula/core/inline' instead (the module embedded, nothing to copy), " +
+  "or copy node_modules/@pendula/core/wasm/pendula.wasm to your output and pass its URL or bytes, " +
+  "e.g. loadPendula({ wasm: new URL('./pendula.wasm', import.meta.url) }). " +
+  'See https://github.com/pendula/pendula/tree/main/packages/core#bundlers';
 
 /** The shipped module, found relative to this file both in `src/` and in `dist/`. */
 function defaultUrl(): URL {
   return new URL('../wasm/pendula.wasm', import.meta.url);
-}
-
-async function readFileUrl(url: URL): Promise<Uint8Array> {
-  // Kept out of bundlers' sight: browsers never take this path.
-  const fsName = 'node:fs/promises';
-  const fs = (await import(/* @vite-ignore */ fsName)) as typeof import('node:fs/promises');
-  return fs.readFile(url);
-}
-
-async function compile(source: WasmSource): Promise<WebAssembly.Module> {
-  if (source instanceof WebAssembly.Module) return source;
-  if (typeof source === 'string' || source instanceof URL) {
-    const url = source instanceof URL ? source : new URL(source, globalThis.location?.href ?? import.meta.url);
-    if (url.protocol === 'file:') return WebAssembly.compile(await readFileUrl(url) as BufferSource);
-    return compile(await fetch(url));
-  }
-  if (ArrayBuffer.isView(source) || source instanceof ArrayBuffer) return WebAssembly.compile(source);
-  const response = await (source as PromiseLike<Response>);
-  if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText} for ${response.url}`);
-  const type = response.headers.get('content-type') ?? '';
-  if (type.startsWith('application/wasm') && typeof WebAssembly.compileStreaming === 'function') {
-    return WebAssembly.compileStreaming(response);
-  }
-  return WebAssembly.compile(await response.arrayBuffer());
 }
 
 /**
@@ -74,60 +33,5 @@ async function compile(source: WasmSource): Promise<WebAssembly.Module> {
  *   `ABI_MISMATCH` when it is not the version this package was built for.
  */
 export async function loadPendula(options: LoadOptions = {}): Promise<Pendula> {
-  if (options === null || typeof options !== 'object') throw invalidArgument('options', 'an object { wasm?, debug? }', options);
-  checkOptions(options, ['wasm', 'debug'], 'options');
-  if (options.debug !== undefined && typeof options.debug !== 'boolean') throw invalidArgument('debug', 'a boolean', options.debug);
-  let module: WebAssembly.Module;
-  const source = options.wasm ?? defaultUrl();
-  try {
-    module = await compile(source);
-  } catch (cause) {
-    const where = typeof source === 'string' || source instanceof URL ? ` from ${String(source)}` : '';
-    const err = new PendulaError('LOAD_FAILED', `could not load the Pendula WebAssembly module${where}: ${(cause as Error).message ?? cause}`);
-    (err as { cause?: unknown }).cause = cause;
-    throw err;
-  }
-  let pendula: Pendula | undefined;
-  const imports = {
-    env: {
-      // Memory grew: typed-array views over the old buffer are detached. Views are re-created
-      // lazily, on the next access that sees a different buffer.
-      emscripten_notify_memory_growth: (_index: number): void => {},
-    },
-    wasi_snapshot_preview1: {
-      // Only reachable through abort(): the instance cannot be trusted after it. The exception
-      // unwinds the WebAssembly call; the export's guard (heap.ts) turns it into ABORTED.
-      proc_exit: (code: number): never => {
-        pendula?.markDead();
-        throw new CoreExit(code);
-      },
-    },
-  };
-  let instance: WebAssembly.Instance;
-  try {
-    instance = await WebAssembly.instantiate(module, imports);
-  } catch (cause) {
-    throw new PendulaError('LOAD_FAILED', `could not instantiate the Pendula WebAssembly module: ${(cause as Error).message}`);
-  }
-  const exports = instance.exports as unknown as Exports;
-  if (typeof exports.pdl_AbiVersion !== 'function' || typeof exports.pdl_SizeOf !== 'function') {
-    throw new PendulaError('ABI_MISMATCH', 'the WebAssembly module is not the Pendula core: it has no pdl_AbiVersion and pdl_SizeOf exports');
-  }
-  exports._initialize?.();
-  const version = exports.pdl_AbiVersion();
-  const sizes = [WORLD_DEF.size, JOINT_PARAMS.size, JOINT_DEF.size, ERROR_INFO.size, CLOTH_DEF.size, WIND_DEF.size, COLLIDER_DEF.size];
-  const actual = sizes.map((_, i) => exports.pdl_SizeOf(i));
-  if (version !== ABI_VERSION || actual.some((s, i) => s !== sizes[i])) {
-    throw new PendulaError(
-      'ABI_MISMATCH',
-      `the Pendula WebAssembly module has ABI version ${version} (struct sizes ${actual.join(', ')}), ` +
-        `but this @pendula/core expects version ${ABI_VERSION} (sizes ${sizes.join(', ')}): rebuild it with wasm/build-wasm.sh`,
-    );
-  }
-  pendula = new Pendula(exports);
-  if (options.debug) {
-    exports.pdl_SetDebug(1);
-    pendula.heap.debug = true;
-  }
-  return pendula;
+  return instantiate(options, defaultUrl, DEFAULT_SOURCE_HINT);
 }

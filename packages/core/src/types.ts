@@ -294,8 +294,17 @@ export interface GainsOptions {
   tolerance?: number;
 }
 
-/** The defaults of every joint parameter (DESIGN.md, "Decisions where the paper is silent"). */
-export const DEFAULT_JOINT_PARAMS: Readonly<Required<JointParams>> = Object.freeze({
+/**
+ * Every joint parameter, as `tree.getJointParams()` returns it: `limitRest` is an array
+ * `[x, y, z, w]` (a parameter may be given as a `Quaternion`; it is read back as numbers).
+ */
+export type ResolvedJointParams = Required<Omit<JointParams, 'limitRest'>> & { limitRest: readonly [number, number, number, number] };
+
+/**
+ * The defaults of every joint parameter (the choices where the paper is silent are explained in
+ * https://github.com/pendula/pendula/blob/main/README.md#parameters).
+ */
+export const DEFAULT_JOINT_PARAMS: Readonly<ResolvedJointParams> = Object.freeze({
   settlingTime: 0.5,
   dampingRatio: 0.5,
   inertia: 0,
@@ -308,7 +317,7 @@ export const DEFAULT_JOINT_PARAMS: Readonly<Required<JointParams>> = Object.free
   collisionRadius: 0,
   collisionMask: -1,
   limitSwing: Object.freeze([Math.PI, Math.PI]) as readonly [number, number],
-  limitRest: Object.freeze([0, 0, 0, 1]) as Quat,
+  limitRest: Object.freeze([0, 0, 0, 1]) as readonly [number, number, number, number],
   twistSettlingTime: 0,
   twistDampingRatio: 0,
   limitTwist: Object.freeze([-Math.PI, Math.PI]) as readonly [number, number],

@@ -1,7 +1,7 @@
 import { JOINT_PARAMS } from './abi.js';
 import type { Quat, Vec3 } from './types.js';
 import { describe, invalidArgument, PendulaError } from './errors.js';
-import type { JointParams, XYZW } from './types.js';
+import type { JointParams, ResolvedJointParams, XYZW } from './types.js';
 
 /**
  * The checks only TypeScript can make (types, option names, enum strings) before the core checks
@@ -153,7 +153,7 @@ export function writeJointParams(f64: Float64Array, i32: Int32Array, base: numbe
 }
 
 /** Reads a pdl_JointParams at byte address base. */
-export function readJointParams(f64: Float64Array, i32: Int32Array, base: number): Required<JointParams> {
+export function readJointParams(f64: Float64Array, i32: Int32Array, base: number): ResolvedJointParams {
   return {
     settlingTime: f64[(base + JOINT_PARAMS.settlingTime) >> 3]!,
     dampingRatio: f64[(base + JOINT_PARAMS.dampingRatio) >> 3]!,
@@ -167,7 +167,7 @@ export function readJointParams(f64: Float64Array, i32: Int32Array, base: number
     collisionRadius: f64[(base + JOINT_PARAMS.collisionRadius) >> 3]!,
     collisionMask: i32[(base + JOINT_PARAMS.collisionMask) >> 2]!,
     limitSwing: [f64[(base + JOINT_PARAMS.limitSwing) >> 3]!, f64[((base + JOINT_PARAMS.limitSwing) >> 3) + 1]!],
-    limitRest: [0, 1, 2, 3].map((c) => f64[((base + JOINT_PARAMS.limitRest) >> 3) + c]!) as unknown as Quat,
+    limitRest: [0, 1, 2, 3].map((c) => f64[((base + JOINT_PARAMS.limitRest) >> 3) + c]!) as unknown as [number, number, number, number],
     twistSettlingTime: f64[(base + JOINT_PARAMS.twistSettlingTime) >> 3]!,
     twistDampingRatio: f64[(base + JOINT_PARAMS.twistDampingRatio) >> 3]!,
     limitTwist: [f64[(base + JOINT_PARAMS.limitTwist) >> 3]!, f64[((base + JOINT_PARAMS.limitTwist) >> 3) + 1]!],

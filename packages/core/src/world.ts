@@ -4,7 +4,7 @@ import { checkColliderOptions, Collider, writeColliderDef } from './collider.js'
 import { invalidArgument, PendulaError } from './errors.js';
 import type { Heap } from './heap.js';
 import type {
-  Aggregate, ColliderOptions, Coupling, Integrator, JointDef, JointParams, PerturbOptions, Quat, SettlingMode, StepStats, TreeDef, Vec3,
+  Aggregate, ColliderOptions, Coupling, Integrator, JointDef, JointParams, PerturbOptions, Quat, ResolvedJointParams, SettlingMode, StepStats, TreeDef, Vec3,
   WindOptions, WorldOptions,
 } from './types.js';
 import {
@@ -548,7 +548,7 @@ export class Tree {
   }
 
   /** The parameters of `joint`. */
-  getJointParams(joint: number): Required<JointParams> {
+  getJointParams(joint: number): ResolvedJointParams {
     const id = this.alive();
     checkJointIndex(joint, this.jointCount);
     const heap = this.world.heap;
@@ -588,6 +588,13 @@ export class Tree {
   }
 
   declare [Symbol.dispose]: () => void;
+}
+
+// The `[Symbol.dispose]` members above (here and in collider.ts) must compile without
+// `esnext.disposable` or @types/node (`lib: ["ES2022", "DOM"]`): the symbol's declaration, as
+// those libs have it (identical declarations merge).
+declare global {
+  interface SymbolConstructor { readonly dispose: unique symbol }
 }
 
 // `using world = pendula.createWorld()` where the runtime has explicit resource management.

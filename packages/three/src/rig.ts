@@ -3,7 +3,7 @@ import type { Bone } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
 import { booleanOption, checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError, readVector } from './validate.js';
-import type { Aggregate, Collider, ColliderShape, JointDef, JointParams, PerturbOptions, Quat, Tree, Vec3, World } from '@pendula/core';
+import type { Aggregate, Collider, ColliderShape, JointDef, JointParams, PerturbOptions, Quat, ResolvedJointParams, Tree, Vec3, World } from '@pendula/core';
 
 /**
  * Per-bone parameters: a map from bone name, or a function of the bone and its depth (root 0).
@@ -589,7 +589,7 @@ export class PendulumRig {
   }
 
   /** The parameters of `bone`'s pendulum. */
-  getBoneParams(bone: Object3D): Required<JointParams> {
+  getBoneParams(bone: Object3D): ResolvedJointParams {
     const { tree, joint } = this.boneJoint(bone, 'getBoneParams: ');
     return tree.getJointParams(joint);
   }
