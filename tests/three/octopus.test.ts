@@ -115,7 +115,7 @@ describe('octopus dynamics', () => {
         peak = Math.max(peak, m);
       }
       console.log(`octopus ${options.pullStrength ?? 0.15} m pulls: largest swing over 10,000 steps ${peak.toFixed(3)} rad (maxAngle ${maxAngle.toFixed(3)})`);
-      expect(peak).toBeGreaterThan(0.3);  // it did move
+      expect(peak).toBeGreaterThan(0.15);  // it did move (0.24 rad with the drooping rest pose, 0.3+ with the old splayed one)
       o.dispose();
     }
     w.dispose();
@@ -201,7 +201,7 @@ describe('octopus dynamics', () => {
     for (let f = 0; f < 900; f++) { o.update(DT); trace.push(maxError(o.rig.trees[0]!.errors)); }
     const back = backWithin(trace, 0.05 * peak);
     console.log(`octopus: after 10 s of random pulls (peak ${peak.toFixed(3)} rad), every bone within 5% of it ${back.toFixed(2)} s after the pulls stopped (settling time 1.2 s)`);
-    expect(peak).toBeGreaterThan(0.3);
+    expect(peak).toBeGreaterThan(0.15);  // (0.27 rad)
     expect(back).toBeLessThan(3 * 1.2);
     expect(trace.at(-1)).toBeLessThan(1e-3 * peak);
     w.dispose();

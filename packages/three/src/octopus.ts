@@ -44,7 +44,7 @@ const TENTACLES = 8, BONES = 18;  // 145 bones with the body
 // Shape at scale 1, in metres. Bone i of a tentacle is RATIO times as long as bone i - 1, so that
 // the first bone (0.235 m) is longer than a pull and the tip bones (4 cm) still curl.
 const BODY_RADIUS = 0.5, BODY_SQUASH = 0.76, RIM_RADIUS = 0.4, RIM_Y = -0.18;
-const LENGTH = 2, RATIO = 0.9, ANGLE_ROOT = (-65 * Math.PI) / 180, ANGLE_TIP = (-5 * Math.PI) / 180;
+const LENGTH = 2, RATIO = 0.9, ANGLE_ROOT = (-30 * Math.PI) / 180, ANGLE_TIP = (-105 * Math.PI) / 180;
 const RADIUS_ROOT = 0.1, RADIUS_TIP = 0.012, RINGS_PER_BONE = 4, RADIAL = 10;
 
 const _displacement = [0, 0, 0];  // per-pull temporary

@@ -75,11 +75,17 @@ export class Rope {
     const step = length / segments;
     const joints: JointDef[] = [];
     for (let i = 0; i < segments; i++) {
+      const settlingTime = segments > 1 ? ts * top ** (1 - i / (segments - 1)) : ts;
       joints.push({
         parent: i - 1,
         offset: [0, i === 0 ? 0 : -step, 0],  // at the parent's mass point
         tail: [0, -step, 0],                  // hanging straight down: the target is world -Y
-        settlingTime: segments > 1 ? ts * top ** (1 - i / (segments - 1)) : ts,
+        settlingTime,
+        // A steady wind tilts a real rope evenly: each link carries the wind on the links below
+        // it as well as their weight. Here the wind acts on each mass point alone, against that
+        // joint's own spring (stiffer toward the anchor), so each joint takes it in proportion to
+        // its stiffness, (Ts / Ts_i)^2: the whole rope leans as the tip would, with no hook.
+        wind: (ts / settlingTime) ** 2,
         dampingRatio: zeta,
         inertia,
         targetSpace: 'world',
