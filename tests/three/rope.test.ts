@@ -183,3 +183,18 @@ describe('RopeLine', () => {
     w.dispose();
   });
 });
+
+describe('rope in a steady wind', () => {
+  it('leans evenly, as a real rope does: every segment at the same angle, no hook at the tip', async () => {
+    const w = await world();
+    const rope = createRope({ world: w, segments: 14, length: 1.4, anchor: [0, 2, 0], settlingTime: 1, dampingRatio: 0.4 });
+    w.setWind({ direction: [1, 0, 0], strength: 3, gustiness: 0 });
+    for (let f = 0; f < 600; f++) w.step(DT);
+    const p = rope.points();
+    const angles = Array.from({ length: 14 }, (_, i) => Math.atan2(p[3 * i + 3]! - p[3 * i]!, p[3 * i + 1]! - p[3 * i + 4]!));
+    console.log(`rope in a 3 m/s^2 wind: segment angles ${angles.map((a) => (a * 180 / Math.PI).toFixed(1)).join(' ')} degrees, anchor to tip`);
+    expect(angles[0]!).toBeGreaterThan(0.4);  // it does lean (about 30 degrees)
+    for (const a of angles) expect(Math.abs(a - angles[0]!)).toBeLessThan(0.01 * angles[0]!);
+    w.dispose();
+  });
+});
