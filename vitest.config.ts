@@ -10,6 +10,7 @@ export default defineConfig({
     alias: [
       { find: /^@pendula\/core$/, replacement: here('./packages/core/src/index.ts') },
       { find: /^@pendula\/three$/, replacement: here('./packages/three/src/index.ts') },
+      { find: /^@pendula\/vrm$/, replacement: here('./packages/vrm/src/index.ts') },
     ],
   },
   test: {

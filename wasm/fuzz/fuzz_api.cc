@@ -137,7 +137,8 @@ void run(Input& in) {
         pdl_JointParams p;
         pdl_DefaultJointParams(&p);
         pdl_Tree_GetJointParams(t, j, &p);
-        switch (in.small(9)) {
+        switch (in.small(10)) {
+          case 9: p.gravity[in.small(3)] = in.number(); break;
           case 5: p.limit_swing[in.small(2)] = in.number(); break;
           case 6: for (double& q : p.limit_rest) q = in.number(); break;
           case 7: p.limit_twist[in.small(2)] = in.number(); break;

@@ -116,6 +116,7 @@ PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* 
   p->twist_damping_ratio = 0.0;
   p->limit_twist[0] = -kPi;
   p->limit_twist[1] = kPi;
+  p->gravity[0] = p->gravity[1] = p->gravity[2] = 0.0;
 }
 
 PDL_EXPORT(pdl_DefaultJointDef) void pdl_DefaultJointDef(pdl_JointDef* d) {

@@ -108,6 +108,8 @@ struct Tree {
   int32_t twist_pushed;       // take_pushes left twist hits for the next forward pass
   int32_t twisting;           // some twist (or its rate) may be nonzero: the forward pass reads them
   int32_t limited;            // some joint has a swing limit (limit[].limited)
+  int32_t heavy;              // some free joint has gravity (params[].gravity not all zero): the
+                              //     forward pass reads it, and the tree never sleeps
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root

@@ -16,7 +16,7 @@
 //     104 f64 wind strength, gustiness, gust frequency  128 i32 stats[6]
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
 //   per tree: 112 bytes of scalars (root and previous root transforms, iterations, aggregate,
-//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (160), w0 (8)
+//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (184), w0 (8)
 //     and 47 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
 //     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1).
 //   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
@@ -72,7 +72,7 @@ constexpr size_t floats_per_joint() {
 constexpr size_t kFloatsPerJoint = floats_per_joint();
 static_assert(kFloatsPerJoint == 47, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
-static_assert(sizeof(pdl_JointParams) == 160, "the snapshot stores pdl_JointParams raw");
+static_assert(sizeof(pdl_JointParams) == 184, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
 
 // The index of a collider's tree in its world (-1: a world collider).

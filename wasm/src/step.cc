@@ -664,6 +664,17 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
         fa = k * dot(wf, vload(axes));
         fb = k * dot(wf, vload(axes + 6));
       }
+      // Gravity: the joint's own constant acceleration (world space), forcing the angles as the
+      // wind does. (Read only in a tree where some joint has it: the common path is unchanged.)
+      if (t->heavy) {
+        const double* g = t->params[i].gravity;
+        if (g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0) {
+          const float k = 1.f / len;
+          const V3 gf = qrot(qconj(f), V3{float(g[0]), float(g[1]), float(g[2])});
+          fa += k * dot(gf, vload(axes));
+          fb += k * dot(gf, vload(axes + 6));
+        }
+      }
       if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f ||
                       drv[0] != 0.f || drv[1] != 0.f || drv_rate[0] != 0.f || drv_rate[1] != 0.f)) {
         if (driven) {
@@ -992,7 +1003,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     t->fresh = 0;
   }
   if (!t->awake) {
-    if (tree_has_pushes(t) || wind.strength > 0.0 || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
+    if (tree_has_pushes(t) || wind.strength > 0.0 || t->heavy || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
     // A collider may touch it: one that moved, or any while the tree's animation or root moves.
     if (contacts && (root_or_animation_moved(t) || colliders_moved(t, *contacts))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
@@ -1047,7 +1058,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     // is applied at the start of its substep, so the deadline counts from there, the same instant
     // at any frame rate.
     float fade[2] = {1.f, 1.f};
-    if (felt || wind.strength > 0.0 || (!pushed && !coupled)) {
+    if (felt || wind.strength > 0.0 || t->heavy || (!pushed && !coupled)) {
       t->quiet = 0.f;
     } else if (pushed) {
       t->quiet = h < t->deadline ? h : t->deadline;
@@ -1100,7 +1111,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     t->pose_valid = 1;
   }
   if (lerp) remember_input(t);
-  if (wd.sleep && wind.strength == 0.0 && t->contacts == 0 && try_sleep(t)) pose_at_rest(t);
+  if (wd.sleep && wind.strength == 0.0 && !t->heavy && t->contacts == 0 && try_sleep(t)) pose_at_rest(t);
 }
 
 void tree_teleport(Tree* t, const double* position, Q4 rotation) {

@@ -225,6 +225,11 @@ pdl_Status check_joint_params(const pdl_JointParams& p, int32_t j) {
   }
   if (p.limit_twist[0] > p.limit_twist[1])
     return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_LIMIT_TWIST, j, 0, p.limit_twist[0], -kPi, p.limit_twist[1]);
+  for (int c = 0; c < 3; ++c) {
+    const double v = p.gravity[c];
+    if (!is_finite(v)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_GRAVITY, j, c, v, -1e3, 1e3);
+    if (v < -1e3 || v > 1e3) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_GRAVITY, j, c, v, -1e3, 1e3);
+  }
   if ((s = check_enum(p.target_space, 2, PDL_FIELD_TARGET_SPACE, j))) return s;
   if ((s = check_enum(p.kinematic, 2, PDL_FIELD_KINEMATIC, j))) return s;
   return PDL_OK;

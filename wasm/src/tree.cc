@@ -190,7 +190,12 @@ void tree_update_flags(Tree* t, const pdl_WorldDef& wd) {
   t->collide_mask = 0u;
   t->min_radius = 0.f;
   t->limited = 0;
-  for (int32_t i = 0; i < t->count; ++i) if (t->limit[i].limited) t->limited = 1;
+  t->heavy = 0;
+  for (int32_t i = 0; i < t->count; ++i) {
+    if (t->limit[i].limited) t->limited = 1;
+    const pdl_JointParams& p = t->params[i];
+    if (!p.kinematic && (p.gravity[0] != 0.0 || p.gravity[1] != 0.0 || p.gravity[2] != 0.0)) t->heavy = 1;
+  }
   bool first = true;
   for (int32_t i = 0; i < t->count; ++i) {
     const JointCollide& h = t->collide[i];

@@ -32,8 +32,8 @@ TEST(Api, AbiVersionAndSizes) {
   EXPECT_EQ(pdl_AbiVersion(), PDL_ABI_VERSION);
   EXPECT_EQ(pdl_SizeOf(0), int32_t(sizeof(pdl_WorldDef)));
   EXPECT_EQ(pdl_SizeOf(2), int32_t(sizeof(pdl_JointDef)));
-  EXPECT_EQ(sizeof(pdl_JointDef), 216u);  // the TypeScript layer writes this layout
-  EXPECT_EQ(sizeof(pdl_JointParams), 160u);
+  EXPECT_EQ(sizeof(pdl_JointDef), 240u);  // the TypeScript layer writes this layout
+  EXPECT_EQ(sizeof(pdl_JointParams), 184u);
   EXPECT_EQ(sizeof(pdl_ColliderDef), 88u);
   EXPECT_EQ(pdl_SizeOf(6), int32_t(sizeof(pdl_ColliderDef)));
   EXPECT_EQ(sizeof(pdl_WorldDef), 48u);

@@ -245,12 +245,12 @@ TEST(Snapshot, SizesAndHeader) {
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 356);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 380);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 356);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 380);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);
@@ -343,9 +343,9 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   EXPECT_EQ(saved().joint, 0);
   b = good;
   double w0;
-  std::memcpy(&w0, b.data() + params + 54 * 160, 8);  // the first joint's w0, after the 54 params (160 bytes each)
+  std::memcpy(&w0, b.data() + params + 54 * 184, 8);  // the first joint's w0, after the 54 params (184 bytes each)
   w0 *= 1.5;
-  std::memcpy(b.data() + params + 54 * 160, &w0, 8);
+  std::memcpy(b.data() + params + 54 * 184, &w0, 8);
   forge_checksum(b);
   rejects(b, PDL_FIELD_SNAPSHOT_STATE);
   EXPECT_EQ(saved().joint, 0);
@@ -399,7 +399,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   forged(tree0, &far, 8, "a root 2e6 m away");
   forged(tree0 + 24, &far, 8, "a previous root 2e6 m away");
   const size_t joints = 54;  // the first tree's (Scene(def, true): the skeleton first)
-  const size_t floats = tree0 + 112 + joints * (160 + 8);
+  const size_t floats = tree0 + 112 + joints * (184 + 8);
   const float push = 2e6f;
   forged(floats + 4 * joints * (2 + 2 + 2 + 2), &push, 4, "a push under way of 2e6 m");
   // The good one still restores.

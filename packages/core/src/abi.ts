@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 10;
+export const ABI_VERSION = 11;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -31,6 +31,7 @@ export const FIELD_NAMES = [
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
   'maxSubsteps', 'collisionRadius', 'collisionMask', 'collider', 'shape', 'radius', 'halfLength', 'group',
   'snapshot.colliders', 'limitSwing', 'limitRest', 'twistSettlingTime', 'twistDampingRatio', 'limitTwist', 'twist',
+  'gravity',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -51,11 +52,11 @@ export const WORLD_DEF = {
   maxSubsteps: 40,
 } as const;
 export const JOINT_PARAMS = {
-  size: 160, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
+  size: 184, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,
   targetSpace: 56, kinematic: 60, collisionRadius: 64, collisionMask: 72, limitSwing: 80, limitRest: 96,
-  twistSettlingTime: 128, twistDampingRatio: 136, limitTwist: 144,
+  twistSettlingTime: 128, twistDampingRatio: 136, limitTwist: 144, gravity: 160,
 } as const;
-export const JOINT_DEF = { size: 216, offset: 0, tail: 24, params: 48, parent: 208 } as const;
+export const JOINT_DEF = { size: 240, offset: 0, tail: 24, params: 48, parent: 232 } as const;
 export const COLLIDER_DEF = {
   size: 88, position: 0, rotation: 24, radius: 56, halfLength: 64, shape: 72, group: 76, tree: 80, joint: 84,
 } as const;

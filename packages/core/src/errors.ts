@@ -65,7 +65,7 @@ const UNITS: Partial<Record<string, string>> = {
   offset: ' m', tail: ' m', settlingTime: ' s', maxAngle: ' rad', mass: ' kg', maxStep: ' s',
   dt: ' s', displacement: ' m', rootPosition: ' m', duration: ' s', 'wind.strength': ' m/s²', 'wind.gustFrequency': ' Hz',
   collisionRadius: ' m', radius: ' m', halfLength: ' m', limitSwing: ' rad', limitTwist: ' rad', twist: ' rad',
-  twistSettlingTime: ' s',
+  twistSettlingTime: ' s', gravity: ' m/s²',
 };
 
 /** How a failure's field is written for the call it came from. */

@@ -246,6 +246,16 @@ export interface JointParams {
   twistDampingRatio?: number;
   /** The twist's range [min, max], rad, within [-π, π]: an inelastic stop. @default [-π, π] */
   limitTwist?: readonly [number, number];
+  /**
+   * A constant acceleration of this joint's mass point, m/s², world space, each component within
+   * ±1e3: a spring bone's gravity (VRM's `gravityPower` along `gravityDir`). It is integrated as
+   * the wind is (a forcing term held over each substep: the same trajectory at any frame rate),
+   * and the bar settles where its spring balances it, an error of about |g across the bar| /
+   * (w0² · bar length) from the target. A free joint with gravity keeps its tree awake (it never
+   * sleeps), and as `settleTime()` and `isSettled()` measure the error from the target, which rests
+   * at that sag, such a tree may never read as settled. Kinematic joints ignore it. @default [0, 0, 0]
+   */
+  gravity?: Vec3;
 }
 
 /** One joint of a new tree. */
@@ -321,6 +331,7 @@ export const DEFAULT_JOINT_PARAMS: Readonly<ResolvedJointParams> = Object.freeze
   twistSettlingTime: 0,
   twistDampingRatio: 0,
   limitTwist: Object.freeze([-Math.PI, Math.PI]) as readonly [number, number],
+  gravity: Object.freeze([0, 0, 0]) as Vec3,
 });
 
 /** The defaults of the world options. */

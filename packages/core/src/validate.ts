@@ -107,6 +107,7 @@ export function checkJointIndex(joint: unknown, count: number): asserts joint is
 export const PARAM_KEYS = [
   'settlingTime', 'dampingRatio', 'inertia', 'mass', 'weight', 'maxAngle', 'wind', 'targetSpace', 'kinematic',
   'collisionRadius', 'collisionMask', 'limitSwing', 'limitRest', 'twistSettlingTime', 'twistDampingRatio', 'limitTwist',
+  'gravity',
 ] as const;
 
 const NUMERIC = [
@@ -142,6 +143,10 @@ export function writeJointParams(f64: Float64Array, i32: Int32Array, base: numbe
     checkVector(p.limitTwist, 2, prefix + 'limitTwist');
     for (let c = 0; c < 2; c++) f64[((base + JOINT_PARAMS.limitTwist) >> 3) + c] = p.limitTwist[c]!;
   }
+  if (p.gravity !== undefined) {
+    checkVector(p.gravity, 3, prefix + 'gravity');
+    for (let c = 0; c < 3; c++) f64[((base + JOINT_PARAMS.gravity) >> 3) + c] = component(p.gravity, c);
+  }
   if (p.limitRest !== undefined) {
     checkVector(p.limitRest, 4, prefix + 'limitRest');
     for (let c = 0; c < 4; c++) f64[((base + JOINT_PARAMS.limitRest) >> 3) + c] = component(p.limitRest, c);
@@ -171,5 +176,6 @@ export function readJointParams(f64: Float64Array, i32: Int32Array, base: number
     twistSettlingTime: f64[(base + JOINT_PARAMS.twistSettlingTime) >> 3]!,
     twistDampingRatio: f64[(base + JOINT_PARAMS.twistDampingRatio) >> 3]!,
     limitTwist: [f64[(base + JOINT_PARAMS.limitTwist) >> 3]!, f64[((base + JOINT_PARAMS.limitTwist) >> 3) + 1]!],
+    gravity: [0, 1, 2].map((c) => f64[((base + JOINT_PARAMS.gravity) >> 3) + c]!) as unknown as Vec3,
   };
 }

@@ -32,6 +32,18 @@ export interface PendulumRigOptions {
    * @default 0.5
    */
   leafTail?: number | ((bone: Object3D) => ArrayLike<number>);
+  /**
+   * The bar of any bone, in its own frame and units, or undefined for the rule above
+   * (`primaryChild`, `leafTail`): for bars that point somewhere the skeleton does not say, such
+   * as a VRM spring bone's tail. Over `primaryChild` and `leafTail`.
+   */
+  tail?: (bone: Object3D) => ArrayLike<number> | undefined;
+  /**
+   * More objects to make pendulums of, besides the target's bones: nodes that skin nothing but
+   * should swing or carry colliders (a VRM's spring bones outside the mesh's skin). The plain
+   * nodes between them and the skeleton are included too, as for the skeleton's own bones.
+   */
+  include?: readonly Object3D[];
   /** The root bone is pinned to the animation (root motion plays as authored). @default true */
   rootKinematic?: boolean;
   /**
@@ -123,6 +135,7 @@ function rigError(message: string, field?: string, value?: unknown): PendulaErro
 
 const RIG_KEYS = [
   'defaults', 'bones', 'primaryChild', 'leafTail', 'rootKinematic', 'pinShorterThan', 'iterations', 'aggregate', 'updateMatrices',
+  'tail', 'include',
 ] as const;
 
 /** The rig's options, checked before anything is built (the joint parameters: by the core). */
@@ -141,6 +154,10 @@ function checkRigOptions(world: World, options: PendulumRigOptions): void {
   objectOrFunction('bones', 'a map from bone name to joint parameters, or a function');
   objectOrFunction('primaryChild', 'a map from bone name to child name, or a function');
   if (typeof o.leafTail !== 'function') numberOption(o.leafTail, 0.5, P, 'leafTail', { min: 0, max: 1e3, above: true });
+  if (o.tail !== undefined && typeof o.tail !== 'function') throw optionError(P, 'tail', 'a function', o.tail);
+  if (o.include !== undefined && (!Array.isArray(o.include) || o.include.some((b) => b === null || typeof b !== 'object' || !(b as Object3D).isObject3D))) {
+    throw optionError(P, 'include', 'an array of Object3D', o.include);
+  }
   booleanOption(o.rootKinematic, true, P, 'rootKinematic');
   numberOption(o.pinShorterThan, 0.03, P, 'pinShorterThan', { min: 0, max: 1 });
   booleanOption(o.updateMatrices, true, P, 'updateMatrices');
@@ -263,6 +280,11 @@ export class PendulumRig {
       bones = withLinks(found);
     } else {
       throw rigError('PendulumRig target must be a SkinnedMesh, a Skeleton or a Bone', 'target', target);
+    }
+    if (options.include?.length) {
+      const have = new Set(bones);
+      for (const b of options.include) if (!have.has(b)) { have.add(b); bones.push(b); }
+      bones = withLinks(bones);
     }
     if (bones.length === 0) throw rigError('PendulumRig target has no bones', 'target', target);
     const meshes: SkinnedMesh[] = [];
@@ -415,6 +437,13 @@ export class PendulumRig {
   private tailOf(
     b: Object3D, cs: readonly Object3D[], size: Map<Object3D, number>, scale: number, parentBar: number, options: PendulumRigOptions,
   ): number[] {
+    if (options.tail) {
+      const t = options.tail(b);
+      if (t !== undefined) {
+        checkNumbers(t, 3, 'PendulumRig: ', `tail('${b.name}')`, true);
+        return [t[0]! * scale, t[1]! * scale, t[2]! * scale];
+      }
+    }
     let primary: Object3D | undefined;
     const choice = options.primaryChild;
     if (typeof choice === 'function') {
@@ -438,7 +467,8 @@ export class PendulumRig {
         // Tied children all round the bone (their centroid near it): a bar like a leaf's.
       }
     }
-    if (primary && primary.position.lengthSq() > 0) {
+    // (A child at the bone itself, or within the core's shortest bar, 1e-6 m: a leaf's bar.)
+    if (primary && primary.position.length() * Math.abs(scale) >= 1e-6) {
       return [primary.position.x * scale, primary.position.y * scale, primary.position.z * scale];
     }
     if (typeof options.leafTail === 'function') {

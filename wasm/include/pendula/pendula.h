@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 10
+#define PDL_ABI_VERSION 11
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -121,6 +121,7 @@ typedef enum pdl_Field {
   PDL_FIELD_TWIST_DAMPING_RATIO = 69,
   PDL_FIELD_LIMIT_TWIST = 70,
   PDL_FIELD_TWIST = 71,  /* pdl_Tree_PerturbTwist's angle */
+  PDL_FIELD_GRAVITY = 72,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -184,7 +185,7 @@ typedef struct pdl_WorldDef {
   int32_t reserved_;  /* 0; set by pdl_DefaultWorldDef */
 } pdl_WorldDef;
 
-/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 160 bytes. */
+/* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 184 bytes. */
 typedef struct pdl_JointParams {
   double settling_time; /* Ts, s, in [1e-3, 1e3]. Default 0.5. */
   double damping_ratio; /* zeta, in [1e-3, 1e3]; < 1 underdamped, 1 critical. Default 0.5. */
@@ -212,9 +213,15 @@ typedef struct pdl_JointParams {
                                  by the adapter's off-axis hits). Default 0. */
   double twist_damping_ratio; /* in [1e-3, 1e3], or 0: the swing's. Default 0. */
   double limit_twist[2];      /* rad, min <= max in [-pi, pi]: the twist's range. Default -pi, pi. */
+  double gravity[3];          /* m/s^2, world space, each within +-1e3: a constant acceleration of this
+                                 joint's mass point (a spring bone's gravity), integrated as the wind
+                                 is (a forcing term held over each substep, exact at any frame rate).
+                                 The bar settles where the spring balances it: an error of about
+                                 |g across the bar| / (w0^2 * tail length). A joint with gravity keeps
+                                 its tree awake. Default 0, 0, 0 (none). */
 } pdl_JointParams;
 
-/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 216 bytes. */
+/* One joint of a new tree. Fill with pdl_DefaultJointDef(). 240 bytes. */
 typedef struct pdl_JointDef {
   double offset[3];     /* m, position in the parent's frame (a root: in the root transform's frame) */
   double tail[3];       /* m, the pendulum bar in the joint's own frame; length >= 1e-6 */
