@@ -43,6 +43,54 @@ describe('wind', () => {
     expect(Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!)).toBeLessThan(1e-3);
   });
 
+  it('gusts travel downwind and vary across it: a cloth flutters chain by chain instead of moving as a plate', async () => {
+    // Issue 18, point 4: the gusts were one function of time, so every chain of a sheet took the
+    // same push at the same instant and the sheet moved like a rigid plate.
+    const p = await pendula();
+    const world = p.createWorld();
+    const cloth = world.addCloth({ position: [0, 2, 0] });
+    world.setWind({ direction: [0.3, 0, -1], strength: 2, gustiness: 0.8, gustFrequency: 0.5, seed: 7 });
+    const first = cloth.trees[0]!, last = cloth.trees[cloth.trees.length - 1]!, bottom = 19;
+    let spread = 0, mean = 0;
+    for (let f = 0; f < 600; f++) {
+      world.step(1 / 60);
+      if (f < 120) continue;
+      const a = first.errors[2 * bottom]!, b = last.errors[2 * bottom]!;
+      spread = Math.max(spread, Math.abs(a - b));
+      mean = Math.max(mean, Math.abs(a), Math.abs(b));
+    }
+    console.log(`cloth in gusty wind: the edge chains' bottom errors differ by up to ${spread.toFixed(3)} rad (largest ${mean.toFixed(3)})`);
+    expect(mean).toBeGreaterThan(0.05);
+    expect(spread).toBeGreaterThan(0.2 * mean);
+    // A steady wind (no gusts) is still the same everywhere.
+    const calm = p.createWorld();
+    const c2 = calm.addCloth({ position: [0, 2, 0] });
+    calm.setWind({ direction: [0.3, 0, -1], strength: 2, gustiness: 0 });
+    for (let f = 0; f < 120; f++) calm.step(1 / 60);
+    expect(c2.trees[0]!.errors[2 * bottom]).toBe(c2.trees[c2.trees.length - 1]!.errors[2 * bottom]);
+    world.dispose();
+    calm.dispose();
+  });
+
+  it('a pendulum away from the origin meets its gusts the same at any frame rate', async () => {
+    const p = await pendula();
+    const at1s = (hz: number): number[] => {
+      const world = p.createWorld();
+      const tree = world.addTree({ joints: [{ parent: -1, tail: [0, -0.5, 0], settlingTime: 0.6, dampingRatio: 0.3 }], rootPosition: [3, 1, -2] });
+      world.setWind({ direction: [1, 0, 0.5], strength: 3, gustiness: 0.8, gustFrequency: 0.7, seed: 42 });
+      for (let f = 0; f < hz; f++) world.step(1 / hz);
+      const out = [tree.errors[0]!, tree.errors[1]!];
+      world.dispose();
+      return out;
+    };
+    const [a, b] = at1s(1000);
+    expect(Math.abs(a!) + Math.abs(b!)).toBeGreaterThan(1e-3);
+    for (const hz of [30, 60, 144]) {
+      const [x, y] = at1s(hz);
+      expect(Math.abs(x! - a!) + Math.abs(y! - b!), `${hz} Hz`).toBeLessThan(2e-3 * (Math.abs(a!) + Math.abs(b!)) + 1e-5);
+    }
+  });
+
   it('gusts come from the seed: same seed, same gusts; stopping the wind lets trees settle and sleep', async () => {
     const p = await pendula();
     const gusts = (seed: number): number[] => {

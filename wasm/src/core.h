@@ -188,8 +188,11 @@ struct Wind {
   double gustiness, gust_frequency;
   uint32_t seed;
 };
-// The acceleration at time t (s), m/s^2.
-V3 wind_at(const Wind& w, double t);
+// Gusts travel downwind at this speed (m/s) and vary across the wind over this distance (m).
+constexpr double kGustSpeed = 3.0, kGustWidth = 1.5;
+// The acceleration at time t (s), m/s^2, at the world position `where` (m; null: the origin, as
+// the gusts were before they depended on the place).
+V3 wind_at(const Wind& w, double t, const double* where = nullptr);
 
 // A collider (collide.cc). Transforms are world space, positions in double (as root positions).
 struct Collider {

@@ -1071,7 +1071,8 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
       t->quiet = float(q1 < double(t->deadline) ? q1 : double(t->deadline));
     }
     memset(t->changed, 0, size_t(uint32_t(t->count)));
-    const V3 air = wind_at(wind, t0 + (double(s) + 0.5) * double(h));  // held over the substep
+    // Held over the substep; gusts as they reach this tree's root (so each cloth chain has its own).
+    const V3 air = wind_at(wind, t0 + (double(s) + 0.5) * double(h), t->root_position);
     if (pushed && iterations > 1) {
       aim_goals(t);
       for (int32_t k = 1; k < iterations; ++k) {

@@ -101,9 +101,11 @@ export interface WorldOptions {
 export type Coupling = 'tree' | 'joint';
 
 /**
- * The world's wind: an acceleration `direction · strength · (1 + gustiness · n(t · gustFrequency))`
- * on every mass point (times each joint's `wind` response), with n a smooth seeded noise in
- * [-1, 1]. Integrated exactly as a forcing held over each substep.
+ * The world's wind: an acceleration `direction · strength · (1 + gustiness · n(x))` on every mass
+ * point (times each joint's `wind` response), with n a smooth seeded noise in [-1, 1] of
+ * x = t · gustFrequency, shifted by where the tree's root is: gusts travel downwind at 3 m/s and
+ * vary across the wind over 1.5 m, so the chains of a cloth or a row of ropes flutter one after
+ * another instead of moving as one plate. Integrated exactly as a forcing held over each substep.
  */
 export interface WindOptions {
   /** Where it blows, any non-zero vector. @default [1, 0, 0] */

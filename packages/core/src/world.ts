@@ -268,7 +268,7 @@ export class World {
     for (const c of this.colliders) if (c.tree === tree) { c.forget(); this.colliders.delete(c); }
   }
 
-  /** The wind's acceleration now (m/s², world space), written into `target`. */
+  /** The wind's acceleration now at the origin (m/s², world space; gusts reach other places later), written into `target`. */
   windAcceleration(target: number[] | Float64Array = [0, 0, 0]): number[] | Float64Array {
     const id = this.alive();
     const t = target as unknown;

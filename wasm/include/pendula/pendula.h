@@ -268,8 +268,9 @@ pdl_Status pdl_World_GetDef(pdl_WorldId world, pdl_WorldDef* out);
 int32_t pdl_World_TreeCount(pdl_WorldId world); /* -1 for an invalid id */
 /* Wind: an acceleration field acting on every mass point (times the joint's `wind` response),
  * integrated in the exact integrator as a forcing term held over each substep. The acceleration
- * is direction * strength * (1 + gustiness * n(t * gust_frequency)), with n a smooth seeded noise
- * in [-1, 1]. 48 bytes. */
+ * is direction * strength * (1 + gustiness * n(x)), with n a smooth seeded noise in [-1, 1] of
+ * x = t * gust_frequency shifted by the tree's root position: gusts travel downwind at 3 m/s and
+ * vary across it over 1.5 m (so a cloth's chains flutter one after another). 48 bytes. */
 typedef struct pdl_WindDef {
   double direction[3];   /* any non-zero vector (normalised), or all zero with strength 0 */
   double strength;       /* m/s^2, in [0, 1e3]. 0: no wind. */
