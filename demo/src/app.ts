@@ -53,10 +53,14 @@ export interface SceneDef {
   readonly title: string;
   /** One line under the title: what to click. */
   readonly hint: string;
+  /** What the helpers' colours mean, shown after the H key's hint. */
+  readonly legend?: string;
   /** The tuning controls it uses. */
   readonly controls: readonly TuningKey[];
   /** Its starting values (over {@link TUNING_DEFAULTS}). */
   readonly defaults?: Partial<TuningValues>;
+  /** Its own tooltips for shared controls (over `TIPS`), e.g. what a graded settling time refers to. */
+  readonly tips?: Partial<Record<TuningKey, string>>;
   /** The camera, for a 3D scene; none: the scene draws on the #view canvas itself (and shows no plot). */
   readonly stage?: StageOptions;
   /** Loads the assets and adds scene controls, once; returns the builder. */
@@ -64,14 +68,40 @@ export interface SceneDef {
 }
 
 const _point = new Vector3();
+const HELPERS_KEY = 'h'; // toggles the pendulum helpers
+const LONGEST_FRAME = 0.1; // s: a longer wall-clock frame (a background tab, a stall) advances only this much
+
+/**
+ * `?fixedStep=S`: every animation frame advances S simulated seconds (times the time scale),
+ * whatever the wall clock did, so that a run is the same at any frame rate (end-to-end tests on
+ * a loaded machine). `?fixedStep` alone: 1/60 s. Null: the wall clock (the default). Invalid
+ * values give a notice and the wall clock.
+ */
+function fixedStepFromQuery(): number | null {
+  const query = new URLSearchParams(location.search);
+  if (!query.has('fixedStep')) return null;
+  const text = query.get('fixedStep')!;
+  const value = text === '' ? 1 / 60 : Number(text);
+  if (Number.isFinite(value) && value > 0 && value <= LONGEST_FRAME) return value;
+  status.notice = `?fixedStep=${text} is not a step in (0, ${LONGEST_FRAME}] s: using the wall clock.`;
+  const note = document.createElement('p');
+  note.className = 'notice';
+  note.setAttribute('role', 'status');
+  note.textContent = status.notice;
+  document.body.append(note);
+  return null;
+}
 
 /** Mounts and runs a scene until the page is left. */
 export async function run(def: SceneDef): Promise<void> {
   const $ = (id: string): HTMLElement => document.getElementById(id)!;
   document.title = `Pendula: ${def.title}`;
   $('title').textContent = `Pendula: ${def.title}`;
-  $('hint').textContent = def.hint;
+  const hasHelpers = def.controls.includes('helpers');
+  $('hint').textContent = hasHelpers ? `${def.hint} Press H to show or hide the pendulums${def.legend ? ` (${def.legend})` : ''}.` : def.hint;
   status.scene = def.name;
+  const fixedStep = fixedStepFromQuery();
+  status.fixedStep = fixedStep;
   onError((message) => { $('error').textContent = message; });
 
   const tuning: TuningValues = { ...TUNING_DEFAULTS, ...def.defaults };
@@ -92,9 +122,21 @@ export async function run(def: SceneDef): Promise<void> {
   const gui = createTuning($('gui'), def.title, def.controls, tuning, (change) => {
     if (change === 'joints') tuner?.apply(tuning, def.controls);
     else if (change === 'world') rebuild();
-    else if (change === 'helpers') instance?.setHelpers?.(tuning.helpers);
+    else if (change === 'helpers') showHelpers();
     if (change === 'joints' || change === 'world') updateResponse();
-  });
+  }, def.tips);
+  const showHelpers = (): void => {
+    instance?.setHelpers?.(tuning.helpers);
+    status.helpers = tuning.helpers;
+  };
+  if (hasHelpers) {
+    const toggle = gui.controllers.find((c) => c.property === 'helpers')!;
+    window.addEventListener('keydown', (e) => {
+      const typing = e.target instanceof HTMLElement && e.target.closest('input:not([type=checkbox]), select, textarea') !== null;
+      if (e.key.toLowerCase() !== HELPERS_KEY || e.ctrlKey || e.metaKey || e.altKey || typing) return;
+      toggle.setValue(!tuning.helpers); // calls the panel's onChange: showHelpers()
+    });
+  }
   const pendula = await loadPendula();
   const updateResponse = (): void => {
     const { w0 } = pendula.gains(tuning.settlingTime, tuning.dampingRatio, { settling: tuning.settling });
@@ -105,6 +147,7 @@ export async function run(def: SceneDef): Promise<void> {
     hit() {
       status.hits++;
       status.lastHitAt = performance.now();
+      status.lastHitSimTime = simTime;
       plot.hit(simTime);
     },
   };
@@ -118,7 +161,7 @@ export async function run(def: SceneDef): Promise<void> {
     instance = build(world);
     tuner = new JointTuner(instance.trees, tuning.settlingTime);
     tuner.apply(tuning, def.controls);
-    instance.setHelpers?.(tuning.helpers);
+    showHelpers();
     joints = instance.trees.reduce((n, t) => n + t.jointCount, 0);
     status.targets = {};
     slots = {};
@@ -131,7 +174,7 @@ export async function run(def: SceneDef): Promise<void> {
   let last = performance.now();
   function frame(now: number): void {
     try {
-      const dt = Math.min(Math.max((now - last) / 1000, 0), 0.1) * tuning.timeScale;
+      const dt = (fixedStep ?? Math.min(Math.max((now - last) / 1000, 0), LONGEST_FRAME)) * tuning.timeScale;
       last = now;
       const scene = instance!;
       if (dt > 0) {
@@ -140,6 +183,7 @@ export async function run(def: SceneDef): Promise<void> {
         scene.step(dt);
         timer.add(performance.now() - t0);
         simTime += dt;
+        status.simTime = simTime;
         scene.draw?.(dt);
       }
       status.maxDeviation = maxError(scene.trees);
@@ -157,7 +201,9 @@ export async function run(def: SceneDef): Promise<void> {
       }
       scene.updateStatus?.();
       if (stage) plot.draw();
-      stats.update(now, joints, status.activeJoints, status.stepMicros, timer.fineClock);
+      status.stepFrames = timer.frames;
+      status.clockMicros = timer.resolution;
+      stats.update(now, joints, status.activeJoints, timer, fixedStep, simTime);
     } catch (err) {
       if (status.errors.length < 20) { reportError(err); console.error(err); }
     }

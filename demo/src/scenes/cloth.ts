@@ -5,6 +5,7 @@
  */
 import { PendulumCloth } from '@pendula/three';
 import { CylinderGeometry, Mesh, MeshStandardMaterial, Vector3, type Raycaster } from 'three';
+import { tip } from '../ui/tuning.js';
 import type { SceneDef, SceneInstance } from '../app.js';
 import { TreeLines } from '../treeLines.js';
 
@@ -18,16 +19,18 @@ const cloth: SceneDef = {
   name: 'cloth',
   title: 'cloth',
   hint: 'Click or drag on the sheet to poke it along the ray (drag off it to orbit). 1,520 pendulums; poked chains wake, settled ones sleep.',
+  legend: 'green: the bars, grey-blue: their rest directions',
   controls: ['settlingTime', 'dampingRatio', 'inertia', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
-  defaults: { settlingTime: 0.9, dampingRatio: 0.5, hitStrength: 0.15, helpers: false },
+  defaults: { settlingTime: 0.9, dampingRatio: 0.5, hitStrength: 0.15 },
+  tips: { settlingTime: "s: how long a reaction lasts, for the top row of the sheet (the bottom row's is 2/3 of it, the rows between graded)" },
   stage: { camera: [2.2, 2.0, 3.8], target: [0, 1.5, 0] },
 
   async setup(ctx) {
     const stage = ctx.stage!;
-    const options = { radius: 0.4, wind: false };
+    const options = { radius: 0.4, wind: new URLSearchParams(location.search).get('wind') === '1' };
     let current: { sheet: PendulumCloth; wind(): void } | null = null;
-    ctx.gui.add(options, 'radius', 0.1, 1, 0.05).name('poke radius (m)');
-    ctx.gui.add(options, 'wind').name('wind').onChange(() => current?.wind());
+    tip(ctx.gui.add(options, 'radius', 0.1, 1, 0.05).name('poke radius (m)'), 'm: the reach of a poke around the point hit (a smooth falloff over this radius)');
+    tip(ctx.gui.add(options, 'wind').name('wind'), 'gusty wind blowing away from the camera (a sheet in wind never sleeps)').onChange(() => current?.wind());
     const rod = new Mesh(new CylinderGeometry(0.03, 0.03, WIDTH + 0.3, 12).rotateZ(Math.PI / 2), new MeshStandardMaterial({ color: 0x8a8f99, metalness: 0.6, roughness: 0.4 }));
     rod.position.set(0, TOP + 0.02, 0);
     rod.castShadow = true;

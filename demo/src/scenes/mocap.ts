@@ -11,6 +11,7 @@ import {
 } from 'three';
 import { status } from '../ui/status.js';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
+import { tip } from '../ui/tuning.js';
 import type { SceneDef, SceneInstance } from '../app.js';
 import { SkinnedTarget } from '../targets.js';
 
@@ -35,6 +36,7 @@ const mocap: SceneDef = {
   name: 'mocap',
   title: 'mocap',
   hint: 'CMU 01_01 on a capsule body with a ponytail. Click the body to hit it while it plays; "body colliders" keeps the ponytail out of it (drag to orbit).',
+  legend: "green: their response, grey-blue: the animation's targets, red: the hit",
   controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
   defaults: { settlingTime: 0.6, dampingRatio: 0.35, hitStrength: 0.3 },
   stage: { camera: [0, 1.3, 5.2], target: [0, 1.05, 0] },
@@ -46,7 +48,7 @@ const mocap: SceneDef = {
     stage.onClick((ray) => hit?.(ray));
     const options = { colliders: new URLSearchParams(location.search).get('colliders') !== '0' };
     let collide: (() => void) | null = null;
-    ctx.gui.add(options, 'colliders').name('body colliders').onChange(() => collide?.());
+    tip(ctx.gui.add(options, 'colliders').name('body colliders'), "capsule colliders on the body's bones: the ponytail's pendulums slide around them instead of swinging through").onChange(() => collide?.());
 
     return (world): SceneInstance => {
       const skeleton = copySkeleton(bvh.skeleton); // a fresh body in the rest pose for every (re)build

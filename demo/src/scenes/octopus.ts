@@ -6,6 +6,7 @@ import { Octopus, PendulumRigHelper, type OctopusOptions } from '@pendula/three'
 import { Box3, type Bone, type Raycaster } from 'three';
 import type { SceneContext, SceneDef, SceneInstance } from '../app.js';
 import { SkinnedTarget } from '../targets.js';
+import { tip } from '../ui/tuning.js';
 
 const HEIGHT = 0.25; // m between the tentacles' lowest point and the ground
 const TURN = (-5 * Math.PI) / 8; // about +Y: tentacle 0 reaches toward the camera, on the left
@@ -42,15 +43,20 @@ const octopus: SceneDef = {
   name: 'octopus',
   title: 'octopus',
   hint: 'Random tentacle pulls (the paper, section 4.1). Click a tentacle to pull it toward the body (drag to orbit).',
+  legend: "green: their response, grey-blue: the animation's targets",
   controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'helpers', 'timeScale'],
   defaults: { settlingTime: 1.2, dampingRatio: 0.25, hitStrength: 0.15 },
-  stage: { camera: [0, 3.4, 5.6], target: [0, 0.7, 0] },
+  tips: {
+    settlingTime: 's: how long a reaction lasts, for the tentacle roots (each bone down a tentacle settles in 0.85 times its parent\'s time)',
+    hitStrength: 'm (world units): how far a pull (a click, or a random one) draws the tentacle\'s root toward the body',
+  },
+  stage: { camera: [0, 3.3, 6.4], target: [0, 1.1, 0] },
 
   async setup(ctx) {
     const stage = ctx.stage!;
     const options = { pulling: true };
     let current: Octopus | null = null;
-    ctx.gui.add(options, 'pulling').name('random pulls').onChange(() => { if (current) current.pulling = options.pulling; });
+    tip(ctx.gui.add(options, 'pulling').name('random pulls'), 'the octopus pulls a random tentacle toward its body every 0.6 to 2 s').onChange(() => { if (current) current.pulling = options.pulling; });
     stage.onClick((ray) => { if (current) pullAt(current, ray, ctx); });
 
     return (world): SceneInstance => {

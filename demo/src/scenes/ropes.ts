@@ -10,6 +10,7 @@ import { status } from '../ui/status.js';
 import {
   BoxGeometry, Color, LineBasicMaterial, Mesh, MeshStandardMaterial, SphereGeometry, Vector3, type Intersection, type Raycaster,
 } from 'three';
+import { tip } from '../ui/tuning.js';
 import type { SceneDef, SceneInstance } from '../app.js';
 import { TreeLines } from '../treeLines.js';
 
@@ -22,24 +23,28 @@ const WIND = { direction: [0.4, 0, -1], strength: 1.5, gustiness: 0.5, gustFrequ
 const PICK = 0.12; // m: how close to a line a click counts (the strands move fast: generous)
 const BALL = 0.15, STRAND_RADIUS = 0.01; // m
 const THROW_EVERY = 1.3, THROW_SPEED = 4.5; // s, m/s
+const THROW_FROM = [1.45, 2.2] as const; // m: the ball's height and distance in front of the curtain when thrown
+const CURTAIN_Y = 1.6; // m: the height it crosses the curtain at, where every strand hangs (the longest ends at 0.8 m, the shortest at 1.5 m)
 const GRAVITY = 9.81;
 
 const ropes: SceneDef = {
   name: 'ropes',
   title: 'ropes and hair',
   hint: 'Ropes trail the sliding bar and blow in the wind; balls are thrown through them; click one to push it along the ray (drag to orbit).',
+  legend: 'green: the bars, grey-blue: their targets (gravity)',
   controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
-  defaults: { settlingTime: 1.0, dampingRatio: 0.4, inertia: 1, hitStrength: 0.2, helpers: false },
+  defaults: { settlingTime: 1.0, dampingRatio: 0.4, inertia: 1, hitStrength: 0.2 },
+  tips: { settlingTime: 's: how long a reaction lasts, for the strands\' tips (the segments stiffen toward the bar)' },
   stage: { camera: [1.4, 1.9, 4.8], target: [0, 1.5, 0] },
 
   async setup(ctx) {
     const stage = ctx.stage!;
     const options = { wind: true, sway: true, balls: true, collide: new URLSearchParams(location.search).get('collide') !== '0' };
     let current: { wind(): void; push(ray: Raycaster): void; collide(): void } | null = null;
-    ctx.gui.add(options, 'wind').name('wind').onChange(() => current?.wind());
-    ctx.gui.add(options, 'sway').name('bar slides');
-    ctx.gui.add(options, 'balls').name('throw balls');
-    ctx.gui.add(options, 'collide').name('balls collide').onChange(() => current?.collide());
+    tip(ctx.gui.add(options, 'wind').name('wind'), 'gusty wind across the strands').onChange(() => current?.wind());
+    tip(ctx.gui.add(options, 'sway').name('bar slides'), `the bar slides ${SWAY} m to each side and back every ${PERIOD} s; the strands trail it (inertia)`);
+    tip(ctx.gui.add(options, 'balls').name('throw balls'), `a ${2 * BALL * 100} cm ball thrown through the curtain every ${THROW_EVERY} s`);
+    tip(ctx.gui.add(options, 'collide').name('balls collide'), 'the balls push the strands aside (a collider per ball, strands 1 cm thick); off, they pass through').onChange(() => current?.collide());
     stage.raycaster.params.Line.threshold = PICK;
     stage.onClick((ray) => current?.push(ray));
     const bar = new Mesh(new BoxGeometry(BAR_WIDTH + 0.2, 0.06, 0.06), new MeshStandardMaterial({ color: 0x8a8f99, metalness: 0.6, roughness: 0.4 }));
@@ -74,9 +79,13 @@ const ropes: SceneDef = {
       let flight = -1, throws = 0;  // s since the throw, -1: waiting
       let nextThrow = 0.5;
       const throwBall = (): void => {
-        const x = 0.9 * Math.sin(2.4 * throws++);  // across the curtain, a different place each time
-        ball.position.set(x, 1.45, 2.2);
-        velocity.set(0, 1.6, -THROW_SPEED);  // through the curtain at about 1.55 m, where every strand hangs
+        // At a strand, a different one each time: where its segment at the crossing height is now.
+        const rope = strands[(3 * throws++) % COUNT]!;
+        const j = Math.min(rope.segments - 1, Math.round(((BAR_Y - CURTAIN_Y) / rope.length) * rope.segments));
+        ball.position.set(rope.tree.tailPositions[3 * j]!, THROW_FROM[0], THROW_FROM[1]);
+        // Up just enough to cross the curtain (z = 0) at CURTAIN_Y, THROW_FROM[1] / THROW_SPEED s later.
+        const t = THROW_FROM[1] / THROW_SPEED;
+        velocity.set(0, (CURTAIN_Y - THROW_FROM[0] + (GRAVITY * t * t) / 2) / t, -THROW_SPEED);
         ball.visible = true;
         flight = 0;
         collider.teleport();  // picked up at the start: no sweep from where it fell

@@ -12,14 +12,22 @@ export interface PendulaStatus {
   ready: boolean;
   /** Frames rendered. */
   frames: number;
+  /** Simulated seconds so far (the sum of the frames' dt, time scale included). */
+  simTime: number;
+  /** `?fixedStep`: the simulated seconds every frame advances; null: the wall clock. */
+  fixedStep: number | null;
   /** Errors caught by the scene, and the window's 'error' and 'unhandledrejection' events. */
   errors: string[];
   /** Pendulums in the world. */
   joints: number;
   /** Pendulums in awake trees. */
   activeJoints: number;
-  /** Moving median, µs per frame, of capture + step + apply/update. */
+  /** µs per frame of capture + step + apply/update: a moving median, or a mean with a coarse clock (see `clockMicros`). */
   stepMicros: number;
+  /** How many frames `stepMicros` is over. */
+  stepFrames: number;
+  /** The resolution of performance.now(), µs, as measured by the page (5 in Chromium when cross-origin isolated, 100 when not). */
+  clockMicros: number;
   /** The current settling time setting, s. */
   settlingTime: number;
   /** Now: the largest |swing error| over all pendulums, rad. */
@@ -28,12 +36,23 @@ export interface PendulaStatus {
   hits: number;
   /** performance.now() of the last one. */
   lastHitAt: number | null;
+  /** `simTime` of the last one. */
+  lastHitSimTime: number | null;
+  /** Whether the pendulum helpers are shown (the H key, the panel). */
+  helpers: boolean;
   /** Screen positions (CSS px from the canvas's top-left) of named points, updated each frame. */
   targets: Record<string, [number, number] | null>;
   /** What the page told the user about the request, e.g. an unknown `?scene=` (null: nothing). */
   notice: string | null;
   /** The characters scene only: the largest |swing error| over each rig's pendulums now, rad. */
   deviation?: Record<string, number>;
+  /**
+   * The characters scene only, per target (body part): `turn`, the angle (rad) between the world
+   * rotation of the part's bone now and the one the animation gives it (0, bit for bit, when
+   * nothing deviates it); `pinned`, whether the bone is pinned (kinematic: it moves only
+   * through a bone above it).
+   */
+  parts?: Record<string, { turn: number; pinned: boolean }>;
   /** The ropes and mocap scenes: joints in contact with a collider during the last step. */
   contacts?: number;
   /** Ropes: strand segments inside the ball now; mocap: ponytail mass points inside the body (0 with colliders on). */
@@ -45,14 +64,20 @@ export const status: PendulaStatus = {
   scene: '',
   ready: false,
   frames: 0,
+  simTime: 0,
+  fixedStep: null,
   errors: [],
   joints: 0,
   activeJoints: 0,
   stepMicros: 0,
+  stepFrames: 0,
+  clockMicros: 0,
   settlingTime: 0,
   maxDeviation: 0,
   hits: 0,
   lastHitAt: null,
+  lastHitSimTime: null,
+  helpers: false,
   targets: {},
   notice: null,
 };

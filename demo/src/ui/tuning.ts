@@ -39,9 +39,32 @@ export const TUNING_DEFAULTS: Readonly<TuningValues> = Object.freeze({
   settling: 'exact',
   hitStrength: 0.25,
   hitDuration: 0,
-  helpers: true,
+  helpers: false, // the helpers cover the meshes: off until asked for (the H key or the panel)
   timeScale: 1,
 });
+
+/**
+ * One line per control, shown as its tooltip (the `title` of its row): what it does, in the
+ * units it takes. Scene-specific controls get theirs with {@link tip}.
+ */
+export const TIPS: Readonly<Record<TuningKey, string>> = Object.freeze({
+  settlingTime: 's: how long a reaction lasts; after it the swing stays within 5% of its peak',
+  dampingRatio: 'ζ, no unit: below 1 the swing overshoots and wobbles back (0.2: floppy), 1 comes back without overshoot, above 1 creeps back',
+  inertia: '0 to 1, no unit: how much a bone keeps its place in the world when its parent moves: 0 follows the animation exactly, 1 trails behind like hair or a rope',
+  targetSpace: "world: each bone aims at the animation's world direction (the paper); parent: it aims at its animated local rotation on its parent's deviated frame, so a limb rides on a swinging parent",
+  integrator: "world option, rebuilds the scene: exact steps the spring-damper in closed form (stable at any frame rate); verlet is the paper's scheme, substepped",
+  settling: "world option, rebuilds the scene: exact makes the swing enter the 5% band at the settling time for any ζ; paper uses the paper's formula, late near ζ = 1, early near 0.7",
+  hitStrength: 'm (world units): how far a click pushes the pendulums under the cursor, shared out by their skin weights',
+  hitDuration: 's: the push is spread over this long (0: an instant shove)',
+  helpers: 'draw the pendulums: green bars (the response), grey-blue lines (the animation\'s target directions), red arrow (the last hit); key H',
+  timeScale: 'simulated seconds per real second: 1 is real time, 0.25 is four times slower (physics and animation)',
+});
+
+/** Gives a panel control its one-line tooltip (the title of its whole row); returns the controller. */
+export function tip<C extends { domElement: HTMLElement }>(controller: C, text: string): C {
+  controller.domElement.title = text;
+  return controller;
+}
 
 /** What changed, for {@link createTuning}'s callback. */
 export type TuningChange = 'joints' | 'world' | 'helpers' | 'other';
@@ -53,11 +76,12 @@ const WORLD_KEYS: readonly TuningKey[] = ['integrator', 'settling'];
  * Builds the lil-gui panel in `container` for the `controls` a scene uses, bound to `values`
  * (edited in place). `onChange` says which kind of value changed: `'joints'` (apply with a
  * {@link JointTuner}), `'world'` (rebuild the world: the labels say so), `'helpers'` or `'other'`
- * (read where used: strength, duration, time scale). Returns the panel, for scene-specific controls.
+ * (read where used: strength, duration, time scale). Every control gets its tooltip: `tips[key]`, or
+ * {@link TIPS}. Returns the panel, for scene-specific controls.
  */
 export function createTuning(
   container: HTMLElement, title: string, controls: readonly TuningKey[], values: TuningValues,
-  onChange: (change: TuningChange) => void,
+  onChange: (change: TuningChange) => void, tips: Partial<Record<TuningKey, string>> = {},
 ): GUI {
   const gui = new GUI({ container, title, width: 290 });
   const kind = (key: TuningKey): TuningChange =>
@@ -74,7 +98,7 @@ export function createTuning(
     helpers: () => gui.add(values, 'helpers').name('show pendulums'),
     timeScale: () => gui.add(values, 'timeScale', 0.05, 1, 0.05).name('time scale (slow motion)'),
   };
-  for (const key of controls) add[key]().onChange(() => onChange(kind(key)));
+  for (const key of controls) tip(add[key](), tips[key] ?? TIPS[key]).onChange(() => onChange(kind(key)));
   return gui;
 }
 
