@@ -36,6 +36,12 @@ export interface Stage {
   rayAt(clientX: number, clientY: number): Raycaster;
   /** Calls `handler` with the ray under the pointer on a click (down and up within 5 px: not an orbit drag). */
   onClick(handler: (ray: Raycaster, event: PointerEvent) => void): void;
+  /**
+   * Swipes: a drag that starts where `grab` finds something (it returns what, or null: the drag
+   * orbits as usual) does not orbit; when the pointer is released more than 5 px away, `handler`
+   * gets what was grabbed and the drag in CSS px (y down). Shorter ones are clicks ({@link onClick}).
+   */
+  onSwipe<T>(grab: (ray: Raycaster) => T | null, handler: (grabbed: T, swipe: { x: number; y: number }) => void): void;
   /** Writes the CSS pixel position of a world point (from the canvas's top-left) into `out`; false if off screen. */
   project(point: Vector3, out: [number, number]): boolean;
   /** Moves the camera and its target by the same offset (following a moving body keeps the user's orbit). */
@@ -100,6 +106,22 @@ export function createStage(options: StageOptions): Stage {
       canvas.addEventListener('pointerup', (e) => {
         if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) <= CLICK_SLOP) handler(rayAt(e.clientX, e.clientY), e);
         down = null;
+      });
+    },
+    onSwipe<T>(grab: (ray: Raycaster) => T | null, handler: (grabbed: T, swipe: { x: number; y: number }) => void) {
+      let start: { x: number; y: number; grabbed: T } | null = null;
+      // Capture phase: before OrbitControls' own listener, so that a swipe does not orbit.
+      canvas.addEventListener('pointerdown', (e) => {
+        const grabbed = grab(rayAt(e.clientX, e.clientY));
+        start = grabbed === null ? null : { x: e.clientX, y: e.clientY, grabbed };
+        controls.enabled = start === null;
+      }, { capture: true });
+      window.addEventListener('pointerup', (e) => {
+        if (start && Math.hypot(e.clientX - start.x, e.clientY - start.y) > CLICK_SLOP) {
+          handler(start.grabbed, { x: e.clientX - start.x, y: e.clientY - start.y });
+        }
+        start = null;
+        controls.enabled = true;
       });
     },
     project(point, out) {

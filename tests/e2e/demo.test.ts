@@ -347,6 +347,38 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     await page.close();
   }, LONG);
 
+  it('characters: a drag across a body swipes it along the drag, on screen', async () => {
+    // Issue 18, point 3: a push along the view ray moves a body in depth, which barely shows. A
+    // drag that starts on the BCN man's chest swipes him along the drag (hitDirection 'swipe'):
+    // his head must move that way on screen, left then right.
+    const { page, logs } = await open('characters');
+    const moved: Record<string, { along: number; across: number }> = {};
+    for (const [name, dx] of [['left', -120], ['right', 120]] as const) {
+      const rest = await until(page, 'the BCN man on screen and at rest', (s) => !!s.targets['bcn.chest'] && !!s.targets['bcn.head'] && s.deviation!.bcn! < 0.01, 20);
+      const [x, y] = rest.targets['bcn.chest']!, [hx, hy] = rest.targets['bcn.head']!;
+      await track(page, {
+        along: `Math.sign(${dx}) * ((s.targets['bcn.head'] ?? [${hx}])[0] - ${hx})`,
+        across: `Math.abs((s.targets['bcn.head'] ?? [0, ${hy}])[1] - ${hy})`,
+      });
+      await page.mouse.move(x, y);
+      await page.mouse.down();
+      await page.mouse.move(x + dx / 2, y, { steps: 3 });
+      await page.mouse.move(x + dx, y, { steps: 3 });
+      await page.mouse.up();
+      const hit = await until(page, `the ${name} swipe to register`, (s) => s.hits > rest.hits, 0.5);
+      await until(page, `1 s after the ${name} swipe`, (s) => s.simTime >= hit.lastHitSimTime! + 1, 1.5);
+      const p = await peaks(page);
+      moved[name] = { along: +p.along!.toFixed(1), across: +p.across!.toFixed(1) };
+    }
+    console.log(`e2e swipes on the BCN chest, the head's largest move on screen within 1 s (px, along the drag and across it): ${JSON.stringify(moved)}`);
+    for (const name of ['left', 'right']) {
+      expect(moved[name]!.along, name).toBeGreaterThan(8);  // (measured 13.9 and 14.6 px: the head moves 6 cm for a 0.25 m swipe of the chest)
+      expect(moved[name]!.along, name).toBeGreaterThan(moved[name]!.across);
+    }
+    expect(logs).toEqual([]);
+    await page.close();
+  }, LONG);
+
   it('characters: the pendulums start hidden and H toggles them; the BCN man starts calm; the ninja stands out', async () => {
     // Issue 18, point 7.
     const { page, logs } = await open('characters');

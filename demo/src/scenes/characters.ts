@@ -9,11 +9,12 @@ import { PendulumRig, PendulumRigHelper, type PendulumRigOptions } from '@pendul
 import {
   AnimationClip, AnimationMixer, AnimationUtils, Box3, DirectionalLight, Group, Quaternion, QuaternionKeyframeTrack, SpotLight,
   Vector3,
-  type AnimationAction, type Bone, type Intersection, type Object3D, type Raycaster, type Scene, type SkinnedMesh,
+  type AnimationAction, type Bone, type Object3D, type Scene, type SkinnedMesh,
 } from 'three';
 import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { clone } from 'three/examples/jsm/utils/SkeletonUtils.js';
 import type { SceneDef, SceneInstance } from '../app.js';
+import { hitBodies } from '../hits.js';
 import { SkinnedTarget } from '../targets.js';
 import { maxError } from '../ui/stats.js';
 import { status } from '../ui/status.js';
@@ -176,9 +177,9 @@ function addCharacter(
 const characters: SceneDef = {
   name: 'characters',
   title: 'characters',
-  hint: 'Click a body to hit it: it reacts, then settles back onto its clip (drag to orbit).',
+  hint: 'Click a body to hit it, or drag across it to swipe it: it reacts, then settles back onto its clip (drag off it to orbit).',
   legend: "green: their response, grey-blue: the animation's targets, red: the hit",
-  controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
+  controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'hitDirection', 'helpers', 'timeScale'],
   defaults: { settlingTime: 0.6, dampingRatio: 0.35, hitStrength: 0.25 },
   stage: { camera: [0, 1.5, 4.8], target: [0, 1, 0] },
 
@@ -219,9 +220,10 @@ const characters: SceneDef = {
     rim.target.position.set(0, 1, 0);
     stage.scene.add(key, key.target, rim, rim.target);
 
-    // Hits: a click (not a drag) on a body pushes the bones skinning the point along the ray.
-    let hitTarget: ((ray: Raycaster) => void) | null = null;
-    stage.onClick((ray) => hitTarget?.(ray));
+    // Hits: a click on a body pushes the bones skinning the point (into the surface, across the
+    // view, by default); a drag that starts on a body swipes it.
+    let rigs: PendulumRig[] = [];
+    hitBodies(ctx, () => rigs);
 
     return (world): SceneInstance => {
       const params: JointParams = { settlingTime: ctx.tuning.settlingTime, dampingRatio: ctx.tuning.dampingRatio };
@@ -236,14 +238,7 @@ const characters: SceneDef = {
       const both = [bcn, ninja];
       current = { ninja, bcn };
 
-      hitTarget = (ray) => {
-        let best: { c: Character; at: Intersection } | null = null;
-        // rig.raycast: every mesh skinned by the rig's skeleton, on its animated surface
-        for (const c of both) for (const at of c.rig.raycast(ray)) if (!best || at.distance < best.at.distance) best = { c, at };
-        if (!best) return;
-        best.c.rig.hit(best.at, ray.ray.direction, ctx.tuning.hitStrength, { duration: ctx.tuning.hitDuration });
-        ctx.hit();
-      };
+      rigs = both.map((c) => c.rig);
 
       const byName = { ninja, bcn };
       const targets: Record<string, (out: Vector3) => boolean> = {};
@@ -282,7 +277,7 @@ const characters: SceneDef = {
           for (const c of both) c.helper.visible = visible;
         },
         dispose() {
-          hitTarget = null;
+          rigs = [];
           current = null;
           for (const c of both) {
             c.mixer.stopAllAction();

@@ -13,6 +13,7 @@ import { status } from '../ui/status.js';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import { tip } from '../ui/tuning.js';
 import type { SceneDef, SceneInstance } from '../app.js';
+import { hitBodies } from '../hits.js';
 import { SkinnedTarget } from '../targets.js';
 
 const BVH_URL = new URL('../../../assets/cmu/01_01.bvh', import.meta.url).href;
@@ -35,17 +36,17 @@ function copySkeleton(skeleton: Skeleton): Skeleton {
 const mocap: SceneDef = {
   name: 'mocap',
   title: 'mocap',
-  hint: 'CMU 01_01 on a capsule body with a ponytail. Click the body to hit it while it plays; "body colliders" keeps the ponytail out of it (drag to orbit).',
+  hint: 'CMU 01_01 on a capsule body with a ponytail. Click the body to hit it while it plays, or drag across it to swipe it; "body colliders" keeps the ponytail out of it (drag to orbit).',
   legend: "green: their response, grey-blue: the animation's targets, red: the hit",
-  controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
+  controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'hitDirection', 'helpers', 'timeScale'],
   defaults: { settlingTime: 0.6, dampingRatio: 0.35, hitStrength: 0.3 },
   stage: { camera: [0, 1.3, 5.2], target: [0, 1.05, 0] },
 
   async setup(ctx) {
     const stage = ctx.stage!;
     const bvh = new BVHLoader().parse(await fetch(BVH_URL).then((r) => r.text()));
-    let hit: ((ray: Raycaster) => void) | null = null;
-    stage.onClick((ray) => hit?.(ray));
+    let rigs: PendulumRig[] = [];
+    hitBodies(ctx, () => rigs);  // clicks and swipes
     const options = { colliders: new URLSearchParams(location.search).get('colliders') !== '0' };
     let collide: (() => void) | null = null;
     tip(ctx.gui.add(options, 'colliders').name('body colliders'), "capsule colliders on the body's bones: the ponytail's pendulums slide around them instead of swinging through").onChange(() => collide?.());
@@ -132,12 +133,7 @@ const mocap: SceneDef = {
       const start = new Vector3().setFromMatrixPosition(hips.matrixWorld);
       holder.position.set(-start.x, 0, -start.z);
 
-      hit = (ray) => {
-        const [at] = rig.raycast(ray);
-        if (!at) return;
-        rig.hit(at, ray.ray.direction, ctx.tuning.hitStrength, { duration: ctx.tuning.hitDuration });
-        ctx.hit();
-      };
+      rigs = [rig];
       const chest = new SkinnedTarget([body], skeleton.getBoneByName('Spine')!, skeleton.getBoneByName('Spine1')!);
       const followed = new Vector3(), offset = new Vector3();
 
@@ -169,7 +165,7 @@ const mocap: SceneDef = {
           helper.visible = visible;
         },
         dispose() {
-          hit = null;
+          rigs = [];
           mixer.stopAllAction();
           collide = null;
           stage.scene.remove(holder, helper);

@@ -1,14 +1,14 @@
 /**
  * `?scene=ropes`: a row of ropes and hair strands (createRope: chains whose target is gravity)
  * hanging from a bar that slides sideways back and forth, in gusty wind. They trail the bar
- * (inertia 1); click one to push it along the ray. Balls are thrown through the curtain: with
+ * (inertia 1); click one to push it along the ray, drag across one to swipe it. Balls are thrown through the curtain: with
  * "balls collide" on (an ObjectCollider per ball, the strands' collisionRadius 1 cm) they push the
  * strands aside, off they pass through (`?collide=0` starts with it off, for the e2e test).
  */
-import { createRope, ObjectCollider, RopeLine, type Rope } from '@pendula/three';
+import { createRope, hitDirection, ObjectCollider, RopeLine, type Rope } from '@pendula/three';
 import { status } from '../ui/status.js';
 import {
-  BoxGeometry, Color, LineBasicMaterial, Mesh, MeshStandardMaterial, SphereGeometry, Vector3, type Intersection, type Raycaster,
+  BoxGeometry, Color, LineBasicMaterial, Mesh, MeshStandardMaterial, SphereGeometry, Vector3, type Intersection, type Ray, type Raycaster,
 } from 'three';
 import { tip } from '../ui/tuning.js';
 import type { SceneDef, SceneInstance } from '../app.js';
@@ -30,7 +30,7 @@ const GRAVITY = 9.81;
 const ropes: SceneDef = {
   name: 'ropes',
   title: 'ropes and hair',
-  hint: 'Ropes trail the sliding bar and blow in the wind; balls are thrown through them; click one to push it along the ray (drag to orbit).',
+  hint: 'Ropes trail the sliding bar and blow in the wind; balls are thrown through them; click one to push it along the ray, or drag across one to swipe it (drag off them to orbit).',
   legend: 'green: the bars, grey-blue: their targets (gravity)',
   controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'helpers', 'timeScale'],
   defaults: { settlingTime: 1.0, dampingRatio: 0.4, inertia: 1, hitStrength: 0.2 },
@@ -40,13 +40,23 @@ const ropes: SceneDef = {
   async setup(ctx) {
     const stage = ctx.stage!;
     const options = { wind: true, sway: true, balls: true, collide: new URLSearchParams(location.search).get('collide') !== '0' };
-    let current: { wind(): void; push(ray: Raycaster): void; collide(): void } | null = null;
+    type Grab = { rope: Rope; joint: number; ray: Ray };
+    let current: { wind(): void; pick(ray: Raycaster): Grab | null; push(grab: Grab, direction: Vector3): void; collide(): void } | null = null;
     tip(ctx.gui.add(options, 'wind').name('wind'), 'gusty wind across the strands').onChange(() => current?.wind());
     tip(ctx.gui.add(options, 'sway').name('bar slides'), `the bar slides ${SWAY} m to each side and back every ${PERIOD} s; the strands trail it (inertia)`);
     tip(ctx.gui.add(options, 'balls').name('throw balls'), `a ${2 * BALL * 100} cm ball thrown through the curtain every ${THROW_EVERY} s`);
     tip(ctx.gui.add(options, 'collide').name('balls collide'), 'the balls push the strands aside (a collider per ball, strands 1 cm thick); off, they pass through').onChange(() => current?.collide());
     stage.raycaster.params.Line.threshold = PICK;
-    stage.onClick((ray) => current?.push(ray));
+    // A click pushes the strand under the cursor along the view ray; a drag that starts on one
+    // swipes it along the drag (across the screen: easier to see than a push in depth).
+    const direction = new Vector3();
+    stage.onClick((ray) => {
+      const grab = current?.pick(ray);
+      if (grab) current!.push(grab, grab.ray.direction);
+    });
+    stage.onSwipe((ray) => current?.pick(ray) ?? null, (grab, swipe) => {
+      current?.push(grab, hitDirection(null, grab.ray, { mode: 'swipe', swipe, camera: stage.camera }, direction));
+    });
     const bar = new Mesh(new BoxGeometry(BAR_WIDTH + 0.2, 0.06, 0.06), new MeshStandardMaterial({ color: 0x8a8f99, metalness: 0.6, roughness: 0.4 }));
     bar.position.y = BAR_Y;
     bar.castShadow = true;
@@ -121,13 +131,16 @@ const ropes: SceneDef = {
       current = {
         wind,
         collide,
-        push(ray) {
+        pick(ray) {
           const hits: Intersection[] = ray.intersectObjects([...lines, ...tips], false);
           const at = hits[0];
-          if (!at) return;
+          if (!at) return null;
           const line = lines.indexOf(at.object as RopeLine), rope = strands[line >= 0 ? line : tips.indexOf(at.object as (typeof tips)[number])]!;
           const joint = line >= 0 ? Math.min(at.index ?? 0, rope.segments - 1) : rope.segments - 1; // the segment hit, or the tip
-          ray.ray.direction.toArray(push);
+          return { rope, joint, ray: ray.ray.clone() };
+        },
+        push({ rope, joint }, direction) {
+          direction.toArray(push);
           for (let c = 0; c < 3; c++) push[c]! *= ctx.tuning.hitStrength;
           rope.tree.perturb(joint, push, { duration: ctx.tuning.hitDuration });
           ctx.hit();

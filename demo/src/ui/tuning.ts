@@ -20,11 +20,16 @@ export interface TuningValues {
   hitStrength: number;
   /** s over which a hit is spread (0: at once). */
   hitDuration: number;
+  /** Which way a click pushes: into the surface, tilted across the view (reads on screen), or along the view ray. */
+  hitDirection: HitMode;
   /** Show the pendulum helpers. */
   helpers: boolean;
   /** Simulated seconds per second: below 1 is slow motion. */
   timeScale: number;
 }
+
+/** `hitDirection` of `@pendula/three` for a click ('swipe' is a drag, whatever this says). */
+export type HitMode = 'surface' | 'ray';
 
 /** A control of the panel. */
 export type TuningKey = keyof TuningValues;
@@ -39,6 +44,7 @@ export const TUNING_DEFAULTS: Readonly<TuningValues> = Object.freeze({
   settling: 'exact',
   hitStrength: 0.25,
   hitDuration: 0,
+  hitDirection: 'surface',
   helpers: false, // the helpers cover the meshes: off until asked for (the H key or the panel)
   timeScale: 1,
 });
@@ -56,6 +62,7 @@ export const TIPS: Readonly<Record<TuningKey, string>> = Object.freeze({
   settling: "world option, rebuilds the scene: exact makes the swing enter the 5% band at the settling time for any ζ; paper uses the paper's formula, late near ζ = 1, early near 0.7",
   hitStrength: 'm (world units): how far a click pushes the pendulums under the cursor, shared out by their skin weights',
   hitDuration: 's: the push is spread over this long (0: an instant shove)',
+  hitDirection: 'surface: a click pushes into the surface, tilted across the view, so the reaction shows on screen; ray: along the view ray (in depth). A drag that starts on the body swipes it along the drag',
   helpers: 'draw the pendulums: green bars (the response), grey-blue lines (the animation\'s target directions), red arrow (the last hit); key H',
   timeScale: 'simulated seconds per real second: 1 is real time, 0.25 is four times slower (physics and animation)',
 });
@@ -95,6 +102,7 @@ export function createTuning(
     settling: () => gui.add(values, 'settling', ['exact', 'paper']).name('settling (rebuilds)'),
     hitStrength: () => gui.add(values, 'hitStrength', 0.01, 1, 0.01).name('hit strength (m)'),
     hitDuration: () => gui.add(values, 'hitDuration', 0, 0.5, 0.01).name('hit duration (s)'),
+    hitDirection: () => gui.add(values, 'hitDirection', ['surface', 'ray']).name('hit direction'),
     helpers: () => gui.add(values, 'helpers').name('show pendulums'),
     timeScale: () => gui.add(values, 'timeScale', 0.05, 1, 0.05).name('time scale (slow motion)'),
   };
