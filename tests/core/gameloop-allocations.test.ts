@@ -3,18 +3,7 @@
 // (megamorphic), as gameloop.test.ts's sweep of literals and partial objects makes the core's.
 import { describe, expect, it } from 'vitest';
 import { allocationsDuring } from '../allocations.js';
-import { pendula } from './helpers.js';
-
-class Vector3 {
-  readonly isVector3 = true;
-  constructor(public x = 0, public y = 0, public z = 0) {}
-  length(): number { return Math.hypot(this.x, this.y, this.z); }
-}
-class Quaternion {
-  readonly isQuaternion = true;
-  constructor(public x = 0, public y = 0, public z = 0, public w = 1) {}
-  length(): number { return Math.hypot(this.x, this.y, this.z, this.w); }
-}
+import { pendula, Quaternion, Vector3 } from './helpers.js';
 
 describe('vectors and quaternions as three.js gives them', () => {
   it('allocates nothing per call for a Vector3 or a Quaternion', async () => {

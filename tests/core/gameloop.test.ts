@@ -3,7 +3,7 @@
 // wherever a vector is taken, null where options go, and a reset between rounds.
 import { describe, expect, it } from 'vitest';
 import { PendulaError, type Tree, type World } from '@pendula/core';
-import { pendula, thrown } from './helpers.js';
+import { pendula, Quaternion, thrown, Vector3 } from './helpers.js';
 
 const chain = {
   joints: [
@@ -27,18 +27,6 @@ async function twins(options = {}): Promise<[World, Tree, World, Tree]> {
     return [world, tree];
   };
   return [...make(), ...make()];
-}
-
-/** Minimal stand-ins for three's Vector3 and Quaternion: x, y, z (, w) fields and methods such as length(). */
-class Vector3 {
-  readonly isVector3 = true;
-  constructor(public x = 0, public y = 0, public z = 0) {}
-  length(): number { return Math.hypot(this.x, this.y, this.z); }
-}
-class Quaternion {
-  readonly isQuaternion = true;
-  constructor(public x = 0, public y = 0, public z = 0, public w = 1) {}
-  length(): number { return Math.hypot(this.x, this.y, this.z, this.w); }
 }
 
 describe('time steps from a game loop', () => {

@@ -61,3 +61,15 @@ export function thrown(fn: () => unknown): PendulaError {
   }
   throw new Error('expected a PendulaError, nothing was thrown');
 }
+
+/** Minimal stand-ins for three's Vector3 and Quaternion (the core takes them without depending on three): x, y, z (, w) fields and methods such as length(). */
+export class Vector3 {
+  readonly isVector3 = true;
+  constructor(public x = 0, public y = 0, public z = 0) {}
+  length(): number { return Math.hypot(this.x, this.y, this.z); }
+}
+export class Quaternion {
+  readonly isQuaternion = true;
+  constructor(public x = 0, public y = 0, public z = 0, public w = 1) {}
+  length(): number { return Math.hypot(this.x, this.y, this.z, this.w); }
+}
