@@ -3,7 +3,7 @@ import type { Bone } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
 import { booleanOption, checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError, readVector } from './validate.js';
-import type { Aggregate, Collider, ColliderShape, JointDef, JointParams, PerturbOptions, Quat, ResolvedJointParams, Tree, Vec3, World } from '@pendula/core';
+import type { Aggregate, Collider, ColliderShape, JointDef, JointParams, TreeDef, PerturbOptions, Quat, ResolvedJointParams, Tree, Vec3, World } from '@pendula/core';
 
 /**
  * Per-bone parameters: a map from bone name, or a function of the bone and its depth (root 0).
@@ -171,6 +171,12 @@ function isBone(o: Object3D | null | undefined): o is Bone {
  * The skeleton's bones and the plain nodes on the paths between them (a glTF joint that skins
  * nothing is an Object3D, and would otherwise cut the skeleton into separate trees).
  */
+function scaled(v: Vec3 | undefined, k: number): number[] | undefined {
+  if (v === undefined) return undefined;
+  const a = v as ArrayLike<number> & { x?: number; y?: number; z?: number };
+  return typeof a.x === 'number' ? [a.x * k, a.y! * k, a.z! * k] : [a[0]! * k, a[1]! * k, a[2]! * k];
+}
+
 function withLinks(bones: readonly Object3D[]): Object3D[] {
   const set = new Set<Object3D>(bones);
   const out = bones.slice();
@@ -222,6 +228,11 @@ export class PendulumRig {
    * size, whatever its scale.
    */
   readonly size: number;
+  // Per tree: what world.addTree was given, and the world scale of its root's parent then.
+  private readonly defs: TreeDef[] = [];
+  private readonly baseScale: number[] = [];
+  // Per collider (as `colliders`): the options addCollider was given.
+  private readonly colliderOptions: BoneColliderOptions[] = [];
 
   private readonly roots: Object3D[] = [];
   private readonly updateMatrices: boolean;
@@ -240,7 +251,7 @@ export class PendulumRig {
   // deviation back in as animation.
   private written: Float32Array = new Float32Array(0);
   // Per joint: the uniform scale that carries the bone's units into world units.
-  private readonly boneScale: Float64Array;
+  private boneScale: Float64Array;
   /** The colliders added with `addCollider`, in order. */
   readonly colliders: RigCollider[] = [];
 
@@ -396,12 +407,15 @@ export class PendulumRig {
             tail,
           });
         }
-        const tree = world.addTree({
+        const def: TreeDef = {
           joints,
           ...(options.iterations !== undefined ? { iterations: options.iterations } : {}),
           ...(options.aggregate !== undefined ? { aggregate: options.aggregate } : {}),
-        });
+        };
+        const tree = world.addTree(def);
         trees.push(tree);
+        this.defs.push(def);
+        this.baseScale.push(base);
       }
     } catch (e) {
       for (const tree of trees) tree.dispose();  // all or nothing: no tree of a refused rig stays in the world
@@ -587,6 +601,99 @@ export class PendulumRig {
   }
 
   /**
+   * After a change of the model's scale (a uniform scale on the model, or on any node above the
+   * rig's roots): rebuilds the trees at the new scale and puts them there with no reaction: the
+   * whole model as it was, scaled. Bars, offsets, the joints' `collisionRadius` and `gravity` (so
+   * that each rests at the same angle on its longer bar) and the colliders' sizes and offsets
+   * follow the scale; settling times and damping stay (the model moves as before, bigger), unless
+   * `params(bone, ratio)` gives new parameters for a joint. The swings under way go on (each joint
+   * keeps its errors, rates and twist; pushes under way and coupling 'tree''s driven parts are
+   * dropped). Then call `teleport()` if the model also moved (PendulaVRM's `teleport()` does both).
+   *
+   * `rig.trees` and each `rig.colliders[i].collider` are new objects afterwards (the old ones are
+   * disposed). Nothing changes when the scale did not (returns 1).
+   * @returns The ratio of the new scale to the old one (of the first tree that changed).
+   * @throws PendulaError `INVALID_ARGUMENT` (field `scale`) for a non-uniform, zero or non-finite
+   *   scale, (field `params`) for a `params` that gives something else than an object; the core's
+   *   errors for out-of-range parameters. On an error nothing changes.
+   */
+  rescale(params?: (bone: Object3D, ratio: number) => JointParams | undefined): number {
+    if (params !== undefined && typeof params !== 'function') throw rigError(`rescale: params must be a function or undefined, got ${describe(params)}`, 'params', params);
+    const ratios: number[] = [];
+    let first = 1;
+    for (let t = 0; t < this.trees.length; t++) {
+      const parent = this.parentWorld[t];
+      let scale = 1;
+      if (parent) {
+        parent.updateWorldMatrix(true, false);
+        parent.matrixWorld.decompose(_p, _q, _s);
+        const det = parent.matrixWorld.determinant();  // (decompose gives a singular matrix scale 1)
+        if (!(det !== 0 && Number.isFinite(det)) || !(Number.isFinite(_s.x) && Number.isFinite(_s.y) && Number.isFinite(_s.z)) || _s.x === 0 ||
+            Math.abs(_s.x - _s.y) > 1e-4 * Math.abs(_s.x) || Math.abs(_s.x - _s.z) > 1e-4 * Math.abs(_s.x)) {
+          throw rigError(`rescale: PendulumRig needs a uniform, finite, nonzero scale, but '${parent.name || parent.type}' (the parent of root bone '${this.roots[t]!.name}') has world scale (${_s.x}, ${_s.y}, ${_s.z})`, 'scale', _s.toArray());
+        }
+        scale = _s.x;
+      }
+      const k = scale / this.baseScale[t]!;
+      ratios.push(k);
+      if (first === 1 && k !== 1) first = k;
+    }
+    if (ratios.every((k) => k === 1)) return 1;
+    // New trees first (all or nothing), then the old ones go.
+    const made: { t: number; tree: Tree; def: TreeDef }[] = [];
+    try {
+      for (let t = 0; t < this.trees.length; t++) {
+        const k = ratios[t]!;
+        if (k === 1) continue;
+        const from = this.firstJoint[t]!;
+        const joints = this.defs[t]!.joints.map((d, j): JointDef => {
+          const out: JointDef = { ...d, offset: scaled(d.offset, k), tail: scaled(d.tail, k)! };
+          if (typeof d.collisionRadius === 'number') out.collisionRadius = d.collisionRadius * Math.abs(k);
+          if (d.gravity !== undefined) out.gravity = scaled(d.gravity, Math.abs(k))!;  // (the same rest angle on the longer bar)
+          const own = params?.(this.bones[from + j]!, k);
+          if (own !== undefined && (own === null || typeof own !== 'object' || Array.isArray(own))) {
+            throw rigError(`rescale: params must give an object of joint parameters or undefined for bone '${this.bones[from + j]!.name}', got ${describe(own)}`, 'params', own);
+          }
+          return own ? { ...out, ...own } : out;
+        });
+        const def: TreeDef = { ...this.defs[t]!, joints };
+        made.push({ t, tree: this.world.addTree(def), def });
+      }
+    } catch (e) {
+      for (const m of made) m.tree.dispose();
+      throw e;
+    }
+    const trees = this.trees as Tree[];
+    for (const { t, tree, def } of made) {
+      const old = trees[t]!;
+      tree.localRotations.set(old.localRotations);
+      tree.errors.set(old.errors);
+      tree.rates.set(old.rates);
+      tree.twists.set(old.twists);
+      const k = ratios[t]!;
+      const from = this.firstJoint[t]!, end = from + old.jointCount;
+      for (let j = from; j < end; j++) this.boneScale[j] = this.boneScale[j]! * k;
+      this.baseScale[t] = this.baseScale[t]! * k;
+      this.defs[t] = def;
+      old.dispose();  // (and the colliders riding on it)
+      trees[t] = tree;
+      this.rootTransform(t);
+      tree.teleport(_position, _rotation);  // posed from its errors at the new scale: no reaction
+    }
+    // The colliders that rode on the old trees, again on the new ones at the new scale.
+    const colliders = this.colliders;
+    for (let i = 0; i < colliders.length; i++) {
+      const c = colliders[i]!;
+      if (!c.collider.disposed) continue;
+      const j = this.jointOfBone.get(c.bone)!;
+      const collider = this.makeCollider(j, this.colliderOptions[i]!, c.radius, c.halfLength, c.position as number[], c.rotation as number[]);
+      colliders[i] = { ...c, collider };
+    }
+    (this as { size: number }).size = this.size * Math.abs(first);
+    return first;
+  }
+
+  /**
    * Ends every reaction at once and puts the bones back on the animation: errors, pushes and
    * twists under way are dropped (each tree's `reset()`), and the next frame does not react to
    * the jump from the last pose to the new one (a teleport, a new clip). Reads the bones' current
@@ -655,14 +762,24 @@ export class PendulumRig {
     const j = this.jointOfBone.get(bone);
     if (j === undefined) throw rigError(`${P}bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
     checkOptionsObject(options, ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group'], P);
-    const scale = Math.abs(this.boneScale[j]!);
     const radius = numberOption(options.radius, 0.1, P, 'radius');
     const halfLength = numberOption(options.halfLength, 0, P, 'halfLength');
     const position = readVector(options.position ?? [0, 0, 0], 3, [0, 0, 0], P, 'position');
     const rotation = readVector(options.rotation ?? [0, 0, 0, 1], 4, [0, 0, 0, 1], P, 'rotation');
+    const collider = this.makeCollider(j, options, radius, halfLength, position, rotation);
+    this.colliders.push({
+      bone, collider, shape: collider.shape, radius, halfLength,
+      position, rotation,
+    });
+    this.colliderOptions.push({ ...options });
+    return collider;
+  }
+
+  private makeCollider(j: number, options: BoneColliderOptions, radius: number, halfLength: number, position: number[], rotation: number[]): Collider {
+    const scale = Math.abs(this.boneScale[j]!);
     let t = this.firstJoint.length - 1;
     while (this.firstJoint[t]! > j) t--;
-    const collider = this.world.addCollider({
+    return this.world.addCollider({
       ...(options.shape !== undefined ? { shape: options.shape } : {}),
       ...(options.group !== undefined ? { group: options.group } : {}),
       radius: radius * scale,
@@ -672,11 +789,6 @@ export class PendulumRig {
       tree: this.trees[t]!,
       joint: j - this.firstJoint[t]!,
     });
-    this.colliders.push({
-      bone, collider, shape: collider.shape, radius, halfLength,
-      position, rotation,
-    });
-    return collider;
   }
 
   /**

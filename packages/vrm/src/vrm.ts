@@ -139,6 +139,8 @@ export class PendulaVRM {
   readonly source: '1.0' | '0.x' | 'three-vrm' | 'none';
   /** three-vrm's manager, taken off the VRM (`replace`), or null. */
   readonly replaced: ThreeVRMManager | null = null;
+  // For rescale(): each collider's index in rig.colliders.
+  private readonly colliderIndex: number[] = [];
 
   /**
    * @param world The world of the trees (`pendula.createWorld()`).
@@ -237,10 +239,11 @@ export class PendulaVRM {
         let mask = 0;
         for (const g of j.groups) mask |= 1 << (g % 32);
         mapped.push({ bone: b, settings: j.settings, params: m, length, spring: j.spring });
+        // hitRadius is in the joint's units, as the colliders' radii are: it follows the scale.
         const params: JointParams = {
           kinematic: false, targetSpace: 'parent', inertia: 1,
           settlingTime: m.settlingTime, dampingRatio: m.dampingRatio, gravity: m.gravity,
-          collisionRadius: j.settings.hitRadius, collisionMask: mask >>> 0,
+          collisionRadius: j.settings.hitRadius * Math.abs(_s.x), collisionMask: mask >>> 0,
         };
         const own = options.springParams?.(b, j.settings, m);
         return own ? { ...params, ...own } : params;
@@ -253,6 +256,7 @@ export class PendulaVRM {
       for (const k of list) {
         const c = colliders[k]!;
         made.push(addCollider(this.rig, c, g % 32));
+        this.colliderIndex.push(this.rig.colliders.length - 1);
       }
     });
     this.colliders = made;
@@ -264,9 +268,40 @@ export class PendulaVRM {
     this.rig.update(dt);
   }
 
-  /** After moving (or turning) the avatar with no motion in between: no reaction. */
+  /**
+   * After moving, turning or scaling the avatar with no motion in between: no reaction. A new
+   * scale (a uniform one, on the avatar's scene or any node above its bones) goes through
+   * `rescale()` first.
+   * @throws PendulaError `INVALID_ARGUMENT` (field `scale`) for a non-uniform, zero or non-finite scale.
+   */
   teleport(): void {
+    this.rescale();
     this.rig.teleport();
+  }
+
+  /**
+   * After a change of the avatar's scale: rebuilds its trees at the new scale (`rig.rescale`) and
+   * puts them there with no reaction, everything following the scale, colliders included (their
+   * radii and offsets, the joints' hitRadius and gravity): the avatar rests and moves as before,
+   * scaled. The parameters stay as mapped at import (an import at the new scale would map VRM's
+   * stiffness, in world units per second, to longer periods on the longer bars: build a new
+   * PendulaVRM for that). The swings under way go on. `teleport()` calls it. `rig.trees`,
+   * `colliders[i].collider` and `joints[i]` are new objects afterwards.
+   * @returns The ratio of the new scale to the old one (1: nothing changed).
+   * @throws PendulaError `INVALID_ARGUMENT` (field `scale`) for a non-uniform, zero or non-finite
+   *   scale; nothing changes then.
+   */
+  rescale(): number {
+    const k = this.rig.rescale();
+    if (k === 1) return 1;
+    const joints = this.joints as PendulaVRMJoint[];
+    for (let i = 0; i < joints.length; i++) {
+      const j = joints[i]!, a = Math.abs(k);
+      joints[i] = { ...j, length: j.length * a, params: { ...j.params, gravity: [j.params.gravity[0] * a, j.params.gravity[1] * a, j.params.gravity[2] * a] } };
+    }
+    const colliders = this.colliders as PendulaVRMCollider[];
+    for (let i = 0; i < colliders.length; i++) colliders[i] = { ...this.rig.colliders[this.colliderIndex[i]!]!, group: colliders[i]!.group };
+    return k;
   }
 
   /** Ends every reaction and puts the bones on the animation (three-vrm's `reset()`). */
