@@ -124,7 +124,19 @@ if (SCALING.length) {
   for (const name of SCALING) if (!only || only.includes(name)) await bench(name);
 }
 
-// 4. results.json, the chart.
+// 4. VRM: Godette, Pendula's PendulaVRM against three-vrm's spring bones (tests/bench/vrm.mjs).
+let vrm = null;
+if (!only || only.includes('vrm')) {
+  console.log('\nVRM (tests/bench/vrm.mjs):');
+  const r = spawnSync(process.execPath, [`${here}vrm.mjs`, '--seconds', String(2 * SECONDS)], { cwd: root, encoding: 'utf8', maxBuffer: 1 << 26 });
+  const lines = (r.stdout ?? '').trim().split('\n');
+  if (r.status === 0) {
+    vrm = JSON.parse(lines.pop());
+    for (const l of lines) console.log(l);
+  } else console.error(`  vrm: failed (exit ${r.status})\n${(r.stderr ?? '').trim().split('\n').slice(-5).join('\n')}`);
+}
+
+// 5. results.json, the chart.
 const cpu = os.cpus();
 const machine = `${cpu[0]?.model?.trim() ?? 'unknown CPU'}, ${cpu.length} cores, ${Math.round(os.totalmem() / 2 ** 30)} GiB, ${os.platform()} ${os.arch()}, Node ${process.version}`;
 const scenes = {};
@@ -150,6 +162,7 @@ if (adapter) {
     lean_frame_us: adapter.lean_frame_us, lean_scenegraph_us: adapter.lean_scenegraph_us,
   };
 }
+if (vrm) scenes['vrm-godette'] = { single: vrm.single, crowd: vrm.crowd, rates: vrm.rates };
 const results = { machine, date: new Date().toISOString(), command: `node tests/bench/run.mjs ${argv.join(' ')}`.trim(), seconds_per_cell: SECONDS, repeat: REPEAT, scenes };
 writeFileSync(`${here}results.json`, `${JSON.stringify(results, null, 2)}\n`);
 console.log(`\nwrote tests/bench/results.json (${machine})`);
