@@ -14,6 +14,7 @@ const scenes: Record<string, { label: string; load: () => Promise<{ default: Sce
   cloth: { label: 'cloth', load: () => import('./scenes/cloth.js') },
   pendulums: { label: 'single pendulums', load: () => import('./scenes/pendulums.js') },
   ropes: { label: 'ropes', load: () => import('./scenes/ropes.js') },
+  vrm: { label: 'VRM avatar', load: () => import('./scenes/vrm.js') },
 };
 
 const requested = new URLSearchParams(location.search).get('scene');

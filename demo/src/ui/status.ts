@@ -57,6 +57,19 @@ export interface PendulaStatus {
   contacts?: number;
   /** Ropes: strand segments inside the ball now; mocap: ponytail mass points inside the body (0 with colliders on). */
   penetrations?: number;
+  /**
+   * The vrm scene only: which avatars show and the motion (the panel's choices); `swing`, per
+   * engine, the largest angle over the avatar's spring chains between each tip's direction now and
+   * at rest, in the chain's parent's frame, degrees (0 at rest); the Pendula avatar's spring
+   * joints and colliders.
+   */
+  vrm?: {
+    shown: 'both' | 'pendula' | 'three-vrm';
+    motion: 'idle' | 'still';
+    swing: Record<'pendula' | 'three-vrm', number>;
+    springJoints: number;
+    colliders: number;
+  };
 }
 
 /** The one status object, also `window.__pendula`. */
