@@ -188,7 +188,9 @@ const vrmScene: SceneDef = {
   hint: `Click or swipe the right avatar (Pendula): hair, buns, ribbon, shorts, body. The left one is on three-vrm's spring bones (no hits). ${CREDIT}.`,
   legend: "green: the response, grey-blue: the targets, yellow: the file's colliders (one 1 m sphere over her head), red: the hit",
   controls: ['integrator', 'settling', 'hitStrength', 'hitDuration', 'hitDirection', 'helpers', 'timeScale'],
-  defaults: { hitStrength: 0.06 },
+  // The plot's step response: Godette's front hair as PendulaVRM maps it (docs/vrm.md: Ts 0.198 s,
+  // ζ 0.296); no control sets them (the springs keep the file's parameters).
+  defaults: { hitStrength: 0.06, settlingTime: 0.198, dampingRatio: 0.296 },
   tips: {
     hitStrength: "m (world units): how far a click pushes the Pendula avatar's spring bones (hair locks 5 to 8 cm long) or body bones under the cursor, shared out by their skin weights",
     integrator: "world option, rebuilds the scene (the idle starts over): exact steps the VRM-mapped spring-dampers in closed form; verlet is the paper's scheme, substepped",
