@@ -111,6 +111,13 @@ export async function run(def: SceneDef): Promise<void> {
   const plot = new Plot(plotCanvas);
   const timer = new StepTimer();
   const stats = new StatsLine($('stats'));
+  if (stage) {
+    status.rendering = stage.rendering;
+    const r = stage.rendering;
+    if (r.quality === 'low') stats.suffix = r.software
+      ? ` · no GPU (${/swiftshader|llvmpipe|softpipe/i.exec(r.renderer)?.[0] ?? 'software WebGL'}): half resolution, no antialiasing (?quality=full)`
+      : ' · half resolution, no antialiasing (?quality=low)';
+  }
 
   let world: World | null = null;
   let instance: SceneInstance | null = null;

@@ -23,8 +23,42 @@ export interface StageOptions {
   fov?: number;
 }
 
+/**
+ * How the stage renders. Without a GPU (a software WebGL: SwiftShader, llvmpipe) a browser draws
+ * the 3D scenes at 2-3 fps at full resolution with antialiasing, while the physics step takes a
+ * fraction of a millisecond: the page then renders at half resolution without antialiasing
+ * (`'low'`: 3-5 times the frame rate), unless `?quality=full` (or `?quality=low` on a GPU).
+ */
+export interface Rendering {
+  /** The WebGL renderer's name, as the browser gives it ('' when it does not). */
+  readonly renderer: string;
+  /** Whether it is a software renderer (no GPU). */
+  readonly software: boolean;
+  readonly quality: 'full' | 'low';
+  /** Canvas pixels per CSS pixel. */
+  readonly pixelRatio: number;
+}
+
+const SOFTWARE = /swiftshader|llvmpipe|softpipe|software|basic render/i;
+
+/** Reads the renderer's name from a throwaway context and picks the quality (see {@link Rendering}). */
+function chooseRendering(): Rendering {
+  let name = '';
+  const probe = document.createElement('canvas').getContext('webgl2') ?? document.createElement('canvas').getContext('webgl');
+  if (probe) {
+    const info = probe.getExtension('WEBGL_debug_renderer_info');
+    name = String(probe.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : probe.RENDERER) ?? '');
+    probe.getExtension('WEBGL_lose_context')?.loseContext();
+  }
+  const software = SOFTWARE.test(name);
+  const asked = new URLSearchParams(location.search).get('quality');
+  const quality = asked === 'full' || asked === 'low' ? asked : software ? 'low' : 'full';
+  return { renderer: name, software, quality, pixelRatio: quality === 'low' ? window.devicePixelRatio / 2 : window.devicePixelRatio };
+}
+
 /** The renderer, scene, camera and input of a 3D scene. */
 export interface Stage {
+  readonly rendering: Rendering;
   readonly canvas: HTMLCanvasElement;
   readonly renderer: WebGLRenderer;
   readonly scene: Scene;
@@ -52,8 +86,9 @@ export interface Stage {
 /** Makes the stage on the #view canvas: renderer, camera and controls, a ground, a sky light and a sun with shadows. */
 export function createStage(options: StageOptions): Stage {
   const canvas = document.querySelector<HTMLCanvasElement>('#view')!;
-  const renderer = new WebGLRenderer({ canvas, antialias: true });
-  renderer.setPixelRatio(window.devicePixelRatio);
+  const rendering = chooseRendering();
+  const renderer = new WebGLRenderer({ canvas, antialias: rendering.quality === 'full' });
+  renderer.setPixelRatio(rendering.pixelRatio);
   renderer.shadowMap.enabled = true;
   const scene = new Scene();
   scene.background = new Color(BACKGROUND);
@@ -99,7 +134,7 @@ export function createStage(options: StageOptions): Stage {
   };
 
   return {
-    canvas, renderer, scene, camera, controls, raycaster, rayAt,
+    canvas, renderer, scene, camera, controls, raycaster, rayAt, rendering,
     onClick(handler) {
       let down: { x: number; y: number } | null = null;
       canvas.addEventListener('pointerdown', (e) => { down = { x: e.clientX, y: e.clientY }; });

@@ -117,6 +117,9 @@ export class StatsLine {
   private since = performance.now();
   private fps = 0;
 
+  /** Appended to the line (the rendering quality, when lowered). */
+  suffix = '';
+
   constructor(private readonly element: HTMLElement) {}
 
   /** Called once per rendered frame; `fixedStep` (s, or null) and `simTime` (s): the `?fixedStep` mode. */
@@ -127,6 +130,6 @@ export class StatsLine {
     this.frames = 0;
     this.since = now;
     const fixed = fixedStep === null ? '' : ` · fixed step ${+(fixedStep * 1000).toFixed(2)} ms per frame (${simTime.toFixed(1)} s simulated)`;
-    this.element.textContent = `joints ${joints} · active ${active} · ${describeStep(timer)} · ${this.fps.toFixed(0)} fps${fixed}`;
+    this.element.textContent = `joints ${joints} · active ${active} · ${describeStep(timer)} · ${this.fps.toFixed(0)} fps${fixed}${this.suffix}`;
   }
 }

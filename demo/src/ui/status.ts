@@ -42,6 +42,8 @@ export interface PendulaStatus {
   helpers: boolean;
   /** Screen positions (CSS px from the canvas's top-left) of named points, updated each frame. */
   targets: Record<string, [number, number] | null>;
+  /** 3D scenes: the WebGL renderer and the quality the page draws at (low without a GPU: see stage.ts). */
+  rendering?: { renderer: string; software: boolean; quality: 'full' | 'low'; pixelRatio: number };
   /** What the page told the user about the request, e.g. an unknown `?scene=` (null: nothing). */
   notice: string | null;
   /** The characters scene only: the largest |swing error| over each rig's pendulums now, rad. */
