@@ -9,8 +9,9 @@
 // machine only makes the suite take longer; the wall-clock limits (GUARD, the tests' timeouts)
 // are last guards against a page that stopped drawing, far above what a loaded 2-core machine
 // needs.
-import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, statSync } from 'node:fs';
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, statSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { createServer, type Server } from 'node:http';
 import { extname, join, normalize } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -19,7 +20,7 @@ import { chromium, type Browser, type Page } from 'playwright-core';
 
 const CHROMIUM = '/usr/bin/chromium';
 const root = fileURLToPath(new URL('../../', import.meta.url));
-const dist = join(root, 'demo/dist');
+let dist = ''; // the built demo (beforeAll)
 const shots = join(root, 'tests/e2e/screenshots');
 const haveChromium = existsSync(CHROMIUM);
 if (!haveChromium && process.env.CI === 'true') throw new Error(`e2e: ${CHROMIUM} is missing; .ci/run installs Debian's chromium`);
@@ -83,7 +84,12 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
   const steps: Record<string, number> = {};
 
   beforeAll(async () => {
-    execFileSync('npm', ['run', 'build:demo'], { cwd: root, stdio: 'pipe' });  // what `npm run build` ships
+    // What `npm run build:demo` ships, into a directory of its own (tests/e2e/vrm.test.ts builds
+    // one too, at the same time); the packages are built by `npm test` first.
+    if (!existsSync(join(root, 'packages/three/dist/index.js'))) throw new Error('e2e: packages/three/dist is missing: run `npm run build`');
+    dist = mkdtempSync(join(tmpdir(), 'pendula-demo-'));
+    const vite = spawnSync(process.execPath, [join(root, 'node_modules/vite/bin/vite.js'), 'build', join(root, 'demo'), '--outDir', dist, '--emptyOutDir', '--logLevel', 'warn'], { cwd: root, encoding: 'utf8' });
+    if (vite.status !== 0) throw new Error(`e2e: vite build demo failed (exit ${vite.status}):\n${vite.stdout}\n${vite.stderr}`);
     ({ server, url: base } = await serve(dist));
     ({ server: plainServer, url: plain } = await serve(dist, false));
     mkdirSync(shots, { recursive: true });
@@ -97,6 +103,7 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     await browser?.close();
     server?.close();
     plainServer?.close();
+    if (dist) rmSync(dist, { recursive: true, force: true });
     if (Object.keys(steps).length) console.log(`e2e step time per frame (capture + step + apply, moving median): ${JSON.stringify(steps)}`);
   });
 
@@ -234,8 +241,8 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
       expect(s.scene).toBe('characters');
       expect(s.errors).toEqual([]);
       expect(logs).toEqual([]);
-      expect(s.notice).toBe(`There is no scene '${name}' (the scenes: characters, mocap, octopus, cloth, pendulums, ropes): showing characters.`);
-      expect(await page.locator('#scenes a').count()).toBe(6);
+      expect(s.notice).toBe(`There is no scene '${name}' (the scenes: characters, mocap, octopus, cloth, pendulums, ropes, vrm): showing characters.`);
+      expect(await page.locator('#scenes a').count()).toBe(7);
       expect(await page.locator('p.notice').textContent()).toBe(s.notice);
       await page.close();
     }
@@ -334,7 +341,8 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     const turned: Record<string, number> = {};
     for (const name of order) {
       const who = name.split('.')[0]!;
-      await until(page, `${name} on screen and at rest`, (s) => !!s.targets[name] && s.deviation![who]! < 0.01 && s.parts![name]!.turn < 1e-3, 20);
+      // Both at rest: a character still swinging from its last hit can cover the other's part on screen.
+      await until(page, `${name} on screen and both at rest`, (s) => !!s.targets[name] && s.deviation!.ninja! < 0.01 && s.deviation!.bcn! < 0.01 && s.parts![name]!.turn < 1e-3, 20);
       await track(page, { turn: `s.parts[${JSON.stringify(name)}].turn` });
       const hit = await clickTarget(page, name);
       if (name === 'ninja.head') await frames(page, 3).then(() => page.screenshot({ path: join(shots, 'characters-ninja-head.png') }));
