@@ -198,22 +198,46 @@ class Bench {
   struct PokeRef { int32_t cloth, poke; };
 
   // cloth.poke(point, delta, radius, duration) of packages/core/src/cloth.ts, the same arithmetic:
-  // every chain with a node within radius of point is pushed at its nearest node by delta times
-  // (1 - (d / radius)^2)^2.
+  // a finger's press. Every chain that passes within the reach of point (radius, widened to 3
+  // times the depth across the sheet and 10 times the part along it) is pushed at its node nearest
+  // the point on the sheet at rest, until that node is pressed delta times (1 - (d / reach)^2)^2
+  // deep along delta (nothing when it already is).
   void Poke(const RunCloth& cl, const bench::Poke& p, double duration) {
+    const double dx = p.delta[0], dy = p.delta[1], dz = p.delta[2];
+    const double depth = PokeDistance(dx, dy, dz);
+    if (!(depth > 0)) return;
+    const double ux = dx / depth, uy = dy / depth, uz = dz / depth;
+    const float* first = pdl_Tree_GetView(cl.trees.front(), PDL_VIEW_JOINT_POSITIONS);
+    const float* last = pdl_Tree_GetView(cl.trees.back(), PDL_VIEW_JOINT_POSITIONS);
+    double nx = -(double(last[2]) - double(first[2])), nz = double(last[0]) - double(first[0]);
+    const double nl = std::sqrt(nx * nx + nz * nz);
+    nx /= nl; nz /= nl;
+    const double across = std::fabs(dx * nx + dz * nz), along = std::sqrt(std::max(0.0, depth * depth - across * across));
+    const double reach = std::max(std::max(p.radius, 3 * across), 10 * along);
     const int32_t rows = cl.vertex_rows - 1;
     for (size_t c = 0; c < cl.trees.size(); ++c) {
+      const pdl_TreeId tree = cl.trees[c];
+      const float* joints = pdl_Tree_GetView(tree, PDL_VIEW_JOINT_POSITIONS);
+      Check(pdl_Tree_UpdateTargets(tree), "pdl_Tree_UpdateTargets", "cloth chain", long(c));
+      const float* targets = pdl_Tree_GetView(tree, PDL_VIEW_TARGET_POSITIONS);
       const float* tails = cl.tails[c];
+      double rx = joints[0], ry = joints[1], rz = joints[2];  // walking the chain at rest
       int32_t best = -1;
-      double best_d = p.radius;
+      double best_d = reach, bx = 0, by = 0, bz = 0;
       for (int32_t r = 0; r < rows; ++r) {
-        const double d = PokeDistance(tails[3 * r] - p.point[0], tails[3 * r + 1] - p.point[1], tails[3 * r + 2] - p.point[2]);
-        if (d < best_d) { best_d = d; best = r; }
+        rx += double(targets[3 * r]) - double(joints[3 * r]);
+        ry += double(targets[3 * r + 1]) - double(joints[3 * r + 1]);
+        rz += double(targets[3 * r + 2]) - double(joints[3 * r + 2]);
+        const double d = PokeDistance(rx - p.point[0], ry - p.point[1], rz - p.point[2]);
+        if (d < best_d) { best_d = d; best = r; bx = rx; by = ry; bz = rz; }
       }
       if (best < 0) continue;
-      const double q = best_d / p.radius, k = (1 - q * q) * (1 - q * q);
-      const double push[3] = {p.delta[0] * k, p.delta[1] * k, p.delta[2] * k};
-      Check(pdl_Tree_Perturb(cl.trees[c], best, push, duration), "pdl_Tree_Perturb", "cloth chain", long(c));
+      const double q = best_d / reach, k = (1 - q * q) * (1 - q * q);
+      const double pressed = (tails[3 * best] - bx) * ux + (tails[3 * best + 1] - by) * uy + (tails[3 * best + 2] - bz) * uz;
+      const double push = k * depth - pressed;
+      if (!(push > 0)) continue;
+      const double d3[3] = {ux * push, uy * push, uz * push};
+      Check(pdl_Tree_Perturb(tree, best, d3, duration), "pdl_Tree_Perturb", "cloth chain", long(c));
     }
   }
 
