@@ -150,6 +150,14 @@ bool on_path_to(const Tree* t, int32_t i, int32_t j) {
   return false;
 }
 
+// The position of a collider that does not ride on this tree, relative to the tree's root, at
+// fraction k of this step.
+V3 position_at(const Tree* t, const Collider& c, float k) {
+  double p[3];
+  for (int a = 0; a < 3; ++a) p[a] = c.from_pos[a] + (c.to_pos[a] - c.from_pos[a]) * double(k) - t->root_position[a];
+  return V3{float(p[0]), float(p[1]), float(p[2])};
+}
+
 // The collider's frame relative to the tree's root at fraction k of this step (riding on this
 // tree: its joint's frame now).
 void frame_at(const Tree* t, const Collider& c, bool own, float k, V3* pos, Q4* rot) {
@@ -161,9 +169,7 @@ void frame_at(const Tree* t, const Collider& c, bool own, float k, V3* pos, Q4* 
     *rot = qmul(dj, to_q(c.def.rotation));
     return;
   }
-  double p[3];
-  for (int a = 0; a < 3; ++a) p[a] = c.from_pos[a] + (c.to_pos[a] - c.from_pos[a]) * double(k) - t->root_position[a];
-  *pos = V3{float(p[0]), float(p[1]), float(p[2])};
+  *pos = position_at(t, c, k);
   *rot = nlerp(c.from_rot, c.to_rot, k);
 }
 
@@ -191,6 +197,8 @@ bool collides(const Tree* t, const Collider& c) { return (t->collide_mask >> c.d
 
 }  // namespace
 
+bool g_broad_phase = true;
+
 int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const float* start, float* hits, float* deepest) {
   // start null: a later pass over the same substep: the mass points are where the last pass left
   // them (no sweep), and only what that pass moved (t->changed) can have a new contact.
@@ -198,23 +206,66 @@ int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const f
   memset(hits, 0, sizeof(float) * 3 * size_t(count));
   *deepest = 0.f;
   const float k0 = float(s) / float(n), k1 = float(s + 1) / float(n);
+  // Broad phase: a box around every joint's anchor and mass point, and the most any joint's test
+  // below adds to a collider's reach (its radius, its bar, how far it moved). A sphere or capsule
+  // farther from the box than its reach plus that cannot pass any joint's test, so it is skipped
+  // whole: the same contacts, without a pass over the joints per collider (100 avatars in a world
+  // would otherwise test every avatar against every avatar's colliders). `slack` keeps the skip
+  // on the safe side of the joints' own float tests.
+  float lo[3] = {3e38f, 3e38f, 3e38f}, hi[3] = {-3e38f, -3e38f, -3e38f};
+  float extra = 0.f, check = 0.f;
+  for (int32_t i = 0; i < count; ++i) {
+    const float* m = t->memory + 3 * i;
+    const float* a = t->dev_pos + 3 * i;
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = m[c] < lo[c] ? m[c] : lo[c]; hi[c] = m[c] > hi[c] ? m[c] : hi[c];
+      lo[c] = a[c] < lo[c] ? a[c] : lo[c]; hi[c] = a[c] > hi[c] ? a[c] : hi[c];
+      check += m[c] * 0.f + a[c] * 0.f;  // NaN if a coordinate is NaN or infinite
+    }
+    const float moved = start ? length(sub(vload(t->memory + 3 * i), vload(start + 3 * i))) : 0.f;
+    const float e = t->collide[i].radius + t->tail_length[i] + moved;
+    extra = e > extra ? e : extra;
+    check += e * 0.f;
+  }
+  // (A NaN or an infinity anywhere: no broad phase, the joints' own tests decide as before.)
+  const bool boxed = g_broad_phase && count > 0 && check == 0.f;
   for (int32_t k = 0; k < cs.count; ++k) {
     const Collider& c = *cs.colliders[k];
     if (!collides(t, c)) continue;
     const bool own = c.def.tree == cs.tree;
     const bool all = start || (own && t->changed[c.def.joint]);  // (its collider moved too)
+    // Reach: nothing farther from the collider's origin than this (plus a joint's bar, radius and
+    // motion) can touch it. Planes and the inside shapes have none.
+    const bool bounded = c.def.shape == PDL_SHAPE_SPHERE || c.def.shape == PDL_SHAPE_CAPSULE;
+    const float reach = float(c.def.radius + c.def.half_length);
+    // The broad phase's test of a collider at c1 that moved by `swept` this substep.
+    const auto far = [&](V3 c1, float swept) {
+      float d2 = 0.f, size = 0.f;
+      const float p[3] = {c1.x, c1.y, c1.z};
+      for (int a = 0; a < 3; ++a) {
+        const float out = p[a] < lo[a] ? lo[a] - p[a] : p[a] > hi[a] ? p[a] - hi[a] : 0.f;
+        d2 += out * out;
+        size += hi[a] - lo[a] + (p[a] < 0.f ? -p[a] : p[a]);
+      }
+      const float lim = reach + extra + swept;
+      const float slack = 1e-4f + 1e-5f * (lim + size);
+      return d2 > (lim + slack) * (lim + slack);
+    };
+    // Another tree's or the world's collider: its position alone first (frame_at's, without the
+    // rotation), so that a far one costs no more than this.
+    if (bounded && boxed && !own) {
+      const V3 p0 = position_at(t, c, k0), p1 = position_at(t, c, k1);
+      if (far(p1, length(sub(p1, p0)))) continue;
+    }
     V3 c0, c1;
     Q4 q0, q1;
     frame_at(t, c, own, k0, &c0, &q0);
     frame_at(t, c, own, k1, &c1, &q1);
     const Q4 i0 = qconj(q0), i1 = qconj(q1);
     const uint32_t bit = 1u << c.def.group;
-    // Reach: nothing farther from the collider's origin than this (plus a joint's bar, radius and
-    // motion) can touch it. Planes and the inside shapes have none.
-    const bool bounded = c.def.shape == PDL_SHAPE_SPHERE || c.def.shape == PDL_SHAPE_CAPSULE;
-    const float reach = float(c.def.radius + c.def.half_length);
     const V3 sweep = sub(c1, c0);
     const float swept = length(sweep);
+    if (bounded && boxed && own && far(c1, swept)) continue;
     for (int32_t i = 0; i < count; ++i) {
       const JointCollide& h = t->collide[i];
       if (!(h.mask & bit)) continue;

@@ -232,6 +232,9 @@ void cloth_destroy_world(uint32_t world);
 World* get_world(pdl_WorldId id);
 Tree* get_tree(pdl_TreeId id);
 
+// The broad phase of find_contacts (on; tests turn it off to check it changes no contact).
+extern bool g_broad_phase;
+
 // Builds the tree's storage from validated defs (null when out of memory).
 Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count);
 void tree_destroy(Tree* tree);

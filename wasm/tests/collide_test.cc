@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "core.h"
 #include "scenes.h"
 #include "testing.h"
 
@@ -380,3 +381,65 @@ TEST(Collide, SnapshotsHoldTheColliders) {
 }
 
 }  // namespace
+
+// The broad phase (a box around each tree against each collider's reach) only skips colliders
+// that no joint's own test would pass: twin worlds, one stepped with it and one without, stay
+// bit for bit equal through a crowd of ropes swinging through each other's riding spheres and
+// past moving world spheres and capsules, near and far, with many contacts.
+TEST(Collide, TheBroadPhaseChangesNoContact) {
+  struct Scene {
+    pendula::World world;
+    std::vector<pendula::Tree> ropes;
+    std::vector<pdl_ColliderId> moving;
+  };
+  const int kRopes = 12, kJoints = 8;
+  auto build = [&](Scene& s) {
+    const std::vector<pdl_JointDef> joints = rope(kJoints, 0.1, 0.01, 0.3, 0.6);
+    for (int i = 0; i < kRopes; ++i) {
+      const double at[3] = {0.12 * i, 0.0, 0.05 * (i % 3)};
+      s.ropes.push_back(s.world.add_tree(joints.data(), kJoints, at));
+      pdl_ColliderDef d = sphere(0.0, 0.0, 0.0, 0.04);  // riding on the rope's 5th joint, in its group
+      d.tree = s.ropes.back().id();
+      d.joint = 4;
+      d.group = uint32_t(i % 3);
+      ASSERT_NE(pdl_World_AddCollider(s.world.id(), &d), 0u);
+    }
+    for (int k = 0; k < 6; ++k) {
+      pdl_ColliderDef d = sphere(0.2 * k, -0.4, 0.3, 0.05 + 0.02 * k);
+      if (k % 2) { d.shape = PDL_SHAPE_CAPSULE; d.half_length = 0.15; }
+      s.moving.push_back(pdl_World_AddCollider(s.world.id(), &d));
+      ASSERT_NE(s.moving.back(), 0u);
+    }
+  };
+  Scene with, without;
+  build(with);
+  build(without);
+  int32_t contacts = 0;
+  for (int step = 0; step < 600; ++step) {
+    const double t = step / 60.0;
+    for (Scene* s : {&with, &without}) {
+      for (int i = 0; i < kRopes; ++i) {  // each rope's anchor sways, out of phase
+        const double p[3] = {0.12 * i + 0.25 * std::sin(2.1 * t + i), 0.05 * std::sin(3.3 * t), 0.05 * (i % 3)};
+        const double q[4] = {0, std::sin(0.2 * std::sin(t + i)), 0, std::cos(0.2 * std::sin(t + i))};
+        ASSERT_EQ(s->ropes[size_t(i)].set_root_transform(p, q), PDL_OK);
+      }
+      for (size_t k = 0; k < s->moving.size(); ++k) {  // the world's colliders sweep through the crowd and far off
+        const double p[3] = {0.7 + 1.5 * std::sin(0.7 * t + double(k)), -0.4 - 0.3 * std::cos(1.3 * t + double(k)), 0.05 + 0.4 * std::sin(0.5 * t * double(k + 1))};
+        const double q[4] = {std::sin(0.5 * t), 0, 0, std::cos(0.5 * t)};
+        ASSERT_EQ(pdl_Collider_SetTransform(s->moving[k], p, q), PDL_OK);
+      }
+      pdl::g_broad_phase = s == &with;
+      ASSERT_EQ(pdl_World_Step(s->world.id(), 1.0 / 60), PDL_OK);
+    }
+    pdl::g_broad_phase = true;
+    int32_t stats[6];
+    ASSERT_EQ(pdl_World_GetStats(with.world.id(), stats), PDL_OK);
+    contacts += stats[5];
+    for (int i = 0; i < kRopes; ++i) {
+      const pendula::FloatSpan a = with.ropes[size_t(i)].tail_positions(), b = without.ropes[size_t(i)].tail_positions();
+      for (int32_t c = 0; c < 3 * kJoints; ++c) ASSERT_EQ(a[c], b[c]) << "step " << step << ", rope " << i;
+    }
+  }
+  std::printf("broad phase: 600 steps, %d joint contacts, twins identical\n", int(contacts));
+  EXPECT_GT(contacts, 600);
+}
