@@ -85,8 +85,8 @@ describe('hitDirection', () => {
     bad({}, /^hitDirection: intersection must be a mesh Intersection/, null);
     bad({ colour: 1 }, /unknown field 'colour'/);
     const out = new Vector3(), swipe = { x: 3, y: 4 }, options = { mode: 'swipe' as const, swipe, camera }, surface = {};
-    let found = await allocationsDuring(() => { hitDirection(hit!, r.ray, surface, out); hitDirection(null, r.ray, options, out); }, 10000);
-    for (let i = 1; i < 3 && found.bytes >= 10000; i++) found = await allocationsDuring(() => { hitDirection(hit!, r.ray, surface, out); hitDirection(null, r.ray, options, out); }, 10000);
+    let found = await allocationsDuring(() => { hitDirection(hit!, r.ray, surface, out); hitDirection(null, r.ray, options, out); }, 10000, null, 20000);
+    for (let i = 1; i < 3 && found.bytes >= 10000; i++) found = await allocationsDuring(() => { hitDirection(hit!, r.ray, surface, out); hitDirection(null, r.ray, options, out); }, 10000, null, 20000);
     expect(found.bytes, found.stacks.join('\n')).toBeLessThan(10000);
   });
 });

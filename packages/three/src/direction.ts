@@ -26,8 +26,6 @@ export interface HitDirectionOptions {
 
 const KEYS = ['mode', 'depth', 'swipe', 'camera'] as const;
 const _n = /*@__PURE__*/ new Vector3();
-const _right = /*@__PURE__*/ new Vector3();
-const _up = /*@__PURE__*/ new Vector3();
 
 /**
  * A unit direction for `rig.hit` (or `cloth.poke`, `tree.perturb`) that reads on screen, written
@@ -60,10 +58,15 @@ export function hitDirection(intersection: Intersection | null, ray: Ray, option
   return surfaceDirection(face.normal, intersection.object.matrixWorld, ray.direction, depth, target);
 }
 
-/** v scaled to unit length (by hand: V8 boxes the double that a call to `length()` returns when not inlined). */
+// The arithmetic below is on plain numbers written straight into the fields: a double passed to
+// a call that V8 did not inline (`v.set(x / l, ...)`, `addScaledVector(u, -s)`) is boxed, 16
+// bytes per call, and whether it inlines varies from run to run.
+
+/** v scaled to unit length. */
 function unit(v: Vector3): Vector3 {
   const l = Math.sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-  return l > 0 ? v.set(v.x / l, v.y / l, v.z / l) : v;
+  if (l > 0) { v.x /= l; v.y /= l; v.z /= l; }
+  return v;
 }
 
 function swipeDirection(f: Vector3, options: HitDirectionOptions, depth: number, target: Vector3): Vector3 {
@@ -77,20 +80,33 @@ function swipeDirection(f: Vector3, options: HitDirectionOptions, depth: number,
   const sx = swipe.x, sy = swipe.y;
   if (sx === 0 && sy === 0) return unit(target.copy(f));
   camera.updateMatrixWorld();
-  unit(_right.setFromMatrixColumn(camera.matrixWorld, 0));
-  unit(_up.setFromMatrixColumn(camera.matrixWorld, 1));
-  unit(_n.copy(f));
-  unit(target.copy(_right).multiplyScalar(sx).addScaledVector(_up, -sy));  // (screen y grows down)
-  return unit(target.multiplyScalar(1 - depth).addScaledVector(_n, depth));
+  const m = camera.matrixWorld.elements;
+  const rl = Math.sqrt(m[0]! * m[0]! + m[1]! * m[1]! + m[2]! * m[2]!);  // the camera's right
+  const ul = Math.sqrt(m[4]! * m[4]! + m[5]! * m[5]! + m[6]! * m[6]!);  // and up, in the world
+  // Along the drag on screen (screen y grows down), a unit vector:
+  let x = (m[0]! / rl) * sx - (m[4]! / ul) * sy, y = (m[1]! / rl) * sx - (m[5]! / ul) * sy, z = (m[2]! / rl) * sx - (m[6]! / ul) * sy;
+  const l = Math.sqrt(x * x + y * y + z * z), fl = Math.sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+  // then `depth` of the view ray's direction:
+  x = (x / l) * (1 - depth) + (f.x / fl) * depth;
+  y = (y / l) * (1 - depth) + (f.y / fl) * depth;
+  z = (z / l) * (1 - depth) + (f.z / fl) * depth;
+  const n = Math.sqrt(x * x + y * y + z * z);
+  target.x = x / n; target.y = y / n; target.z = z / n;
+  return target;
 }
 
 function surfaceDirection(normal: Vector3, matrixWorld: Matrix4, f: Vector3, depth: number, target: Vector3): Vector3 {
   // The face normal is in the object's frame (uniformly scaled: a direction transform does).
-  _n.copy(normal).transformDirection(matrixWorld).negate();  // into the surface
-  unit(target.copy(f));
-  const along = _n.x * target.x + _n.y * target.y + _n.z * target.z;
-  _n.addScaledVector(target, -(1 - depth) * along);  // keep `depth` of its part along the view
+  _n.copy(normal).transformDirection(matrixWorld);
+  const nx = -_n.x, ny = -_n.y, nz = -_n.z;  // into the surface
+  const fl = Math.sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+  const fx = f.x / fl, fy = f.y / fl, fz = f.z / fl;
+  const keep = -(1 - depth) * (nx * fx + ny * fy + nz * fz);  // keep `depth` of its part along the view
+  const x = nx + keep * fx, y = ny + keep * fy, z = nz + keep * fz;
+  const l2 = x * x + y * y + z * z;
   // Square on, nothing is left across the view: push along the ray.
-  if (_n.x * _n.x + _n.y * _n.y + _n.z * _n.z < 1e-4) return target;
-  return unit(target.copy(_n));
+  if (l2 < 1e-4) { target.x = fx; target.y = fy; target.z = fz; return target; }
+  const l = Math.sqrt(l2);
+  target.x = x / l; target.y = y / l; target.z = z / l;
+  return target;
 }
