@@ -8,7 +8,7 @@
  */
 import type { World } from '@pendula/core';
 import { PendulumRigHelper, type PendulumRig } from '@pendula/three';
-import { PendulaVRM, type VRMLike } from '@pendula/vrm';
+import { PendulaVRM } from '@pendula/vrm';
 import { VRMLoaderPlugin, VRMUtils, type VRM, type VRMSpringBoneManager } from '@pixiv/three-vrm';
 import {
   CanvasTexture, DirectionalLight, Matrix4, SRGBColorSpace, Sprite, SpriteMaterial, Vector3,
@@ -266,8 +266,7 @@ const vrmScene: SceneDef = {
         a.vrm.update(0);
         a.manager.reset();
       }
-      // (VRMLike: three-vrm's collider shapes type `offset` as optional, @pendula/vrm as required.)
-      const springs = new PendulaVRM(world, right.vrm as unknown as VRMLike); // takes right.vrm.springBoneManager off
+      const springs = new PendulaVRM(world, right.vrm); // takes right.vrm.springBoneManager off
       const helper = new PendulumRigHelper(springs.rig, { barColor: BAR_COLOR, targetColor: TARGET_COLOR, colliderColor: COLLIDER_COLOR, hitScale: HIT_SCALE });
       stage.scene.add(helper);
       let time = 0, amount = choice.motion === 'idle' ? 1 : 0;

@@ -23,7 +23,7 @@ export interface ThreeVRMJoint {
 /** A three-vrm collider, as far as this module reads it. */
 export interface ThreeVRMCollider {
   parent: Object3D | null;
-  shape: { type: string; offset: Vector3; radius?: number; tail?: Vector3; normal?: Vector3; inside?: boolean };
+  shape: { type: string; offset?: Vector3; radius?: number; tail?: Vector3; normal?: Vector3; inside?: boolean };
 }
 /** three-vrm's `VRMSpringBoneManager`, as far as this module reads it (and `replaced` keeps it). */
 export interface ThreeVRMManager {
@@ -370,7 +370,8 @@ function fromManager(manager: ThreeVRMManager, ends: Set<Object3D>): { joints: J
         const base = s.type === 'sphere' ? 'sphere' : s.type === 'capsule' ? 'capsule' : 'plane';
         colliders.push({
           node: c.parent, shape: s.inside ? (base === 'sphere' ? 'insideSphere' : 'insideCapsule') : base,
-          offset: s.offset.clone(), radius: s.radius ?? 0, tail: (s.tail ?? s.offset).clone(), normal: (s.normal ?? new Vector3(0, 0, 1)).clone(),
+          // (three-vrm types a shape's offset as optional: none is the node's origin)
+          offset: s.offset?.clone() ?? new Vector3(), radius: s.radius ?? 0, tail: (s.tail ?? s.offset)?.clone() ?? new Vector3(), normal: (s.normal ?? new Vector3(0, 0, 1)).clone(),
         });
       }
       if (k !== undefined) list.push(k);
