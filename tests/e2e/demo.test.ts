@@ -31,7 +31,7 @@ interface Status {
   joints: number; activeJoints: number; stepMicros: number; stepFrames: number; clockMicros: number; settlingTime: number;
   maxDeviation: number; hits: number; lastHitAt: number | null; lastHitSimTime: number | null; helpers: boolean;
   targets: Record<string, [number, number] | null>; deviation?: Record<string, number>; notice: string | null;
-  parts?: Record<string, { turn: number; pinned: boolean }>; contacts?: number; penetrations?: number; ballZ?: number;
+  parts?: Record<string, { turn: number; pinned: boolean }>; contacts?: number; penetrations?: number; ballZ?: number; stretch?: number;
 }
 
 /** Simulated seconds per animation frame (`?fixedStep=`): 20 frames per simulated second. */
@@ -515,12 +515,28 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
   }, LONG);
 
   it('cloth: a poke deviates the sheet, then every chain sleeps again', async () => {
+    // Issue 18, point 4: the strongest poke the panel gives (1 m, the narrowest radius, 0.1 m)
+    // keeps the sheet looking like cloth: its largest edge stretch stays within 15%.
     const { page, logs } = await open('cloth');
+    const set = async (name: string, value: string): Promise<void> => {
+      const input = page.locator('#gui .lil-controller', { hasText: name }).locator('input').first();
+      await input.fill(value);
+      await input.press('Enter');
+    };
+    await set('hit strength', '1');
+    await set('poke radius', '0.1');
+    const rest = await frames(page, 2);
+    await track(page, { stretch: 's.stretch ?? 1', swing: 's.maxDeviation' });
     const hit = await clickTarget(page, 'cloth.center');
     await until(page, 'the sheet to move', (s) => s.maxDeviation > 0.01 && s.activeJoints > 0, 1);
     await page.screenshot({ path: join(shots, 'cloth-poked.png') });
+    await until(page, '2 s after the poke', (s) => s.simTime >= hit.lastHitSimTime! + 2, 2.5);
+    const { stretch, swing } = await peaks(page) as { stretch: number; swing: number };
     const back = await until(page, 'the sheet to sleep', (s) => s.activeJoints === 0, 40);
-    console.log(`e2e cloth poke: every chain asleep ${(back.simTime - hit.lastHitSimTime!).toFixed(2)} simulated s after the click`);
+    console.log(`e2e cloth poke at 1 m, radius 0.1 m: largest swing ${swing.toFixed(2)} rad, largest edge stretch ${(100 * stretch).toFixed(1)}% (at rest ${(100 * rest.stretch!).toFixed(1)}%); every chain asleep ${(back.simTime - hit.lastHitSimTime!).toFixed(2)} simulated s after the click`);
+    expect(swing).toBeGreaterThan(0.5);  // the strength took: a strong poke (measured 0.96 rad)
+    expect(stretch).toBeGreaterThan(rest.stretch!);
+    expect(stretch).toBeLessThan(0.15);
     expect(back.errors).toEqual([]);
     expect(logs).toEqual([]);
     await page.close();

@@ -5,6 +5,7 @@
  */
 import { PendulumCloth } from '@pendula/three';
 import { CylinderGeometry, Mesh, MeshStandardMaterial, Vector3, type Raycaster } from 'three';
+import { status } from '../ui/status.js';
 import { tip } from '../ui/tuning.js';
 import type { SceneDef, SceneInstance } from '../app.js';
 import { TreeLines } from '../treeLines.js';
@@ -81,6 +82,9 @@ const cloth: SceneDef = {
         },
         draw() {
           if (lines.visible) lines.update();
+        },
+        updateStatus() {
+          status.stretch = sheet.stretch;
         },
         setHelpers(visible) {
           lines.visible = visible;
