@@ -31,7 +31,7 @@ import { afterAll, beforeAll, describe, expect, it, type TestContext } from 'vit
 
 const TIMEOUT = 120_000;
 const root = fileURLToPath(new URL('../..', import.meta.url));
-const packages = { core: join(root, 'packages/core'), three: join(root, 'packages/three') } as const;
+const packages = { core: join(root, 'packages/core'), three: join(root, 'packages/three'), vrm: join(root, 'packages/vrm') } as const;
 type Name = keyof typeof packages;
 const versionOf = (name: string): string => (JSON.parse(readFileSync(join(root, 'node_modules', name, 'package.json'), 'utf8')) as { version: string }).version;
 const threeVersion = versionOf('three');
@@ -75,7 +75,7 @@ function parsePack(stdout: string, what: string): Record<Name, PackEntry> {
     if (!e) throw new Error(`${what}: no entry for ${n}`);
     return e;
   };
-  return { core: byName('@pendula/core'), three: byName('@pendula/three') };
+  return { core: byName('@pendula/core'), three: byName('@pendula/three'), vrm: byName('@pendula/vrm') };
 }
 
 function sourcesOf(dir: string): string[] {
@@ -255,23 +255,24 @@ describe('packaging (npm pack, install in an empty project, run in Node)', { tim
     tmp = mkdtempSync(join(tmpdir(), 'pendula-pack-'));
     // --ignore-scripts: pack what `npm run build` left, without core's `prepack` rebuilding in
     // the working tree while other suites run.
-    const ws = ['-w', 'packages/core', '-w', 'packages/three', '--ignore-scripts'];
+    const ws = ['-w', 'packages/core', '-w', 'packages/three', '-w', 'packages/vrm', '--ignore-scripts'];
     dryRun = parsePack(ok(run('npm', ['pack', ...ws, '--dry-run', '--json'], root), 'npm pack --dry-run'), 'npm pack --dry-run');
     packed = parsePack(ok(run('npm', ['pack', ...ws, '--json', '--pack-destination', tmp], root), 'npm pack'), 'npm pack');
-    for (const name of ['core', 'three'] as const) {
+    for (const name of ['core', 'three', 'vrm'] as const) {
       const listing = ok(run('tar', ['-tzf', join(tmp, packed[name].filename)], tmp), `tar -tzf ${packed[name].filename}`);
       tarList[name] = listing.split('\n').filter((l) => l && !l.endsWith('/')).map((l) => l.replace(/^package\//, ''));
     }
     console.log(
       `packaging: ${packed.core.filename} ${packed.core.size} B (unpacked ${packed.core.unpackedSize} B), ` +
-        `${packed.three.filename} ${packed.three.size} B (unpacked ${packed.three.unpackedSize} B)`,
+        `${packed.three.filename} ${packed.three.size} B (unpacked ${packed.three.unpackedSize} B), ` +
+        `${packed.vrm.filename} ${packed.vrm.size} B (unpacked ${packed.vrm.unpackedSize} B)`,
     );
 
     app = join(tmp, 'app');
     mkdirSync(app);
     writeFileSync(join(app, 'package.json'), JSON.stringify({ name: 'pendula-pack-test', private: true, type: 'module' }, null, 2));
     const r = run('npm', [
-      'install', join(tmp, packed.core.filename), join(tmp, packed.three.filename), `three@${threeVersion}`, `@types/three@${typesThreeVersion}`,
+      'install', join(tmp, packed.core.filename), join(tmp, packed.three.filename), join(tmp, packed.vrm.filename), `three@${threeVersion}`, `@types/three@${typesThreeVersion}`,
       '--no-audit', '--no-fund', '--prefer-offline', ...retries,
     ], app);
     if (r.status === 0) {
@@ -300,7 +301,7 @@ describe('packaging (npm pack, install in an empty project, run in Node)', { tim
   });
 
   it('ships dist/ and the .wasm, and no sources, tests or build info', () => {
-    for (const name of ['core', 'three'] as const) {
+    for (const name of ['core', 'three', 'vrm'] as const) {
       const files = dryRun[name].files.map((f) => f.path).sort();
       // The tarball holds exactly what the dry run lists.
       expect(tarList[name]!.slice().sort(), `${name}: tarball vs dry run`).toEqual(files);
@@ -425,7 +426,7 @@ console.log(JSON.stringify({
   });
 
   it('package.json: npm metadata, `types` then `default` conditions (import and require), prepack, /inline for legacy resolution, a changelog entry', () => {
-    for (const name of ['core', 'three'] as const) {
+    for (const name of ['core', 'three', 'vrm'] as const) {
       const pkg = JSON.parse(readFileSync(join(packages[name], 'package.json'), 'utf8')) as Record<string, unknown> & {
         exports: Record<string, string | Record<string, string>>; scripts: Record<string, string>; keywords: string[];
       };
@@ -448,13 +449,17 @@ console.log(JSON.stringify({
     const three = JSON.parse(readFileSync(join(packages.three, 'package.json'), 'utf8')) as { version: string; dependencies: Record<string, string> };
     expect(three.version).toBe(core.version);
     expect(three.dependencies['@pendula/core']).toBe(core.version);
+    const vrm = JSON.parse(readFileSync(join(packages.vrm, 'package.json'), 'utf8')) as { version: string; dependencies: Record<string, string> };
+    expect(vrm.version).toBe(core.version);
+    expect(vrm.dependencies).toEqual({ '@pendula/core': core.version, '@pendula/three': core.version });
     expect(readFileSync(join(root, 'CHANGELOG.md'), 'utf8')).toMatch(new RegExp(`^## ${core.version.replaceAll('.', '\\.')} `, 'm'));
   });
 
   it('the npm READMEs are whole pages: install, a minimal example, absolute links only', () => {
-    for (const name of ['core', 'three'] as const) {
+    const installs = { core: '\nnpm install @pendula/core\n', three: '\nnpm install @pendula/core @pendula/three three\n', vrm: '\nnpm install @pendula/core @pendula/three @pendula/vrm three\n' };
+    for (const name of ['core', 'three', 'vrm'] as const) {
       const text = readFileSync(join(packages[name], 'README.md'), 'utf8');
-      expect(text, name).toContain(name === 'core' ? '\nnpm install @pendula/core\n' : '\nnpm install @pendula/core @pendula/three three\n');
+      expect(text, name).toContain(installs[name]);
       expect(text, name).toMatch(/^## Minimal example$/m);
       expect(text, name).toContain('https://github.com/pendula/pendula#api-reference');
       expect(text, name).not.toMatch(/See the repository README/);
@@ -471,7 +476,7 @@ console.log(JSON.stringify({
     expect(readFileSync(join(packages.core, 'README.md'), 'utf8')).toMatch(/^## Bundlers$/m);
   });
 
-  it("runs the READMEs' examples as npm shows them: the core's, and the adapter's headless one on a .glb", (ctx) => {
+  it("runs the READMEs' examples as npm shows them: the core's, the adapter's headless one on a .glb, the VRM one on Godette", (ctx) => {
     needInstall(ctx);
     const readme = (name: Name): string => readFileSync(join(app, `node_modules/@pendula/${name}/README.md`), 'utf8');
     // The core's minimal example: a 10 cm push on a 50 cm bar (about 0.2 rad), back in the 5%
@@ -493,6 +498,16 @@ console.log(JSON.stringify({
     expect(Number(m![1])).toBeGreaterThan(0);
     expect(Number(m![2])).toBeGreaterThan(0); // a reaction under way after the hit ...
     expect(m![3]).toBe('true'); // ... and over two seconds later (the default settling time: 0.5 s)
+
+    // The VRM package's headless example reads avatar.vrm: Godette's 16 spring joints and 4
+    // colliders from the raw glTF (no three-vrm installed), a 3 cm push that moves the bone.
+    copyFileSync(join(root, 'assets/vrm/Godette_vrm_v4.vrm'), join(app, 'avatar.vrm'));
+    const vrm = nodeText('readme-vrm.mjs', codeBlocks(readme('vrm'), 'js')[0]!).trim();
+    const v = /^(\d+) spring joints, (\d+) colliders; the pushed bone moved ([\d.]+) mm$/.exec(vrm);
+    expect(v, vrm).not.toBeNull();
+    expect([Number(v![1]), Number(v![2])]).toEqual([16, 4]);
+    expect(Number(v![3])).toBeGreaterThan(0.5);
+    expect(existsSync(join(app, 'node_modules/@pixiv/three-vrm')), 'three-vrm is optional: not installed here').toBe(false);
   });
 
   it('the shipped types compile strictly (lib ES2022 + DOM, skipLibCheck: false, no @types/node), under moduleResolution "node", and with `using`', async (ctx) => {
