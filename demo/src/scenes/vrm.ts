@@ -72,7 +72,9 @@ function glance(t: number, period: number, turn: number): number {
 function idle(vrm: VRM, t: number, k: number, hipsRest: Vector3): void {
   const bone = (name: Parameters<VRM['humanoid']['getNormalizedBoneNode']>[0]): Object3D => vrm.humanoid.getNormalizedBoneNode(name)!;
   const wave = (hz: number, phase = 0): number => k * Math.sin(2 * Math.PI * hz * t + phase);
-  bone('hips').position.copy(hipsRest).add(new Vector3(0.04 * wave(0.5), 0.012 * wave(1), 0));
+  const hips = bone('hips').position.copy(hipsRest);
+  hips.x += 0.04 * wave(0.5);
+  hips.y += 0.012 * wave(1);
   bone('hips').rotation.set(0, 0.3 * k * glance(t - 0.15, 3, 0.6), 0.05 * wave(0.5));
   bone('spine').rotation.set(0.06 * wave(0.25), 0.12 * k * glance(t - 0.08, 3, 0.5), 0.06 * wave(0.5, 1));
   bone('neck').rotation.set(0.05 * wave(0.7), 0, 0);

@@ -167,16 +167,17 @@ function isBone(o: Object3D | null | undefined): o is Bone {
   return !!o && (o as Bone).isBone === true;
 }
 
-/**
- * The skeleton's bones and the plain nodes on the paths between them (a glTF joint that skins
- * nothing is an Object3D, and would otherwise cut the skeleton into separate trees).
- */
+/** A joint definition's vector (an array or an {x, y, z}) times k, as an array (rescale). */
 function scaled(v: Vec3 | undefined, k: number): number[] | undefined {
   if (v === undefined) return undefined;
   const a = v as ArrayLike<number> & { x?: number; y?: number; z?: number };
   return typeof a.x === 'number' ? [a.x * k, a.y! * k, a.z! * k] : [a[0]! * k, a[1]! * k, a[2]! * k];
 }
 
+/**
+ * The skeleton's bones and the plain nodes on the paths between them (a glTF joint that skins
+ * nothing is an Object3D, and would otherwise cut the skeleton into separate trees).
+ */
 function withLinks(bones: readonly Object3D[]): Object3D[] {
   const set = new Set<Object3D>(bones);
   const out = bones.slice();
