@@ -48,7 +48,7 @@ describe('properties', () => {
           const t = world.addTree({ joints, rootPosition: [1, 2, 3] });
           const maxAngle = joints.map((j) => j.maxAngle!);
           const check = (): void => {
-            for (const v of [t.outputRotations, t.tailPositions, t.jointPositions, t.errors, t.rates, t.targetPositions, t.twists]) {
+            for (const v of [t.outputRotations, t.tailPositions, t.jointPositions, t.errors, t.rates, t.targetPositions, t.twists, t.contacts]) {
               if (!finite(v)) throw new Error('a non-finite output');
             }
             const e = t.errors;
@@ -105,7 +105,7 @@ describe('properties', () => {
           shape: c.shape, radius: c.radius, halfLength: c.halfLength, position: c.position, rotation: c.rotation, group: c.group,
         }));
         const check = (): void => {
-          for (const v of [t.outputRotations, t.tailPositions, t.jointPositions, t.errors, t.rates]) {
+          for (const v of [t.outputRotations, t.tailPositions, t.jointPositions, t.errors, t.rates, t.twists, t.contacts]) {
             if (!finite(v)) throw new Error('a non-finite output');
           }
           const e = t.errors;
@@ -125,6 +125,9 @@ describe('properties', () => {
           check();
         }
         for (let s = 0; s < 40; s++) { world.step(1 / 30); check(); }
+        // The forecast from where the colliders hold it: a time, or Infinity while it still moves.
+        const settle = t.settleTime();
+        if (!(settle >= 0)) throw new Error(`settleTime() ${settle}`);
       } finally {
         world.dispose();
       }

@@ -492,16 +492,23 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     expect(seen['0']!.penetrations).toBeGreaterThan(0);
   }, LONG);
 
-  it('mocap: with "body colliders" on the ponytail stays out of the body; off, it swings through it', async () => {
+  it('mocap: with "body colliders" on the ponytail stays out of the body, hit or not; off, it swings through it', async () => {
     // Issue 13, point 5: the toggle changes the penetration count (ponytail mass points inside the
-    // body's fitted capsules, measured by the page), over the same 150 frames of the clip.
-    const seen: Record<string, { contacts: number; penetrations: number }> = {};
+    // body's fitted capsules, measured by the page), over the same 150 frames of the clip, in
+    // which the jumping body is hit in the chest twice.
+    const seen: Record<string, { contacts: number; penetrations: number; hits: number }> = {};
     for (const colliders of ['1', '0']) {
       const { page, logs } = await open(`mocap&colliders=${colliders}`);
+      const first = (await status(page)).frames, hits = (await status(page)).hits;
       await track(page, { contacts: 's.contacts ?? 0', penetrations: 's.penetrations ?? 0' });
-      const s = await frames(page, 150);
+      await frames(page, 30);
+      await clickTarget(page, 'body.chest');
+      await frames(page, 40);
+      await clickTarget(page, 'body.chest');
+      const s = await until(page, '150 frames', (x) => x.frames >= first + 150, 151 * STEP);
       const p = await peaks(page);
-      seen[colliders] = { contacts: p.contacts!, penetrations: p.penetrations! };
+      seen[colliders] = { contacts: p.contacts!, penetrations: p.penetrations!, hits: s.hits - hits };
+      expect(seen[colliders]!.hits).toBeGreaterThanOrEqual(2);
       expect(s.errors).toEqual([]);
       expect(logs).toEqual([]);
       await page.screenshot({ path: join(shots, `mocap-colliders-${colliders}.png`) });

@@ -178,7 +178,7 @@ describe('PendulumRigHelper', () => {
     const helper = new PendulumRigHelper(rig);
     rig.update(1 / 60);
     helper.update();
-    const lines = helper.children.at(-1) as unknown as { geometry: { getAttribute(n: string): { array: Float32Array }; drawRange: { count: number } } };
+    const lines = helper.getObjectByName('colliders') as unknown as { geometry: { getAttribute(n: string): { array: Float32Array }; drawRange: { count: number } } };
     expect(lines.geometry.drawRange.count).toBe(2 * 3 * 24);  // a sphere: 3 circles of 24 segments
     const v = lines.geometry.getAttribute('position').array;
     const centre = new Vector3(0, 0.25, 0).applyMatrix4(bones[1]!.matrixWorld);

@@ -59,9 +59,9 @@ void check_tree(pdl_TreeId t) {
   const float* views[] = {pdl_Tree_GetView(t, PDL_VIEW_OUTPUT_ROTATIONS), pdl_Tree_GetView(t, PDL_VIEW_TAIL_POSITIONS),
                           pdl_Tree_GetView(t, PDL_VIEW_JOINT_POSITIONS), pdl_Tree_GetView(t, PDL_VIEW_ERRORS),
                           pdl_Tree_GetView(t, PDL_VIEW_RATES), pdl_Tree_GetView(t, PDL_VIEW_TARGET_POSITIONS),
-                          pdl_Tree_GetView(t, PDL_VIEW_TWISTS)};
-  const int per[] = {4, 3, 3, 2, 2, 3, 2};
-  for (int v = 0; v < 7; ++v) {
+                          pdl_Tree_GetView(t, PDL_VIEW_TWISTS), pdl_Tree_GetView(t, PDL_VIEW_CONTACTS)};
+  const int per[] = {4, 3, 3, 2, 2, 3, 2, 3};
+  for (int v = 0; v < 8; ++v) {
     if (!views[v]) __builtin_trap();
     for (int32_t i = 0; i < per[v] * n; ++i)
       if (!isfinite(views[v][i])) __builtin_trap();

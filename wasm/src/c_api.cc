@@ -425,7 +425,8 @@ PDL_EXPORT(pdl_Tree_SettleTime) double pdl_Tree_SettleTime(pdl_TreeId id, int32_
   }
   World* w = static_cast<World*>(g_worlds.find(t->world));
   ok();
-  return tree_settle_time(t, w->def, joint);
+  const Contacts env{w->colliders, w->collider_count, id};
+  return tree_settle_time(t, w->def, joint, w->collider_count > 0 ? &env : nullptr);
 }
 
 PDL_EXPORT(pdl_Tree_IsSleeping) int32_t pdl_Tree_IsSleeping(pdl_TreeId id) {

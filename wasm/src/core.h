@@ -105,6 +105,7 @@ struct Tree {
   uint32_t collide_mask;      // the groups some free joint collides with (OR of hot[].mask)
   float min_radius;           // the smallest collision radius of a joint that collides, m
   int32_t contacts;           // joints in contact during the last step (the most at any substep)
+  int32_t touched;            // contact[] holds a push (a later pass or substep found one)
   int32_t twist_pushed;       // take_pushes left twist hits for the next forward pass
   int32_t twisting;           // some twist (or its rate) may be nonzero: the forward pass reads them
   int32_t limited;            // some joint has a swing limit (limit[].limited)
@@ -160,6 +161,7 @@ struct Tree {
   float* joint_pos;         // 3n, m, world
   float* target_pos;        // 3n, m, world: the bar's end on its target direction (on demand:
                             //     tree_targets)
+  float* contact;           // 3n, m, world: the colliders' pushes of the last step, summed
 
   // scratch of the step
   float* lerp_in;           // 4n, animated local rotations between the last frame's and this one's
@@ -232,6 +234,10 @@ void cloth_destroy_world(uint32_t world);
 World* get_world(pdl_WorldId id);
 Tree* get_tree(pdl_TreeId id);
 
+// A tree sleeps when every error is below this (rad) and every rate below it times w0: far
+// below what shows (0.1 mm at the end of a 1 m bar), so snapping to zero is invisible.
+inline constexpr float kSleepAngle = 1e-4f;
+
 // The broad phase of find_contacts (on; tests turn it off to check it changes no contact).
 extern bool g_broad_phase;
 
@@ -271,7 +277,8 @@ void tree_pose(Tree* tree);  // outputs of the current state and animation, with
 void tree_teleport(Tree* tree, const double* position, Q4 rotation);
 void tree_reset(Tree* tree);  // no reaction left: zero errors, rates, twists and pushes; the output is the animation
 void tree_reexpress(Tree* tree, int32_t joint, const pdl_JointParams& next);
-double tree_settle_time(const Tree* tree, const pdl_WorldDef& world_def, int32_t joint);
+// contacts: the world's colliders (null, 0: none), taken to stay where they are now.
+double tree_settle_time(const Tree* tree, const pdl_WorldDef& world_def, int32_t joint, const Contacts* contacts = nullptr);
 // The checksum a snapshot of `total` >= 24 bytes stores at byte 16 (over [0, 16) and [24, total)).
 uint64_t snapshot_checksum(const unsigned char* bytes, size_t total);
 float* tree_view(Tree* tree, int32_t view);

@@ -1,4 +1,4 @@
-// settle.cc: isSettled / settleTime, from the closed-form response of each joint.
+// settle.cc: isSettled / settleTime: the closed-form response of each joint, or a forecast by stepping a copy.
 #include "core.h"
 
 namespace pdl {
@@ -90,11 +90,126 @@ bool finite_state(const Tree* t) {
   return true;
 }
 
+// Whether the tree rests off its targets: gravity, or a collider it may touch.
+bool rests_off_target(const Tree* t, const Contacts* cs) {
+  if (t->heavy) return true;
+  if (!cs) return false;
+  for (int32_t k = 0; k < cs->count; ++k)
+    if ((t->collide_mask >> cs->colliders[k]->def.group) & 1u) return true;
+  return false;
+}
+
+// The largest distance of joint `joint`'s (or every joint's) error and twist from `rest` (3 per
+// joint: a, b, twist).
+float distance_from(const Tree* t, int32_t joint, const float* rest) {
+  float worst = 0.f;
+  const int32_t from = joint < 0 ? 0 : joint, to = joint < 0 ? t->count : joint + 1;
+  for (int32_t i = from; i < to; ++i) {
+    const float da = t->err[2 * i] - rest[3 * i], db = t->err[2 * i + 1] - rest[3 * i + 1];
+    const float m = sqrt_f(da * da + db * db), tw = abs_f(t->twist[2 * i] - rest[3 * i + 2]);
+    if (!(m <= worst)) worst = m;  // (NaN wins)
+    if (!(tw <= worst)) worst = tw;
+  }
+  return worst;
+}
+
+// A tree with gravity or colliders comes to rest where they hold it, not on its targets: the
+// settle time is measured from that rest. A copy is stepped at 1/240 s with no new input (the
+// colliders frozen where they are) until nothing moves (for 0.25 s every error and twist stays
+// within max(kSleepAngle, band / 20) of where it was), which gives the rest; a second copy,
+// stepped as far again, gives the last time it is farther from the rest than the band (tolerance
+// times the peak, at least kSleepAngle). Infinity if it is still moving by more than a quarter of
+// the band after every push, the deadline and four of its longest settling times.
+double rest_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint, const Contacts* cs) {
+  constexpr double kH = 1.0 / 240.0;
+  constexpr int32_t kStill = 60;  // steps: 0.25 s
+  const Wind calm{{0.f, 0.f, 0.f}, 0.0, 0.0, 0.0, 0};
+  pdl_WorldDef calm_def = wd;
+  calm_def.sleep = 0;
+  double span = double(t->deadline);
+  for (int32_t i = 0; i < t->count; ++i) {
+    if (double(t->push_time[i]) > 0.0) span = span > double(t->push_time[i]) + double(t->deadline) ? span : double(t->push_time[i]) + double(t->deadline);
+    const pdl_JointParams& p = t->params[i];
+    if (p.kinematic) continue;
+    const double ts = p.twist_settling_time > p.settling_time ? p.twist_settling_time : p.settling_time;
+    span = span > double(t->deadline) + 4.0 * ts ? span : double(t->deadline) + 4.0 * ts;
+  }
+  int64_t cap = int64_t(span / kH) + kStill + 2;
+  if (cap > 100000) cap = 100000;
+  // Frozen copies of the colliders: where they were at the end of the last step.
+  Collider* frozen = nullptr;
+  Collider** list = nullptr;
+  Contacts still{nullptr, 0, cs ? cs->tree : 0};
+  if (cs && cs->count > 0) {
+    frozen = static_cast<Collider*>(mem_alloc(sizeof(Collider) * size_t(cs->count)));
+    list = static_cast<Collider**>(mem_alloc(sizeof(Collider*) * size_t(cs->count)));
+    if (!frozen || !list) { mem_free(frozen); mem_free(list); return kInf; }
+    for (int32_t k = 0; k < cs->count; ++k) {
+      frozen[k] = *cs->colliders[k];
+      for (int a = 0; a < 3; ++a) frozen[k].from_pos[a] = frozen[k].last_pos[a] = frozen[k].to_pos[a];
+      frozen[k].from_rot = frozen[k].last_rot = frozen[k].to_rot;
+      list[k] = frozen + k;
+    }
+    still = Contacts{list, cs->count, cs->tree};
+  }
+  const Contacts* env = still.count > 0 ? &still : nullptr;
+  const size_t n = size_t(t->count);
+  float* rest = static_cast<float*>(mem_alloc(sizeof(float) * 3 * n));
+  Tree* c = rest ? tree_clone(t) : nullptr;
+  double settle = kInf;
+  if (c) {
+    // 1. To rest: windows of kStill steps, until one stays within max(kSleepAngle, band / 20)
+    // of its first state (a contact's creep below the colliders' slop stays, at fine steps).
+    int64_t k = 0;
+    bool rested = false;
+    float spread = kInf;  // of the last whole window
+    while (k < cap && !rested) {
+      for (size_t i = 0; i < n; ++i) { rest[3 * i] = c->err[2 * i]; rest[3 * i + 1] = c->err[2 * i + 1]; rest[3 * i + 2] = c->twist[2 * i]; }
+      float moved = 0.f;
+      for (int32_t s = 0; s < kStill; ++s, ++k) {
+        tree_step(c, calm_def, float(kH), 1, calm, 0.0, env);
+        const float d = distance_from(c, -1, rest);
+        if (!(d <= moved)) moved = d;
+      }
+      spread = moved;
+      const float lim = float(wd.tolerance) * c->peak / 20.f;
+      rested = !tree_has_pushes(c) && spread <= (lim > kSleepAngle ? lim : kSleepAngle);
+    }
+    // Still moving at the cap: taken as at rest only if it moves well within the band.
+    if (!rested && spread <= float(wd.tolerance) * c->peak / 4.f && !tree_has_pushes(c)) rested = true;
+    if (rested && finite_state(c)) {
+      for (size_t i = 0; i < n; ++i) { rest[3 * i] = c->err[2 * i]; rest[3 * i + 1] = c->err[2 * i + 1]; rest[3 * i + 2] = c->twist[2 * i]; }
+      double band = wd.tolerance * double(c->peak);
+      if (band < double(kSleepAngle)) band = double(kSleepAngle);
+      tree_destroy(c);
+      // 2. The last time it is out of the band about the rest.
+      c = tree_clone(t);
+      if (c) {
+        int64_t last = distance_from(c, joint, rest) > band ? 0 : -1;
+        for (int64_t s = 0; s < k; ++s) {
+          tree_step(c, calm_def, float(kH), 1, calm, 0.0, env);
+          if (!(double(distance_from(c, joint, rest)) <= band)) last = s + 1;
+        }
+        settle = last < 0 ? 0.0 : double(last) * kH;
+      }
+    }
+  }
+  tree_destroy(c);
+  mem_free(rest);
+  mem_free(frozen);
+  mem_free(list);
+  return settle;
+}
+
 }  // namespace
 
-double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint) {
+double tree_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint, const Contacts* cs) {
   if (!finite_state(t)) return kInf;  // a broken state never settles (nor reports it has)
   const bool push_pending = tree_has_pushes(t);
+  if (rests_off_target(t, cs)) {
+    if (!t->awake && !push_pending) return 0.0;  // asleep: at rest (gravity never sleeps)
+    return rest_settle_time(t, wd, joint, cs);
+  }
   if (wd.coupling == PDL_COUPLING_JOINT || (!push_pending && !any_driven(t))) {
     if (push_pending) return kInf;  // a push is still to come
     return free_settle_time(t, joint, wd.tolerance * double(t->peak));

@@ -17,8 +17,8 @@
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
 //   per tree: 112 bytes of scalars (root and previous root transforms, iterations, aggregate,
 //     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (184), w0 (8)
-//     and 47 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
-//     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1).
+//     and 50 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
+//     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1, contact 3).
 //   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
 //     f64 radius, half length, position[3], rotation[4] (as last set), the world position at the
 //     end of the last step[3]; f32 that rotation[4]; i32 fresh; u32 0.
@@ -63,6 +63,7 @@ constexpr FloatArray kArrays[] = {
     {&Tree::local_in, 4, kAny},      {&Tree::local_out, 4, kFinite},  {&Tree::tail_pos, 3, kValue},
     {&Tree::joint_pos, 3, kValue},   {&Tree::target_pos, 3, kValue},  {&Tree::anim_rot, 4, kRotation},
     {&Tree::dev_rot, 4, kRotation},  {&Tree::twist, 2, kValue},      {&Tree::twist_left, 1, kValue},
+    {&Tree::contact, 3, kValue},
 };
 constexpr size_t floats_per_joint() {
   size_t n = 0;
@@ -70,7 +71,7 @@ constexpr size_t floats_per_joint() {
   return n;
 }
 constexpr size_t kFloatsPerJoint = floats_per_joint();
-static_assert(kFloatsPerJoint == 47, "the layout in the comment above");
+static_assert(kFloatsPerJoint == 50, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
 static_assert(sizeof(pdl_JointParams) == 184, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
@@ -480,6 +481,7 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     t->pose_valid = 0;  // the step's scratch (dev_pos) is not in the snapshot
     t->twisting = 1;    // (its twists are read again; the next forward pass knows whether any is left)
     t->pushing = 1;     // (recomputed by the next step from push_left)
+    t->touched = 1;     // (the contacts view is the snapshot's until the next step)
     // The parameters and w0 (checked: what tree_set_params would compute); the transition
     // caches are rebuilt by the next step.
     memcpy(t->params, r.take(sizeof(pdl_JointParams) * n), sizeof(pdl_JointParams) * n);

@@ -113,9 +113,6 @@ __attribute__((noinline)) ErrorRate limit_swing(const JointLimit& prm, Q4 dp, Q4
 constexpr float kFlush = 1e-30f;
 inline float flush(float x) { return (x < kFlush && x > -kFlush) ? 0.f : x; }
 
-// A tree sleeps when every error is below this (rad) and every rate below it times w0: far
-// below what shows (0.1 mm at the end of a 1 m bar), so snapping to zero is invisible.
-constexpr float kSleepAngle = 1e-4f;
 
 // The shortest substep over which father pursuit is spread as a drift, s.
 constexpr float kMinDriftStep = 1e-9f;
@@ -460,6 +457,26 @@ bool take_pushes(Tree* t, float h) {
   return any || twisted;
 }
 
+// Whether a turn `spin` (a rotation vector) of a bar r is across it: its part along r is under
+// 1e-4 of it, or under 1e-6 rad (rounding: for a pull on the bar's axis, and in the direction of
+// tiny turns, which rotation_between takes from the cross product of nearly parallel vectors).
+inline bool own_only_axis(V3 spin, V3 r) {
+  const float along = dot(spin, r), r2 = dot(r, r);
+  return along * along <= 1e-8f * dot(spin, spin) * r2 || along * along <= 1e-12f * r2;
+}
+
+// Son pursuit's twist: the part of joint i's turn `spin` about its bar r, a jump of its twist in
+// the next forward pass (as a twist push; within its range there). (Out of line: rare.)
+__attribute__((noinline)) void twist_pull(Tree* t, int32_t i, V3 spin, V3 r) {
+  const float r2 = dot(r, r);
+  if (!(r2 > 0.f) || t->hot[i].kinematic) return;
+  if (!t->twist_pushed) {  // the first twist of this pass: the others are none
+    memset(t->twist_hit, 0, sizeof(float) * size_t(t->count));
+    t->twist_pushed = 1;
+  }
+  t->twist_hit[i] += dot(spin, r) / sqrt_f(r2);
+}
+
 // 2. Son pursuit. hits[i]: the displacement of joint i's own mass point (3n), or null.
 // Returns whether anything was pulled.
 bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits, bool contact = false) {
@@ -494,6 +511,11 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits, bool cont
     // The parent moves rigidly: turned about its anchor, then dragged (FABRIK). For a single push
     // this puts the mass point exactly at B3 = B1 + delta, where the forward pass holds it.
     vstore(t->mass + 3 * i, add(add(anchor, drag), rotate_by(spin, sub(m, anchor))));
+    // The turn's part about the bar's own axis leaves the mass point where it is: it is the
+    // twist (a pull on a child attached off the axis, a shoulder on the chest, turns the bar
+    // about it). A push's own spin, and a pull on the axis, are across it (only rounding is
+    // along it, below 1e-4 of the turn). A contact does not twist.
+    if (!contact && !own_only_axis(spin, sub(m, anchor))) twist_pull(t, i, spin, sub(m, anchor));
     t->pulled[i] = 1;
     any = true;
     const int32_t p = t->parent[i];
@@ -993,6 +1015,10 @@ void move_root(Tree* t, const double* position, Q4 rotation) {
 void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const Wind& wind, double t0,
                const Contacts* contacts) {
   t->integrated = 0;
+  if (t->contacts != 0 || t->touched) {
+    memset(t->contact, 0, sizeof(float) * 3 * size_t(t->count));  // (a view: zero where none)
+    t->touched = 0;
+  }
   t->contacts = 0;
   if (t->count <= 0) return;  // (never: trees have at least one joint)
   if (t->fresh) {
@@ -1106,6 +1132,8 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
         const int32_t found = find_contacts(t, *contacts, s, substeps, pass == 0 ? start : nullptr, t->hit, &deepest);
         if (pass == 0 && found > t->contacts) t->contacts = found;
         if (found == 0 || (pass > 0 && deepest < kPassDepth)) break;
+        for (int32_t i = 0; i < 3 * t->count; ++i) t->contact[i] += t->hit[i];
+        t->touched = 1;
         take_contacts(t, wd, h, last, air, input);
       }
     }
@@ -1135,6 +1163,7 @@ void tree_reset(Tree* t) {
   memset(t->push_time, 0, n);
   memset(t->push_left, 0, 3 * n);
   memset(t->hit, 0, 3 * n);
+  memset(t->contact, 0, 3 * n);
   t->pushing = t->twist_pushed = t->twisting = 0;
   t->peak = 0.f;
   t->quiet = t->deadline;  // nothing is driven any more
@@ -1146,10 +1175,11 @@ void tree_reset(Tree* t) {
 
 namespace {
 
-// Gives joint j the error that keeps its bar's world direction (as of the last step) in the
-// target frame of `space`, or zero when kinematic; updates its deviated rotation. Returns
-// whether that rotation changed (then its 'parent'-space children must follow).
-bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double max_angle) {
+// Gives joint j the error and twist that keep its deviated frame (as of the last step: its bar's
+// world direction and its turn about it) in the target frame of `space`, or zero when kinematic;
+// updates its deviated rotation. Only maxAngle and the twist's range (`twist_range`) can move it.
+// Returns whether that rotation changed (then its 'parent'-space children must follow).
+bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double max_angle, const double* twist_range) {
   const int32_t p = t->parent[j];
   const Q4 q = qnormalize(qload(t->local_in + 4 * j));
   const Q4 dp = p >= 0 ? qload(t->dev_rot + 4 * p) : t->root_rotation;
@@ -1157,21 +1187,33 @@ bool reexpress_joint(Tree* t, int32_t j, int32_t space, bool kinematic, double m
   const float* axes = t->axes + 9 * j;
   float* e = t->err + 2 * j;
   float* v = t->rate + 2 * j;
+  float* w = t->twist + 2 * j;
   t->drv[2 * j] = t->drv[2 * j + 1] = t->drv_rate[2 * j] = t->drv_rate[2 * j + 1] = 0.f;  // all its own now
-  t->twist[2 * j] = t->twist[2 * j + 1] = 0.f;  // (the twist is not carried into the new frame)
   if (kinematic) {
-    e[0] = e[1] = v[0] = v[1] = 0.f;
+    e[0] = e[1] = v[0] = v[1] = w[0] = w[1] = 0.f;
   } else {
-    const V3 bar = qrot(qload(t->dev_rot + 4 * j), vload(axes + 3));  // world direction, kept
+    const Q4 d = qload(t->dev_rot + 4 * j);
+    const V3 bar = qrot(d, vload(axes + 3));  // world direction, kept
     const V3 bf = qrot(qconj(f), bar);
     swing_error(V3{dot(bf, vload(axes)), dot(bf, vload(axes + 3)), dot(bf, vload(axes + 6))}, &e[0], &e[1]);
     clamp_swing(float(max_angle), &e[0], &e[1], &v[0], &v[1]);
+    // The rest of the frame's turn, (F swing)^-1 D, is about the bar: the twist (its rate kept).
+    const Q4 s = e[0] == 0.f && e[1] == 0.f ? qidentity() : joint_swing(axes, e[0], e[1]).local;
+    Q4 r = qmul(qconj(qmul(f, s)), d);
+    if (r.w < 0.f) r = Q4{-r.x, -r.y, -r.z, -r.w};
+    const float along = r.x * axes[3] + r.y * axes[4] + r.z * axes[5];
+    double tw = 2.0 * atan2_d(double(along), double(r.w));
+    if (abs_d(tw) < 1e-6) tw = 0.0;  // rounding (a frame the two spaces share but for the swing)
+    if (tw < twist_range[0]) tw = twist_range[0];
+    if (tw > twist_range[1]) tw = twist_range[1];
+    w[0] = flush(float(tw));
+    if (w[0] != 0.f || w[1] != 0.f) t->twisting = 1;
   }
-  const bool zero = e[0] == 0.f && e[1] == 0.f;
-  const Q4 dev = zero ? f : qmul(f, joint_swing(axes, e[0], e[1]).local);
+  const bool zero = e[0] == 0.f && e[1] == 0.f && w[0] == 0.f;
+  const Q4 dev = zero ? f : qmul(f, joint_local(axes, e[0], e[1], w[0]));
   const bool changed = !same4(&dev.x, t->dev_rot + 4 * j);
   qstore(t->dev_rot + 4 * j, dev);
-  if (!zero) t->awake = 1;
+  if (!zero || w[1] != 0.f) t->awake = 1;
   return changed;
 }
 
@@ -1193,16 +1235,16 @@ void tree_reexpress(Tree* t, int32_t i, const pdl_JointParams& next) {
                              qnormalize(qload(t->local_in + 4 * i)));
     if (same4(&f_parent.x, t->anim_rot + 4 * i)) return;
   }
-  // Without a twist degree of freedom the new frame can keep the bar's direction but not its
-  // twist about the bar; so the 'parent'-space joints riding on it are re-expressed in turn,
-  // keeping every bar direction (children attached off the bar's axis may still shift).
+  // The new frame keeps the joint's deviated frame, bar and twist, up to rounding and to maxAngle
+  // and the twist's range; where those moved it, the 'parent'-space joints riding on it are
+  // re-expressed in turn, keeping theirs.
   memset(t->changed, 0, size_t(uint32_t(t->count)));
-  t->changed[i] = reexpress_joint(t, i, next.target_space, next.kinematic != 0, next.max_angle) ? 1 : 0;
+  t->changed[i] = reexpress_joint(t, i, next.target_space, next.kinematic != 0, next.max_angle, next.limit_twist) ? 1 : 0;
   for (int32_t c = i + 1; c < t->count; ++c) {
     const int32_t p = t->parent[c];
     const pdl_JointParams& prm = t->params[c];
     if (p < 0 || !t->changed[p] || prm.target_space != PDL_SPACE_PARENT || prm.kinematic) continue;
-    t->changed[c] = reexpress_joint(t, c, PDL_SPACE_PARENT, false, prm.max_angle) ? 1 : 0;
+    t->changed[c] = reexpress_joint(t, c, PDL_SPACE_PARENT, false, prm.max_angle, prm.limit_twist) ? 1 : 0;
   }
 }
 

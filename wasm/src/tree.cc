@@ -58,6 +58,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->tail_pos, 3 * n);
   c.take(t->joint_pos, 3 * n);
   c.take(t->target_pos, 3 * n);
+  c.take(t->contact, 3 * n);
   c.take(t->lerp_in, 4 * n);
   c.take(t->anim_rot, 4 * n);
   c.take(t->pre_rot, 4 * n);
@@ -237,6 +238,7 @@ float* tree_view(Tree* t, int32_t view) {
     case PDL_VIEW_RATES: return t->rate;
     case PDL_VIEW_TARGET_POSITIONS: return t->target_pos;
     case PDL_VIEW_TWISTS: return t->twist;
+    case PDL_VIEW_CONTACTS: return t->contact;
     default: return nullptr;
   }
 }

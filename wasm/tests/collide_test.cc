@@ -101,6 +101,59 @@ TEST(Collide, ARopeAgainstASphereRestsOnItsSurfaceWithoutJitter) {
   // The rope was pushed aside: its lowest mass point is off the vertical.
   const float* tails = pdl_Tree_GetView(t.id(), PDL_VIEW_TAIL_POSITIONS);
   EXPECT_LT(tails[3 * (n - 1)], -0.05f);
+  // The contacts view: a push out of the sphere on the joints that touch it, zero on the others.
+  const float* contact = pdl_Tree_GetView(t.id(), PDL_VIEW_CONTACTS);
+  int touching = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec push = at(contact, i), out = at(tails, i) - Vec{0.06, -0.55, 0.0};
+    if (norm(push) == 0) continue;
+    ++touching;
+    EXPECT_GT(dot(push, out), 0.5 * norm(push) * norm(out)) << "joint " << i;  // outward
+  }
+  std::printf("the contacts view: %d joints pushed out (the stats: %d)\n", touching, stats[5]);
+  EXPECT_GE(touching, stats[5]);
+  EXPECT_GT(touching, 0);
+  // At rest on the sphere, held off its targets: settled (measured from that rest, not from them).
+  EXPECT_EQ(pdl_Tree_SettleTime(t.id(), -1), 0.0);
+}
+
+// settleTime() of a tree that colliders hold off its targets forecasts when it settles where they
+// hold it: a rope lying on a sphere, hit, within two frames of the settle measured from the frames
+// (the last time any joint is farther than 5% of the peak error from where it comes to rest).
+TEST(Collide, SettleTimeMeasuresFromWhereTheCollidersHoldIt) {
+  for (double zeta : {0.3, 1.0}) {
+    pendula::World world;
+    const int n = 10;
+    const std::vector<pdl_JointDef> joints = rope(n, 0.1, 0.01, zeta);
+    pendula::Tree t = world.add_tree(joints.data(), n);
+    const pdl_ColliderDef d = sphere(0.06, -0.55, 0.0, 0.15);
+    ASSERT_NE(pdl_World_AddCollider(world.id(), &d), 0u);
+    double peak = 0;
+    auto largest = [&] {
+      for (int i = 0; i < n; ++i) peak = std::fmax(peak, std::hypot(double(t.errors()[2 * i]), double(t.errors()[2 * i + 1])));
+    };
+    for (int f = 0; f < 300; ++f) { world.step(1.0 / 60); largest(); }
+    ASSERT_EQ(t.perturb(6, -0.08, 0.0, 0.06), PDL_OK);  // along the sphere and across
+    const double forecast = pdl_Tree_SettleTime(t.id(), -1);
+    std::vector<std::vector<float>> frames;
+    for (int f = 0; f < 600; ++f) {
+      world.step(1.0 / 60);
+      largest();
+      frames.emplace_back(t.errors().data, t.errors().data + 2 * n);
+    }
+    const std::vector<float>& rest = frames.back();
+    double last = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+      double far = 0;
+      for (int i = 0; i < n; ++i)
+        far = std::fmax(far, std::hypot(double(frames[f][2 * i] - rest[2 * i]), double(frames[f][2 * i + 1] - rest[2 * i + 1])));
+      if (far > 0.05 * peak) last = double(f + 1) / 60;
+    }
+    std::printf("zeta %.1f, a rope on a sphere hit: settleTime() %.4f s, settled (from its rest) at %.4f s\n", zeta, forecast, last);
+    EXPECT_GT(last, 0.1);
+    EXPECT_NEAR(forecast, last, 2.0 / 60);
+    EXPECT_EQ(pdl_Tree_SettleTime(t.id(), -1), 0.0);
+  }
 }
 
 TEST(Collide, ACapsuleSweepingThroughARopeAt6MetresASecondDoesNotTunnel) {

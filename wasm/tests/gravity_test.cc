@@ -108,4 +108,33 @@ TEST(Gravity, BadValuesAreRefusedAndChangeNothing) {
   EXPECT_LT(pdltest::swing_angle(t), 1e-3);
 }
 
+// settleTime() measures from where gravity holds the bar, not from its target: 0 at that rest,
+// and after a push the settle measured from the frames, within two frames.
+TEST(Gravity, SettleTimeMeasuresFromTheRestGravityGives) {
+  pendula::World world;
+  pdl_JointDef j = pdltest::pendulum(0.5, 0.4);
+  j.params.gravity[0] = 2.0;
+  pendula::Tree t = world.add_tree(&j, 1);
+  for (int f = 0; f < 180; ++f) world.step(1.0 / 60);
+  EXPECT_GT(std::fabs(double(t.errors()[0])) + std::fabs(double(t.errors()[1])), 0.005);  // off its target
+  EXPECT_EQ(pdl_Tree_SettleTime(t.id(), -1), 0.0);
+  ASSERT_EQ(t.perturb(0, 0.0, 0.0, 0.1), PDL_OK);
+  const double forecast = pdl_Tree_SettleTime(t.id(), -1);
+  std::vector<float> frames;
+  double peak = 0;
+  for (int f = 0; f < 300; ++f) {
+    world.step(1.0 / 60);
+    frames.push_back(t.errors()[0]);
+    frames.push_back(t.errors()[1]);
+    peak = std::fmax(peak, std::hypot(double(t.errors()[0]), double(t.errors()[1])));
+  }
+  const double ra = frames[frames.size() - 2], rb = frames.back();
+  double last = 0;
+  for (size_t f = 0; f < frames.size() / 2; ++f)
+    if (std::hypot(frames[2 * f] - ra, frames[2 * f + 1] - rb) > 0.05 * peak) last = double(f + 1) / 60;
+  std::printf("gravity 2 m/s^2 across the bar, pushed: settleTime() %.4f s, settled (from its rest) at %.4f s\n", forecast, last);
+  EXPECT_NEAR(forecast, last, 2.0 / 60);
+  EXPECT_EQ(pdl_Tree_SettleTime(t.id(), -1), 0.0);
+}
+
 }  // namespace

@@ -91,7 +91,8 @@ struct Scene {
   void hash(uint32_t& h) const {
     std::vector<pdl_TreeId> all = {body, rope};
     all.insert(all.end(), chains.begin(), chains.end());
-    const int per[] = {4, 4, 3, 3, 2, 2, 3, 2};
+    const int per[] = {4, 4, 3, 3, 2, 2, 3, 2, 3};
+    static_assert(sizeof(per) / sizeof(per[0]) == PDL_VIEW_COUNT_, "a size for every view");
     for (pdl_TreeId t : all) {
       const int32_t n = pdl_Tree_JointCount(t);
       for (int v = 0; v < PDL_VIEW_COUNT_; ++v) add(h, pdl_Tree_GetView(t, v), per[v] * n);
@@ -245,12 +246,12 @@ TEST(Snapshot, SizesAndHeader) {
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 380);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 392);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 380);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 392);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);

@@ -95,6 +95,104 @@ TEST(Twist, TheRangeStopsItAndBadInputIsRefused) {
   EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_TWIST_SETTLING_TIME);
 }
 
+// Son pursuit twists: a pull on a child attached off its parent's bar axis turns the parent about
+// it (a push along an arm held forward twists the torso), mirror for mirror; a pull on the axis
+// (a chain) twists nothing, bit for bit; the twist settles on its own time.
+struct Torso {
+  pendula::World world;
+  pendula::Tree tree;
+};
+Torso torso(bool twist_free, bool on_axis = false) {
+  Torso t;
+  std::vector<pdl_JointDef> j(3);
+  j[0] = pdltest::pendulum(0.5, 0.6);  // the torso: its bar hangs along -Y, 0.5 m
+  for (int k = 1; k <= 2; ++k) {       // two arms held forward (+Z), 0.3 m, at the shoulders
+    j[k] = pdltest::pendulum(0.5, 0.6, 0.3);
+    j[k].parent = 0;
+    j[k].offset[0] = on_axis ? 0.0 : (k == 1 ? 0.2 : -0.2);
+    j[k].offset[1] = -0.5;
+    j[k].tail[1] = 0.0;
+    j[k].tail[2] = 0.3;
+  }
+  if (!twist_free) j[0].params.limit_twist[0] = j[0].params.limit_twist[1] = 0.0;
+  t.tree = t.world.add_tree(j.data(), 3);
+  return t;
+}
+
+TEST(Twist, APullOffTheAxisTwistsTheParent) {
+  double peak[2] = {0, 0}, reach[2] = {0, 0};
+  for (int arm = 1; arm <= 2; ++arm) {
+    Torso t = torso(true);
+    ASSERT_EQ(pdl_World_Step(t.world.id(), 1.0 / 60), PDL_OK);
+    t.tree.perturb(arm, 0.0, 0.0, 0.1);  // along the arm
+    double last = 0;
+    for (int k = 1; k <= 120; ++k) {
+      ASSERT_EQ(pdl_World_Step(t.world.id(), 1.0 / 60), PDL_OK);
+      const double tw = twist(t.tree, 0);
+      if (std::fabs(tw) > std::fabs(peak[arm - 1])) peak[arm - 1] = tw;
+      if (std::fabs(tw) > 0.05 * std::fabs(peak[arm - 1])) last = k / 60.0;
+      if (k == 1) reach[arm - 1] = double(pdl_Tree_GetView(t.tree.id(), PDL_VIEW_JOINT_POSITIONS)[3 * arm + 2]);
+    }
+    std::printf("a 0.1 m pull along the %s arm twists the torso %.4f rad, within 5%% of it from %.4f s; the shoulder moves %.4f m forward\n",
+                arm == 1 ? "right" : "left", peak[arm - 1], last, reach[arm - 1]);
+    EXPECT_GT(std::fabs(peak[arm - 1]), 0.05);
+    EXPECT_LE(last, 0.5 + 1.0 / 60);
+    EXPECT_EQ(pdl_Tree_IsSleeping(t.tree.id()), 1);
+  }
+  EXPECT_NEAR(peak[0], -peak[1], 1e-6);  // mirror for mirror
+  EXPECT_NEAR(reach[0], reach[1], 1e-6);
+  // With its twist held (limitTwist [0, 0]) the torso only leans: the shoulder follows less of
+  // the arm's 0.1 m.
+  Torso held = torso(false);
+  ASSERT_EQ(pdl_World_Step(held.world.id(), 1.0 / 60), PDL_OK);
+  held.tree.perturb(1, 0.0, 0.0, 0.1);
+  ASSERT_EQ(pdl_World_Step(held.world.id(), 1.0 / 60), PDL_OK);
+  const double held_reach = double(pdl_Tree_GetView(held.tree.id(), PDL_VIEW_JOINT_POSITIONS)[5]);
+  std::printf("held: the shoulder moves %.4f m forward\n", held_reach);
+  EXPECT_EQ(twist(held.tree, 0), 0.0);
+  EXPECT_GT(reach[0], 0.095);
+  EXPECT_LT(held_reach, 0.09);
+  // On the axis: no twist at all, ever.
+  Torso chain = torso(true, true);
+  ASSERT_EQ(pdl_World_Step(chain.world.id(), 1.0 / 60), PDL_OK);
+  chain.tree.perturb(1, 0.03, 0.0, 0.1);
+  for (int k = 0; k < 60; ++k) {
+    ASSERT_EQ(pdl_World_Step(chain.world.id(), 1.0 / 60), PDL_OK);
+    for (int j = 0; j < 3; ++j) ASSERT_EQ(twist(chain.tree, j), 0.0) << "joint " << j << ", step " << k;
+  }
+}
+
+// A change of target space keeps a twisted joint's frame: its off-axis child does not jump.
+TEST(Twist, AChangeOfTargetSpaceKeepsTheTwist) {
+  pendula::World world;
+  std::vector<pdl_JointDef> j(3);
+  j[0] = pdltest::pendulum(0.5, 0.4);
+  j[1] = pdltest::pendulum(0.5, 0.4, 0.4);
+  j[1].parent = 0;
+  j[1].offset[1] = -0.5;
+  j[2] = pdltest::pendulum(0.5, 0.4, 0.2);
+  j[2].parent = 1;
+  j[2].offset[0] = 0.15;  // off joint 1's bar
+  j[2].offset[1] = -0.4;
+  pendula::Tree t = world.add_tree(j.data(), 3);
+  t.perturb(0, 0.1, 0.0, 0.05);
+  ASSERT_EQ(pdl_Tree_PerturbTwist(t.id(), 1, 0.6, 0.0), PDL_OK);
+  for (int k = 0; k < 6; ++k) world.step(1.0 / 60);
+  const float* anchors = pdl_Tree_GetView(t.id(), PDL_VIEW_JOINT_POSITIONS);
+  const float* tails = pdl_Tree_GetView(t.id(), PDL_VIEW_TAIL_POSITIONS);
+  const std::vector<float> a0(anchors, anchors + 9), b0(tails, tails + 9);
+  const double tw0 = twist(t, 1);
+  pdl_JointParams p = t.params(1);
+  p.target_space = PDL_SPACE_PARENT;
+  ASSERT_EQ(t.set_params(1, p), PDL_OK);
+  world.step(1e-6);
+  double moved = 0;
+  for (int k = 0; k < 9; ++k) moved = std::fmax(moved, std::fmax(std::fabs(anchors[k] - a0[k]), std::fabs(tails[k] - b0[k])));
+  std::printf("'world' -> 'parent' under a swinging parent, twist %.4f -> %.4f rad: the points move %.2g m\n", tw0, twist(t, 1), moved);
+  EXPECT_GT(std::fabs(tw0), 0.1);
+  EXPECT_LT(moved, 1e-5);
+}
+
 TEST(Twist, SettleTimeForecastsAPendingTwist) {
   pendula::World world;
   pdl_JointDef j = pdltest::pendulum(0.5, 0.6);

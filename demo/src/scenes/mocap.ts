@@ -37,7 +37,7 @@ const mocap: SceneDef = {
   name: 'mocap',
   title: 'mocap',
   hint: 'CMU 01_01 on a capsule body with a ponytail. Click the body to hit it while it plays, or drag across it to swipe it; "body colliders" keeps the ponytail out of it (drag to orbit).',
-  legend: "green: their response, grey-blue: the animation's targets, red: the hit",
+  legend: "green: their response, grey-blue: the animation's targets, magenta: the ponytail's contacts with the body (along each normal), red: the hit",
   controls: ['settlingTime', 'dampingRatio', 'inertia', 'targetSpace', 'integrator', 'settling', 'hitStrength', 'hitDuration', 'hitDirection', 'helpers', 'timeScale'],
   defaults: { settlingTime: 0.6, dampingRatio: 0.35, hitStrength: 0.3 },
   stage: { camera: [0, 1.3, 5.2], target: [0, 1.05, 0] },
@@ -123,7 +123,18 @@ const mocap: SceneDef = {
         return n;
       };
       const helper = new PendulumRigHelper(rig, { barColor: 0x33dd66, targetColor: 0x7da2e8, hitScale: 2 });
-      stage.scene.add(helper);
+      // The ponytail's own: its contacts with the body show as magenta ticks along their normals.
+      const tailHelper = new PendulumRigHelper(ponytail, { barColor: 0x33dd66, targetColor: 0x7da2e8, contactLength: 0.12 });
+      stage.scene.add(helper, tailHelper);
+      // Ponytail joints the body pushed out during the last step (its trees' contacts view).
+      const touching = (): number => {
+        let n = 0;
+        for (const t of ponytail.trees) {
+          const c = t.contacts;
+          for (let j = 0; j < t.jointCount; j++) if (c[3 * j] !== 0 || c[3 * j + 1] !== 0 || c[3 * j + 2] !== 0) n++;
+        }
+        return n;
+      };
       const mixer = new AnimationMixer(body);
       mixer.clipAction(bvh.clip).play();
       mixer.update(0);
@@ -152,24 +163,25 @@ const mocap: SceneDef = {
           ponytail.apply();
         },
         updateStatus() {
-          status.contacts = world.stats().contacts;
+          status.contacts = touching();
           status.penetrations = penetrations();
         },
         draw(dt) {
-          helper.update();
+          if (helper.visible) { helper.update(); tailHelper.update(); }
           followed.setFromMatrixPosition(hips.matrixWorld);
           offset.set(followed.x - stage.controls.target.x, 0, followed.z - stage.controls.target.z);
           stage.pan(offset.multiplyScalar(Math.min(1, FOLLOW * dt)));
         },
         setHelpers(visible) {
-          helper.visible = visible;
+          helper.visible = tailHelper.visible = visible;
         },
         dispose() {
           rigs = [];
           mixer.stopAllAction();
           collide = null;
-          stage.scene.remove(holder, helper);
+          stage.scene.remove(holder, helper, tailHelper);
           helper.dispose();
+          tailHelper.dispose();
           rig.dispose();
           ponytail.dispose();
           body.geometry.dispose();

@@ -57,7 +57,7 @@ export interface PendulaStatus {
   parts?: Record<string, { turn: number; pinned: boolean }>;
   /** The cloth scene: the largest relative edge stretch of the sheet now (0.02 = 2%). */
   stretch?: number;
-  /** The ropes and mocap scenes: joints in contact with a collider during the last step. */
+  /** Ropes: joints in contact with a collider during the last step; mocap: ponytail joints the body pushed out then. */
   contacts?: number;
   /** Ropes: strand segments inside the ball now; mocap: ponytail mass points inside the body (0 with colliders on). */
   penetrations?: number;

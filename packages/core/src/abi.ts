@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 11;
+export const ABI_VERSION = 12;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -44,6 +44,7 @@ export enum View {
   Rates = 5,
   TargetPositions = 6,
   Twists = 7,
+  Contacts = 8,
 }
 
 /** Byte layouts, checked against `pdl_SizeOf` at load. */

@@ -418,7 +418,7 @@ export class Tree {
     const buffer = heap.memoryBuffer;
     if (buffer !== this.buffer) {
       const n = this.jointCount;
-      const per = [4, 4, 3, 3, 2, 2, 3, 2];
+      const per = [4, 4, 3, 3, 2, 2, 3, 2, 3];  // floats per joint, by View
       this.views = per.map((k, v) => new Float32Array(buffer, heap.exports.pdl_Tree_GetView(id, v), k * n));
       this.buffer = buffer;
     }
@@ -442,6 +442,12 @@ export class Tree {
   get rates(): Float32Array { return this.view(View.Rates); }
   /** Out: the twist about each bar's axis (rad) and its rate (rad/s), 2 per joint. */
   get twists(): Float32Array { return this.view(View.Twists); }
+  /**
+   * Out: how far the colliders pushed each joint's mass point (or bar) out of them during the last
+   * step, m, world, 3 per joint, summed over its substeps: zero where it touched none. Its
+   * direction is the contact's normal at the mass point (`tailPositions`).
+   */
+  get contacts(): Float32Array { return this.view(View.Contacts); }
   /**
    * Out: where each mass point would be on its target direction (zero error), from the deviated
    * anchor, m, 3 per joint: the paper's figure 3b draws these against `tailPositions`. Computed

@@ -17,7 +17,17 @@ export interface PendulumRigHelperOptions {
   hitScale?: number;
   /** Colour of the rig's colliders (`rig.addCollider`), drawn as wire circles. @default 0x33cc66 */
   colliderColor?: number;
+  /**
+   * Colour of the contacts: a tick from each mass point that a collider pushed during the last step,
+   * along the contact's normal. @default 0xff33ff
+   */
+  contactColor?: number;
+  /** Length of the contact ticks, world units. @default 0.04 * rig.size */
+  contactLength?: number;
 }
+
+/** A twist drawn, rad: smaller ones do not show. */
+const TWIST_SHOWN = 0.01;
 
 const SEGMENTS = 24;  // per circle
 /** Line vertices of one collider's wire: 3 circles per sphere (2 spheres and 4 lines: a capsule; a square and its normal: a plane). */
@@ -39,6 +49,8 @@ const _b = /*@__PURE__*/ new Vector3();
 const _t = /*@__PURE__*/ new Quaternion();
 
 const _origin = /*@__PURE__*/ new Vector3();
+const _mid = /*@__PURE__*/ new Vector3();
+const _axis = /*@__PURE__*/ new Vector3();
 
 /** Writes x at out[k..k+3), returns k + 3. */
 function put(out: Float32Array, k: number, x: Vector3): number {
@@ -65,7 +77,10 @@ const _dir = /*@__PURE__*/ new Vector3();
 
 /**
  * Draws a rig's pendulums as the paper's figure 3b: each bar from its anchor to its mass point,
- * each target direction from the same anchor, the mass points, and the last hit as an arrow.
+ * each target direction from the same anchor, the mass points, and the last hit as an arrow; also
+ * the rig's colliders, the contacts of the last step (a tick along each contact's normal) and each
+ * twisted bar's turn (two ticks across the bar at its middle: the untwisted one in the target
+ * colour, the twisted one in the bar colour).
  * Positions are world space: add the helper to the scene itself (not under a moved object).
  * Like three's `SkeletonHelper` it follows the rig by itself: the render's
  * `scene.updateMatrixWorld()` redraws it from the rig's current pendulums.
@@ -77,7 +92,11 @@ export class PendulumRigHelper extends Object3D {
   private readonly masses: Points;
   private readonly arrow: ArrowHelper;
   private readonly hitScale: number;
+  private readonly contactLength: number;
   private readonly colliderLines: LineSegments;
+  private readonly contactLines: LineSegments;
+  private readonly twistLines: LineSegments;   // the twisted ticks
+  private readonly untwistLines: LineSegments; // the untwisted ones
   private wired = -1;  // colliders the wire geometry was made for
 
   constructor(rig: PendulumRig, options: PendulumRigHelperOptions = {}) {
@@ -86,9 +105,10 @@ export class PendulumRigHelper extends Object3D {
     this.name = 'PendulumRigHelper';
     this.matrixAutoUpdate = false;
     const P = 'PendulumRigHelper: ';
-    checkOptionsObject(options, ['barColor', 'targetColor', 'hitColor', 'hitScale', 'colliderColor'], P);
-    for (const key of ['barColor', 'targetColor', 'hitColor', 'colliderColor'] as const) numberOption(options[key], 0, P, key, { min: 0, max: 0xffffff, integer: true });
+    checkOptionsObject(options, ['barColor', 'targetColor', 'hitColor', 'hitScale', 'colliderColor', 'contactColor', 'contactLength'], P);
+    for (const key of ['barColor', 'targetColor', 'hitColor', 'colliderColor', 'contactColor'] as const) numberOption(options[key], 0, P, key, { min: 0, max: 0xffffff, integer: true });
     this.hitScale = numberOption(options.hitScale, 1, P, 'hitScale', { min: 0, max: 1e6 });
+    this.contactLength = numberOption(options.contactLength, 0.04 * rig.size, P, 'contactLength', { min: 0, max: 1e6 });
     const n = rig.bones.length;
     const line = (color: number): LineSegments => {
       const geometry = new BufferGeometry();
@@ -110,7 +130,19 @@ export class PendulumRigHelper extends Object3D {
     this.arrow = new ArrowHelper(new Vector3(0, 1, 0), new Vector3(), 1, new Color(options.hitColor ?? 0xff3333).getHex());
     this.arrow.visible = false;
     this.colliderLines = line(options.colliderColor ?? 0x33cc66);
-    this.add(this.targets, this.bars, this.masses, this.arrow, this.colliderLines);
+    this.contactLines = line(options.contactColor ?? 0xff33ff);
+    this.twistLines = line(options.barColor ?? 0xffaa00);
+    this.untwistLines = line(options.targetColor ?? 0x5599ff);
+    // (Named, for users and tests that read one: helper.getObjectByName('contacts').)
+    this.targets.name = 'targets';
+    this.bars.name = 'bars';
+    this.masses.name = 'masses';
+    this.arrow.name = 'hit';
+    this.colliderLines.name = 'colliders';
+    this.contactLines.name = 'contacts';
+    this.twistLines.name = 'twists';
+    this.untwistLines.name = 'untwisted';
+    this.add(this.targets, this.bars, this.masses, this.arrow, this.colliderLines, this.contactLines, this.twistLines, this.untwistLines);
     this.update();
   }
 
@@ -131,21 +163,40 @@ export class PendulumRigHelper extends Object3D {
     const bars = this.bars.geometry.getAttribute('position') as BufferAttribute;
     const targets = this.targets.geometry.getAttribute('position') as BufferAttribute;
     const masses = this.masses.geometry.getAttribute('position') as BufferAttribute;
+    const contacts = this.contactLines.geometry.getAttribute('position') as BufferAttribute;
+    const twisted = this.twistLines.geometry.getAttribute('position') as BufferAttribute;
+    const untwisted = this.untwistLines.geometry.getAttribute('position') as BufferAttribute;
     const b = bars.array as Float32Array, g = targets.array as Float32Array, m = masses.array as Float32Array;
-    let at = 0;
+    const ct = contacts.array as Float32Array, tw = twisted.array as Float32Array, uw = untwisted.array as Float32Array;
+    const tick = this.contactLength;
+    let at = 0, nc = 0, nt = 0;
     const trees = this.rig.trees;
     for (let t = 0; t < trees.length; t++) {
       const tree = trees[t]!;
       const joint = tree.jointPositions, tail = tree.tailPositions, aim = tree.targetPositions;
+      const pushed = tree.contacts, turns = tree.twists;
       for (let j = 0; j < tree.jointCount; j++, at++) {
         for (let c = 0; c < 3; c++) {
           b[6 * at + c] = g[6 * at + c] = joint[3 * j + c]!;
           b[6 * at + 3 + c] = m[3 * at + c] = tail[3 * j + c]!;
           g[6 * at + 3 + c] = aim[3 * j + c]!;
         }
+        const px = pushed[3 * j]!, py = pushed[3 * j + 1]!, pz = pushed[3 * j + 2]!;
+        const p2 = px * px + py * py + pz * pz;
+        if (p2 > 0) {  // pushed out along the normal: a tick from the mass point
+          _a.set(tail[3 * j]!, tail[3 * j + 1]!, tail[3 * j + 2]!);
+          nc = put(ct, nc, _a);
+          nc = put(ct, nc, _a.addScaledVector(_b.set(px, py, pz), tick / Math.sqrt(p2)));
+        }
+        const angle = turns[2 * j]!;
+        if (Math.abs(angle) > TWIST_SHOWN) nt = this.drawTwist(tw, uw, nt, at, joint, tail, j, angle);
       }
     }
+    this.contactLines.geometry.setDrawRange(0, nc / 3);
+    this.twistLines.geometry.setDrawRange(0, nt / 3);
+    this.untwistLines.geometry.setDrawRange(0, nt / 3);
     bars.needsUpdate = targets.needsUpdate = masses.needsUpdate = true;
+    contacts.needsUpdate = twisted.needsUpdate = untwisted.needsUpdate = true;
     this.drawColliders();
     const hit = this.rig.lastHit;
     this.arrow.visible = hit !== null && hit.strength > 0;
@@ -160,6 +211,31 @@ export class PendulumRigHelper extends Object3D {
       this.arrow.setLength(length, 0.25 * length, 0.12 * length);
       this.arrow.updateMatrix();
     }
+  }
+
+  /**
+   * Joint j's twist: from the middle of its bar, a tick along its bone's X axis (across the bar:
+   * it turns with the twist) and the same tick turned back by the twist. Writes at k of both.
+   */
+  private drawTwist(tw: Float32Array, uw: Float32Array, k: number, at: number, joint: Float32Array, tail: Float32Array, j: number, angle: number): number {
+    _mid.set(joint[3 * j]!, joint[3 * j + 1]!, joint[3 * j + 2]!);
+    _axis.set(tail[3 * j]!, tail[3 * j + 1]!, tail[3 * j + 2]!).sub(_mid);
+    const length = _axis.length();
+    if (!(length > 0)) return k;
+    _axis.multiplyScalar(1 / length);
+    _mid.addScaledVector(_axis, 0.5 * length);
+    const bone = this.rig.bones[at]!;
+    bone.updateWorldMatrix(true, false);
+    _u.setFromMatrixColumn(bone.matrixWorld, 0);
+    _u.addScaledVector(_axis, -_u.dot(_axis));  // across the bar
+    if (!(_u.lengthSq() > 1e-12)) _u.setFromMatrixColumn(bone.matrixWorld, 2).addScaledVector(_axis, -_u.dot(_axis));
+    if (!(_u.lengthSq() > 1e-12)) return k;
+    _u.normalize().multiplyScalar(0.35 * length);
+    put(tw, k, _mid);
+    put(tw, k + 3, _a.copy(_mid).add(_u));
+    put(uw, k, _mid);
+    put(uw, k + 3, _a.copy(_mid).add(_u.applyQuaternion(_t.setFromAxisAngle(_axis, -angle))));
+    return k + 6;
   }
 
   /** The rig's colliders as wire circles, where their bones are now (allocates only when colliders are added). */
@@ -217,7 +293,7 @@ export class PendulumRigHelper extends Object3D {
 
   /** Frees the geometries and materials. */
   override dispose(): void {
-    for (const o of [this.bars, this.targets, this.masses, this.colliderLines]) {
+    for (const o of [this.bars, this.targets, this.masses, this.colliderLines, this.contactLines, this.twistLines, this.untwistLines]) {
       o.geometry.dispose();
       (o.material as LineBasicMaterial).dispose();
     }

@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 11
+#define PDL_ABI_VERSION 12
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -425,6 +425,9 @@ typedef enum pdl_View {
                                     direction (zero error), from the deviated anchor, m, world;
                                     filled on demand by pdl_Tree_UpdateTargets (debug drawing) */
   PDL_VIEW_TWISTS = 7,           /* out, 2 per joint: the twist about the bar's axis, rad, and its rate, rad/s */
+  PDL_VIEW_CONTACTS = 8,         /* out, 3 per joint: how far the colliders pushed its mass point or bar
+                                    out during the last step (summed over its substeps), m, world;
+                                    zero where it touched none (a restored tree: until it steps) */
   PDL_VIEW_COUNT_
 } pdl_View;
 float* pdl_Tree_GetView(pdl_TreeId tree, int32_t view); /* null for an invalid id or view */
