@@ -198,6 +198,7 @@ bool collides(const Tree* t, const Collider& c) { return (t->collide_mask >> c.d
 }  // namespace
 
 bool g_broad_phase = true;
+bool g_contact_subset = true;
 
 int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const float* start, float* hits, float* deepest) {
   // start null: a later pass over the same substep: the mass points are where the last pass left

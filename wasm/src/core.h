@@ -181,6 +181,7 @@ struct Tree {
                             //     jump), 2 inertia holds its mass off the pre-pose (a drift)
   uint8_t* changed;         // n, the forward pass moved the joint's frame (D or A)
   uint8_t* deviated;        // n, D_i differs from W_i (some error on the way from the root)
+  uint8_t* reach;           // n, a contact pass re-poses the joint (take_contacts' scratch)
 };
 
 // The world's wind, ready for the step.
@@ -240,6 +241,9 @@ inline constexpr float kSleepAngle = 1e-4f;
 
 // The broad phase of find_contacts (on; tests turn it off to check it changes no contact).
 extern bool g_broad_phase;
+// A contact pass re-poses only the joints a contact moved and what hangs below them (on; tests
+// turn it off to check it changes no output).
+extern bool g_contact_subset;
 
 // Builds the tree's storage from validated defs (null when out of memory).
 Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count);

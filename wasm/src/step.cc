@@ -570,9 +570,12 @@ __attribute__((noinline)) float step_twist(Tree* t, int32_t i, float h, bool adv
 
 // kExtras: the tree has swing limits or twists (compiled out of the common instantiation: even a
 // cold call in this loop cost 13% of the octopus's step).
+// only (or null: every joint): the joints to pass over; the others keep their frames, mass
+// points, state and outputs as they are, which is what the pass would give them when neither
+// they nor an ancestor moved (a contact pass: only what the contacts moved).
 template <bool kExtras>
 void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
-                       const float* input, const float* fade) {
+                       const float* input, const float* fade, const uint8_t* only) {
   const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
   const bool coupled = wd.coupling == PDL_COUPLING_TREE;
   const int32_t n = t->count;
@@ -582,8 +585,9 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
   const bool drift = advance && h > kMinDriftStep;
   const float inv_h = drift ? 1.f / h : 0.f;
   const bool twisting = kExtras && (t->twisting || t->twist_pushed);
-  bool any_twist = false;
+  bool any_twist = only != nullptr;  // (a part of the tree: the others may twist)
   for (int32_t i = 0; i < n; ++i) {
+    if (only && !only[i]) continue;
     const int32_t p = t->parent[i];
     const JointHot& prm = t->hot[i];
     const float* in = input + 4 * i;
@@ -775,9 +779,9 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
 }
 
 void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
-                  const float* input, const float* fade) {
-  if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade);
-  else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade);
+                  const float* input, const float* fade, const uint8_t* only = nullptr) {
+  if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade, only);
+  else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade, only);
 }
 
 // The positions that pushes aim at (iterations > 1): the mass point plus the push.
@@ -984,7 +988,19 @@ void take_contacts(Tree* t, const pdl_WorldDef& wd, float h, bool last, V3 air, 
   adopt_pose(t);
   memset(t->changed, 0, size_t(uint32_t(n)));
   backward_pass(t, wd, t->hit, true);
-  forward_pass(t, wd, h, false, last, air, input, kNoFade);
+  // Only what the contacts moved (son pursuit stops at joints that collide with nothing: the body
+  // under a strand of hair) and what hangs below it is posed again: the rest is as it was. (Not
+  // with limits: their soft edge brakes in every pass.)
+  const uint8_t* only = nullptr;
+  if (g_contact_subset && !t->limited) {
+    uint8_t* reach = t->reach;
+    for (int32_t i = 0; i < n; ++i) {
+      const int32_t p = t->parent[i];
+      reach[i] = (t->pulled[i] != 0 || (p >= 0 && reach[p] != 0)) ? 1 : 0;
+    }
+    only = reach;
+  }
+  forward_pass(t, wd, h, false, last, air, input, kNoFade, only);
   for (int32_t i = 0; i < n; ++i) {
     const float* hit = t->hit + 3 * i;
     if (hit[0] == 0.f && hit[1] == 0.f && hit[2] == 0.f) continue;

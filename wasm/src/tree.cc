@@ -74,6 +74,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->pulled, n);
   c.take(t->changed, n);
   c.take(t->deviated, n);
+  c.take(t->reach, n);
 }
 
 size_t block_bytes(int32_t count) {

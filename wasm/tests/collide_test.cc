@@ -436,17 +436,47 @@ TEST(Collide, SnapshotsHoldTheColliders) {
 }  // namespace
 
 // The broad phase (a box around each tree against each collider's reach) only skips colliders
-// that no joint's own test would pass: twin worlds, one stepped with it and one without, stay
-// bit for bit equal through a crowd of ropes swinging through each other's riding spheres and
-// past moving world spheres and capsules, near and far, with many contacts.
-TEST(Collide, TheBroadPhaseChangesNoContact) {
+// that no joint's own test would pass, and a contact pass that re-poses only what the contacts
+// moved (and what hangs below) gives what a pass over the whole tree gives: twin worlds, one
+// stepped with the shortcut and one without, stay bit for bit equal through a crowd of ropes
+// swinging through each other's riding spheres and past moving world spheres and capsules, near
+// and far, with many contacts, and a figure whose strands lie on a sphere riding on its body
+// (which collides with nothing, as an avatar's does).
+void twins_stay_equal(bool* hook, const char* what) {
   struct Scene {
     pendula::World world;
     std::vector<pendula::Tree> ropes;
     std::vector<pdl_ColliderId> moving;
+    pendula::Tree figure;
   };
+  // The figure: a swaying body of 4 joints (mask 0) and two strands of 6 from its top, over a
+  // sphere riding on it.
+  std::vector<pdl_JointDef> figure(16);
+  for (int j = 0; j < 4; ++j) {
+    figure[size_t(j)] = pdltest::pendulum(0.5, 0.4, 0.15);
+    figure[size_t(j)].parent = j - 1;
+    figure[size_t(j)].tail[1] = 0.15;
+    figure[size_t(j)].offset[1] = j ? 0.15 : 0.0;
+    figure[size_t(j)].params.collision_mask = 0;
+  }
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 6; ++j) {
+      pdl_JointDef& d = figure[size_t(4 + 6 * k + j)];
+      d = pdltest::pendulum(0.4, 0.3, 0.06);
+      d.parent = j ? 4 + 6 * k + j - 1 : 3;
+      d.offset[0] = j ? 0.0 : (k ? -0.03 : 0.03);
+      d.offset[1] = j ? -0.06 : 0.15;
+      d.params.collision_radius = 0.005;
+      d.params.inertia = 1.0;
+    }
   const int kRopes = 12, kJoints = 8;
   auto build = [&](Scene& s) {
+    const double where[3] = {-1.0, 0.0, 0.0};
+    s.figure = s.world.add_tree(figure.data(), 16, where);
+    pdl_ColliderDef head = sphere(0.0, 0.05, 0.04, 0.06);  // under the strands' roots: they lie on it
+    head.tree = s.figure.id();
+    head.joint = 3;
+    ASSERT_NE(pdl_World_AddCollider(s.world.id(), &head), 0u);
     const std::vector<pdl_JointDef> joints = rope(kJoints, 0.1, 0.01, 0.3, 0.6);
     for (int i = 0; i < kRopes; ++i) {
       const double at[3] = {0.12 * i, 0.0, 0.05 * (i % 3)};
@@ -467,10 +497,16 @@ TEST(Collide, TheBroadPhaseChangesNoContact) {
   Scene with, without;
   build(with);
   build(without);
-  int32_t contacts = 0;
+  int32_t contacts = 0, figure_contacts = 0;
   for (int step = 0; step < 600; ++step) {
     const double t = step / 60.0;
     for (Scene* s : {&with, &without}) {
+      {
+        const double p[3] = {-1.0 + 0.2 * std::sin(2.3 * t), 0.05 * std::sin(4.1 * t), 0.0};
+        const double q[4] = {std::sin(0.3 * std::sin(1.7 * t)), 0, 0, std::cos(0.3 * std::sin(1.7 * t))};
+        ASSERT_EQ(s->figure.set_root_transform(p, q), PDL_OK);
+        if (step % 90 == 10) ASSERT_EQ(s->figure.perturb(9, 0.03, 0.0, 0.02), PDL_OK);  // a strand, hit
+      }
       for (int i = 0; i < kRopes; ++i) {  // each rope's anchor sways, out of phase
         const double p[3] = {0.12 * i + 0.25 * std::sin(2.1 * t + i), 0.05 * std::sin(3.3 * t), 0.05 * (i % 3)};
         const double q[4] = {0, std::sin(0.2 * std::sin(t + i)), 0, std::cos(0.2 * std::sin(t + i))};
@@ -481,10 +517,10 @@ TEST(Collide, TheBroadPhaseChangesNoContact) {
         const double q[4] = {std::sin(0.5 * t), 0, 0, std::cos(0.5 * t)};
         ASSERT_EQ(pdl_Collider_SetTransform(s->moving[k], p, q), PDL_OK);
       }
-      pdl::g_broad_phase = s == &with;
+      *hook = s == &with;
       ASSERT_EQ(pdl_World_Step(s->world.id(), 1.0 / 60), PDL_OK);
     }
-    pdl::g_broad_phase = true;
+    *hook = true;
     int32_t stats[6];
     ASSERT_EQ(pdl_World_GetStats(with.world.id(), stats), PDL_OK);
     contacts += stats[5];
@@ -492,7 +528,19 @@ TEST(Collide, TheBroadPhaseChangesNoContact) {
       const pendula::FloatSpan a = with.ropes[size_t(i)].tail_positions(), b = without.ropes[size_t(i)].tail_positions();
       for (int32_t c = 0; c < 3 * kJoints; ++c) ASSERT_EQ(a[c], b[c]) << "step " << step << ", rope " << i;
     }
+    const pendula::FloatSpan a = with.figure.output_rotations(), b = without.figure.output_rotations();
+    for (int32_t c = 0; c < 4 * 16; ++c) ASSERT_EQ(a[c], b[c]) << "step " << step << ", the figure";
+    const pendula::FloatSpan e = with.figure.errors(), f = without.figure.errors();
+    for (int32_t c = 0; c < 2 * 16; ++c) ASSERT_EQ(e[c], f[c]) << "step " << step << ", the figure";
+    const float* touch = pdl_Tree_GetView(with.figure.id(), PDL_VIEW_CONTACTS);
+    bool any = false;
+    for (int j = 4; j < 16; ++j) any = any || touch[3 * j] != 0.f || touch[3 * j + 1] != 0.f || touch[3 * j + 2] != 0.f;
+    figure_contacts += any ? 1 : 0;
   }
-  std::printf("broad phase: 600 steps, %d joint contacts, twins identical\n", int(contacts));
+  std::printf("%s: 600 steps, %d joint contacts (the figure's strands touch in %d steps), twins identical\n", what, int(contacts), figure_contacts);
   EXPECT_GT(contacts, 600);
+  EXPECT_GT(figure_contacts, 100);
 }
+
+TEST(Collide, TheBroadPhaseChangesNoContact) { twins_stay_equal(&pdl::g_broad_phase, "broad phase"); }
+TEST(Collide, ContactPassesOverWhatMovedChangeNothing) { twins_stay_equal(&pdl::g_contact_subset, "contact subset"); }
