@@ -18,6 +18,7 @@ export interface StrandOptions {
   gravityDir?: number[];
   hitRadius?: number;
   horizontal?: boolean;    // the strand points along +X instead of hanging along -Y
+  center?: boolean;        // the spring's center is the root node (its tails move in its space)
 }
 
 export function strandJSON(o: StrandOptions = {}): Record<string, any> {
@@ -48,7 +49,7 @@ export function strandJSON(o: StrandOptions = {}): Record<string, any> {
             extensions: { VRMC_springBone_extended_collider: { specVersion: '1.0', shape: { plane: { offset: [0, -1, 0], normal: [0, 1, 0] } } } } },
         ],
         colliderGroups: [{ name: 'ball', colliders: [0, 1] }, { name: 'floor', colliders: [2] }],
-        springs: [{ name: 'strand', joints: Array.from({ length: n + 1 }, (_, i) => joint(i)), colliderGroups: [0, 1] }],
+        springs: [{ name: 'strand', joints: Array.from({ length: n + 1 }, (_, i) => joint(i)), colliderGroups: [0, 1], ...(o.center ? { center: 0 } : {}) }],
       },
     },
   };

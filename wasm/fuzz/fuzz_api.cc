@@ -156,10 +156,11 @@ void run(Input& in) {
       case 7: {
         for (int c = 0; c < 7; ++c) v[c] = in.number();
         if (in.byte() & 1) { v[3] = v[4] = v[5] = 0.0; v[6] = 1.0; }
-        const uint8_t how = in.byte() % 3;  // move the root, teleport it, or end every reaction
+        const uint8_t how = in.byte() % 4;  // move the root, teleport it, end every reaction, or move the inertial frame
         if (how == 0) pdl_Tree_SetRootTransform(trees[in.small(kTrees)], v, v + 3);
         else if (how == 1) pdl_Tree_Teleport(trees[in.small(kTrees)], v, v + 3);
-        else pdl_Tree_Reset(trees[in.small(kTrees)]);
+        else if (how == 2) pdl_Tree_Reset(trees[in.small(kTrees)]);
+        else pdl_Tree_SetInertialFrame(trees[in.small(kTrees)], v, v + 3, in.byte() & 1);
         break;
       }
       case 8: {  // write animated rotations, anything at all (the core must cope)

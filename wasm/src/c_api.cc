@@ -342,6 +342,22 @@ pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId id, const double* position, cons
   return ok();
 }
 
+PDL_EXPORT(pdl_Tree_SetInertialFrame)
+pdl_Status pdl_Tree_SetInertialFrame(pdl_TreeId id, const double* position, const double* rotation, int32_t teleport) {
+  Tree* t = get_tree(id);
+  if (!t) return PDL_ERR_INVALID_HANDLE;
+  pdl_Status s;
+  if ((s = check_vector(position, 3, PDL_FIELD_POSITION, -1, kLengthLimit))) return s;
+  if ((s = check_rotation(rotation, PDL_FIELD_ROTATION, -1))) return s;
+  for (int c = 0; c < 3; ++c) t->frame_position[c] = position[c];
+  t->frame_rotation = to_rotation(rotation);
+  if (teleport) {
+    for (int c = 0; c < 3; ++c) t->prev_frame_position[c] = t->frame_position[c];
+    t->prev_frame_rotation = t->frame_rotation;
+  }
+  return ok();
+}
+
 PDL_EXPORT(pdl_Tree_Perturb)
 pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displacement, double duration) {
   Tree* t = get_tree(id);

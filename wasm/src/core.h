@@ -88,6 +88,10 @@ struct Tree {
   Q4 root_rotation;
   double prev_root_position[3];  // at the last step: the inertia memory is relative to it
   Q4 prev_root_rotation;
+  double frame_position[3];   // m, world: the inertial frame of this frame (pdl_Tree_SetInertialFrame)
+  Q4 frame_rotation;
+  double prev_frame_position[3];  // at the last step: inertia holds the mass points still in it
+  Q4 prev_frame_rotation;
   int32_t iterations;         // -1: the world's
   int32_t aggregate;          // -1: the world's
   int32_t awake;              // 0 while sleeping: the output is the animation

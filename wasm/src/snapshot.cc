@@ -15,8 +15,8 @@
 //     32 pdl_WorldDef (48)  80 f64 time  88 f32 wind direction[3]  100 u32 wind seed
 //     104 f64 wind strength, gustiness, gust frequency  128 i32 stats[6]
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
-//   per tree: 112 bytes of scalars (root and previous root transforms, iterations, aggregate,
-//     awake, integrated, peak, quiet, fresh), then per joint, array by array: params (184), w0 (8)
+//   per tree: 192 bytes of scalars (root and previous root transforms, iterations, aggregate,
+//     awake, integrated, peak, quiet, fresh, the inertial frame and its previous), then per joint, array by array: params (184), w0 (8)
 //     and 50 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
 //     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1, contact 3).
 //   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
@@ -36,7 +36,7 @@ namespace {
 constexpr uint32_t kMagic = 0x534c4450u;  // "PDLS" in memory order
 constexpr size_t kHeaderBytes = 152;
 constexpr size_t kDirectoryBytes = 16;   // per tree
-constexpr size_t kTreeScalarBytes = 112;
+constexpr size_t kTreeScalarBytes = 192;
 constexpr size_t kColliderBytes = 136;
 constexpr int32_t kMaxTrees = 0xffff;     // ids hold 16-bit indices
 
@@ -184,6 +184,8 @@ struct TreeScalars {
   float peak, quiet;
   int32_t fresh;
   uint32_t reserved;
+  double frame_position[3], prev_frame_position[3];
+  Q4 frame_rotation, prev_frame_rotation;
 };
 
 TreeScalars read_scalars(Reader& r) {
@@ -200,6 +202,10 @@ TreeScalars read_scalars(Reader& r) {
   s.quiet = r.get<float>();
   s.fresh = r.get<int32_t>();
   s.reserved = r.get<uint32_t>();
+  for (double& v : s.frame_position) v = r.get<double>();
+  for (double& v : s.prev_frame_position) v = r.get<double>();
+  s.frame_rotation = r.get<Q4>();
+  s.prev_frame_rotation = r.get<Q4>();
   return s;
 }
 
@@ -291,7 +297,8 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
         !rotation_ok(s.prev_root_rotation) || !(s.iterations == -1 || (s.iterations >= 1 && s.iterations <= 16)) ||
         s.aggregate < -1 || s.aggregate > PDL_AGGREGATE_WEIGHT || (s.awake != 0 && s.awake != 1) ||
         s.integrated < 0 || !(s.peak >= 0.f && s.peak <= 4.f) || !(s.quiet >= 0.f && s.quiet <= 1e3f) ||
-        (s.fresh != 0 && s.fresh != 1))
+        (s.fresh != 0 && s.fresh != 1) || !values_ok(s.frame_position, 3, kLengthLimit) ||
+        !values_ok(s.prev_frame_position, 3, kLengthLimit) || !rotation_ok(s.frame_rotation) || !rotation_ok(s.prev_frame_rotation))
       return bad_state(k, -1);
     const unsigned char* params = r.take(sizeof(pdl_JointParams) * size_t(n));
     const unsigned char* w0s = r.take(sizeof(double) * size_t(n));
@@ -421,6 +428,10 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
     o.put(t->quiet);
     o.put(t->fresh);
     o.put(uint32_t(0));
+    for (double v : t->frame_position) o.put(v);
+    for (double v : t->prev_frame_position) o.put(v);
+    o.put(t->frame_rotation);
+    o.put(t->prev_frame_rotation);
     o.raw(t->params, sizeof(pdl_JointParams) * n);
     o.raw(t->w0, sizeof(double) * n);
     for (const FloatArray& a : kArrays) o.raw(t->*a.member, sizeof(float) * size_t(a.per_joint) * n);
@@ -478,6 +489,12 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     t->peak = s.peak;
     t->quiet = s.quiet;
     t->fresh = s.fresh;
+    for (int c = 0; c < 3; ++c) {
+      t->frame_position[c] = s.frame_position[c];
+      t->prev_frame_position[c] = s.prev_frame_position[c];
+    }
+    t->frame_rotation = s.frame_rotation;
+    t->prev_frame_rotation = s.prev_frame_rotation;
     t->pose_valid = 0;  // the step's scratch (dev_pos) is not in the snapshot
     t->twisting = 1;    // (its twists are read again; the next forward pass knows whether any is left)
     t->pushing = 1;     // (recomputed by the next step from push_left)

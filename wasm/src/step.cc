@@ -855,6 +855,35 @@ void remember_input(Tree* t) {
   memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
 }
 
+// Whether the inertial frame moved since the last step.
+bool frame_moved(const Tree* t) {
+  for (int c = 0; c < 3; ++c)
+    if (t->frame_position[c] != t->prev_frame_position[c]) return true;
+  return memcmp(&t->frame_rotation, &t->prev_frame_rotation, sizeof(Q4)) != 0;
+}
+
+// The inertial frame of this step becomes the previous one.
+void remember_frame(Tree* t) {
+  for (int c = 0; c < 3; ++c) t->prev_frame_position[c] = t->frame_position[c];
+  t->prev_frame_rotation = t->frame_rotation;
+}
+
+// The inertial frame goes from (p0, q0) to (p1, q1): each mass point inertia holds keeps its
+// place in it (the memory, relative to the root position, moves with the frame).
+void carry_memory(Tree* t, const double* p0, Q4 q0, const double* p1, Q4 q1) {
+  const Q4 r = qmul(q1, qconj(q0));
+  const double* root = t->root_position;
+  for (int32_t i = 0; i < t->count; ++i) {
+    if (!t->hot[i].holds) continue;
+    float* m = t->memory + 3 * i;
+    const V3 x = qrot(r, V3{float(double(m[0]) + root[0] - p0[0]), float(double(m[1]) + root[1] - p0[1]),
+                            float(double(m[2]) + root[2] - p0[2])});
+    m[0] = float(double(x.x) + p1[0] - root[0]);
+    m[1] = float(double(x.y) + p1[1] - root[1]);
+    m[2] = float(double(x.z) + p1[2] - root[2]);
+  }
+}
+
 // The inertia memory is relative to the root position of the last step: follow the root.
 void follow_root(Tree* t) {
   shift_memory(t, t->prev_root_position, t->root_position);
@@ -1041,21 +1070,25 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     // The first step takes its own pose (this animation, this root) as the previous one, so that
     // inertia reacts to motion, not to the pose the tree was created in.
     remember_input(t);
+    remember_frame(t);
     tree_pose(t);
     t->fresh = 0;
   }
+  // The inertial frame's motion is not felt: it carries the held mass points with it.
+  const bool frame_move = t->has_inertia && frame_moved(t);
   if (!t->awake) {
-    if (tree_has_pushes(t) || wind.strength > 0.0 || t->heavy || (t->has_inertia && root_or_animation_moved(t))) t->awake = 1;
+    if (tree_has_pushes(t) || wind.strength > 0.0 || t->heavy || (t->has_inertia && root_or_animation_moved(t)) || frame_move) t->awake = 1;
     // A collider may touch it: one that moved, or any while the tree's animation or root moves.
     if (contacts && (root_or_animation_moved(t) || colliders_moved(t, *contacts))) t->awake = 1;
     if (!t->awake) {  // asleep: the output is the animation, nothing is integrated
+      remember_frame(t);
       if (!root_or_animation_moved(t)) return;  // and it is already there: no work at all
       follow_root(t);
       pose_at_rest(t);
       return;
     }
   }
-  const bool moved_input = root_or_animation_moved(t);
+  const bool moved_input = root_or_animation_moved(t) || frame_move;
   // Unchanged animation and root (a still character, a settling cloth, later substeps): the
   // last pose is the pre-pose.
   const bool same_input = t->pose_valid && !moved_input;
@@ -1066,11 +1099,15 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
   double from_position[3], to_position[3];
   const Q4 from_rotation = t->prev_root_rotation, to_rotation = t->root_rotation;
   for (int c = 0; c < 3; ++c) { from_position[c] = t->prev_root_position[c]; to_position[c] = t->root_position[c]; }
+  // Where the inertial frame is, as the substeps go (its motion is spread as the root's is).
+  double frame_at[3] = {t->prev_frame_position[0], t->prev_frame_position[1], t->prev_frame_position[2]};
+  Q4 frame_rot = t->prev_frame_rotation;
   if (lerp) {
     for (int c = 0; c < 3; ++c) t->root_position[c] = from_position[c];  // (the memory is relative to it)
     t->root_rotation = from_rotation;
   } else {
     follow_root(t);
+    if (frame_move) carry_memory(t, frame_at, frame_rot, t->frame_position, t->frame_rotation);
   }
   const int32_t iterations = tree_iterations(t, wd);
   for (int32_t s = 0; s < substeps; ++s) {
@@ -1079,11 +1116,20 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     if (lerp) {
       if (last) {
         move_root(t, to_position, to_rotation);
+        if (frame_move) carry_memory(t, frame_at, frame_rot, t->frame_position, t->frame_rotation);
       } else {
         const float k = float(s + 1) / float(substeps);
         double at[3];
         for (int c = 0; c < 3; ++c) at[c] = from_position[c] + (to_position[c] - from_position[c]) * double(k);
         move_root(t, at, qblend(from_rotation, to_rotation, k));
+        if (frame_move) {
+          double next[3];
+          for (int c = 0; c < 3; ++c) next[c] = t->prev_frame_position[c] + (t->frame_position[c] - t->prev_frame_position[c]) * double(k);
+          const Q4 next_rot = qblend(t->prev_frame_rotation, t->frame_rotation, k);
+          carry_memory(t, frame_at, frame_rot, next, next_rot);
+          for (int c = 0; c < 3; ++c) frame_at[c] = next[c];
+          frame_rot = next_rot;
+        }
         for (int32_t i = 0; i < t->count; ++i)
           qstore(t->lerp_in + 4 * i, qblend(qload(t->last_input + 4 * i), qload(t->local_in + 4 * i), k));
         input = t->lerp_in;
@@ -1156,6 +1202,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     t->pose_valid = 1;
   }
   if (lerp) remember_input(t);
+  remember_frame(t);
   if (wd.sleep && wind.strength == 0.0 && !t->heavy && t->contacts == 0 && try_sleep(t)) pose_at_rest(t);
 }
 
@@ -1164,6 +1211,7 @@ void tree_teleport(Tree* t, const double* position, Q4 rotation) {
   // posing there makes it the inertia memory, exactly (so nothing reacts).
   for (int c = 0; c < 3; ++c) t->root_position[c] = t->prev_root_position[c] = position[c];
   t->root_rotation = t->prev_root_rotation = rotation;
+  remember_frame(t);  // (the inertial frame's move since the last step is not felt either)
   tree_pose(t);
 }
 

@@ -105,6 +105,7 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
   Tree* t = tree_alloc(count, nullptr);
   if (!t) return nullptr;
   t->root_rotation = qidentity();
+  t->frame_rotation = t->prev_frame_rotation = qidentity();
   t->iterations = -1;
   t->aggregate = -1;
   t->awake = 1;

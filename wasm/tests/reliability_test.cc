@@ -209,9 +209,9 @@ TEST(Reliability, AHugeRestoredDrivenPartStaysFinite) {
   }
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(world.id())));
   ASSERT_EQ(pdl_World_Snapshot(world.id(), b.data(), int32_t(b.size())), PDL_OK);
-  // The tree's floats follow its 112 bytes of scalars, 3 params (184) and 3 w0 (8): err (2n),
+  // The tree's floats follow its 192 bytes of scalars, 3 params (184) and 3 w0 (8): err (2n),
   // rate (2n), then drv (2n). Joint 2's second component:
-  const size_t n = 3, floats = 152 + 16 + 112 + n * 192;
+  const size_t n = 3, floats = 152 + 16 + 192 + n * 192;
   const float huge = 8600.f;  // puts the drag's start at 50 rad, as in the fuzzer's input
   std::memcpy(b.data() + floats + 4 * (4 * n + 2 * 2 + 1), &huge, 4);
   const uint64_t sum = pdl::snapshot_checksum(b.data(), b.size());

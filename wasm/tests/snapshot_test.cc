@@ -246,12 +246,12 @@ TEST(Snapshot, SizesAndHeader) {
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 112 + 54 * 392);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 192 + 54 * 392);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 112) + 1520 * 392);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 192) + 1520 * 392);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);
@@ -335,7 +335,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   }
   // Forged with a matching checksum: values no step produces.
   b = good;
-  const size_t params = kHeader + 16 * 7 + 112;  // the first tree's first joint's params
+  const size_t params = kHeader + 16 * 7 + 192;  // the first tree's first joint's params
   const double nan = NAN;
   std::memcpy(b.data() + params + 8, &nan, 8);  // damping ratio
   forge_checksum(b);
@@ -400,7 +400,7 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
   forged(tree0, &far, 8, "a root 2e6 m away");
   forged(tree0 + 24, &far, 8, "a previous root 2e6 m away");
   const size_t joints = 54;  // the first tree's (Scene(def, true): the skeleton first)
-  const size_t floats = tree0 + 112 + joints * (184 + 8);
+  const size_t floats = tree0 + 192 + joints * (184 + 8);
   const float push = 2e6f;
   forged(floats + 4 * joints * (2 + 2 + 2 + 2), &push, 4, "a push under way of 2e6 m");
   // The good one still restores.

@@ -191,6 +191,97 @@ TEST(Trees, InertiaTrailsAMovingRoot) {
   }
 }
 
+// The inertial frame (a VRM spring's `center`): inertia holds the mass points still in it, so a
+// frame that moves and turns with the root drags nothing, at any frame rate, while the same motion
+// in the world makes the chain trail; another frame's motion is felt relative to it; snapshots
+// hold it; bad frames are refused and change nothing.
+TEST(Trees, AnInertialFrameCarriesTheHeldMassPoints) {
+  for (double hz : {30.0, 60.0, 144.0}) {
+    double most[2] = {0, 0};
+    for (int framed = 0; framed < 2; ++framed) {
+      pendula::World world(awake_world());
+      auto j = chain(4, 0.25, 0.4, 0.5);
+      for (auto& d : j) d.params.inertia = 1.0;
+      pendula::Tree t = world.add_tree(j.data(), 4);
+      for (int f = 0; f < int(2 * hz); ++f) {
+        const double time = f / hz, a = 0.6 * std::sin(2.0 * time);
+        const double pos[3] = {0.3 * std::sin(6.0 * time), 0.1 * std::sin(9.0 * time), 0}, rot[4] = {0, std::sin(a / 2), 0, std::cos(a / 2)};
+        ASSERT_EQ(t.set_root_transform(pos, rot), PDL_OK);
+        if (framed) ASSERT_EQ(pdl_Tree_SetInertialFrame(t.id(), pos, rot, 0), PDL_OK);
+        world.step(1.0 / hz);
+        for (int i = 0; i < 4; ++i) most[framed] = std::max(most[framed], err(t, i));
+      }
+    }
+    std::printf("a chain with inertia 1 under a root moving 0.3 m and turning 0.6 rad, %.0f Hz: largest error %.3g rad in the world, %.3g in the root's frame\n",
+                hz, most[0], most[1]);
+    EXPECT_GT(most[0], 0.3);
+    EXPECT_LT(most[1], 1e-4);
+  }
+  // A frame that moves while the root stays: the chain trails it, as it trails a moving root.
+  {
+    pendula::World world(awake_world());
+    auto j = chain(4, 0.25, 0.4, 0.5);
+    for (auto& d : j) d.params.inertia = 1.0;
+    pendula::Tree t = world.add_tree(j.data(), 4);
+    double most = 0;
+    for (int f = 0; f < 60; ++f) {
+      const double pos[3] = {-std::min(f, 30) / 60.0, 0, 0}, rot[4] = {0, 0, 0, 1};
+      ASSERT_EQ(pdl_Tree_SetInertialFrame(t.id(), pos, rot, 0), PDL_OK);
+      world.step(1.0 / 60);
+      for (int i = 0; i < 4; ++i) most = std::max(most, err(t, i));
+    }
+    EXPECT_GT(most, 0.1);
+    // Another frame, 5 m away and turned, chosen with teleport: nothing moves.
+    for (int k = 0; k < 120; ++k) world.step(1.0 / 60);
+    const std::vector<float> before(t.tail_positions().data, t.tail_positions().data + 12);
+    const double far[3] = {5, 1, -2}, turned[4] = {0, std::sqrt(0.5), 0, std::sqrt(0.5)};
+    ASSERT_EQ(pdl_Tree_SetInertialFrame(t.id(), far, turned, 1), PDL_OK);
+    world.step(1.0 / 60);
+    double moved = 0;
+    for (int c = 0; c < 12; ++c) moved = std::max(moved, std::fabs(double(t.tail_positions()[c] - before[size_t(c)])));
+    EXPECT_LT(moved, 1e-4);
+    ASSERT_EQ(pdl_Tree_SetInertialFrame(t.id(), far, turned, 0), PDL_OK);  // (the same again: still)
+  }
+  // Snapshots hold it: a twin restored mid-motion steps on bit for bit.
+  {
+    pendula::World a(awake_world()), b(awake_world());
+    auto j = chain(4, 0.25, 0.4, 0.5);
+    for (auto& d : j) d.params.inertia = 1.0;
+    pendula::Tree ta = a.add_tree(j.data(), 4), tb = b.add_tree(j.data(), 4);
+    auto frame = [](double time, double* pos, double* rot) {
+      pos[0] = 0.2 * std::sin(5.0 * time); pos[1] = 0; pos[2] = 0.1 * time;
+      rot[0] = 0; rot[1] = std::sin(0.2 * time); rot[2] = 0; rot[3] = std::cos(0.2 * time);
+    };
+    double pos[3], rot[4];
+    for (int f = 0; f < 30; ++f) {
+      frame(f / 60.0, pos, rot);
+      ASSERT_EQ(pdl_Tree_SetInertialFrame(ta.id(), pos, rot, 0), PDL_OK);
+      a.step(1.0 / 60);
+    }
+    std::vector<unsigned char> snap(size_t(pdl_World_SnapshotSize(a.id())));
+    ASSERT_EQ(pdl_World_Snapshot(a.id(), snap.data(), int32_t(snap.size())), PDL_OK);
+    ASSERT_EQ(pdl_World_Restore(b.id(), snap.data(), int32_t(snap.size())), PDL_OK);
+    for (int f = 30; f < 60; ++f) {
+      frame(f / 60.0, pos, rot);
+      for (const pendula::Tree* t : {&ta, &tb}) ASSERT_EQ(pdl_Tree_SetInertialFrame(t->id(), pos, rot, 0), PDL_OK);
+      a.step(1.0 / 60);
+      b.step(1.0 / 60);
+      ASSERT_EQ(std::memcmp(ta.output_rotations().data, tb.output_rotations().data, sizeof(float) * 16), 0) << "frame " << f;
+    }
+    EXPECT_GT(err(ta, 3), 1e-3);
+    // Bad frames: refused by name, nothing changes.
+    const double nan_pos[3] = {NAN, 0, 0}, zero_rot[4] = {0, 0, 0, 0}, ok_pos[3] = {0, 0, 0}, ok_rot[4] = {0, 0, 0, 1};
+    EXPECT_EQ(pdl_Tree_SetInertialFrame(ta.id(), nan_pos, ok_rot, 0), PDL_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_POSITION);
+    EXPECT_NE(pdl_Tree_SetInertialFrame(ta.id(), ok_pos, zero_rot, 0), PDL_OK);
+    EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_ROTATION);
+    EXPECT_EQ(pdl_Tree_SetInertialFrame(0, ok_pos, ok_rot, 0), PDL_ERR_INVALID_HANDLE);
+    a.step(1.0 / 60);
+    b.step(1.0 / 60);
+    EXPECT_EQ(std::memcmp(ta.output_rotations().data, tb.output_rotations().data, sizeof(float) * 16), 0);
+  }
+}
+
 TEST(Trees, TeleportDoesNotReact) {
   pendula::World world(awake_world());
   auto j = chain(4, 0.25);

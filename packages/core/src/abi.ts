@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 12;
+export const ABI_VERSION = 13;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -108,6 +108,7 @@ export interface Exports {
   pdl_Tree_Destroy(tree: number): Status;
   pdl_Tree_JointCount(tree: number): number;
   pdl_Tree_SetRootTransform(tree: number, position: Ptr, rotation: Ptr): Status;
+  pdl_Tree_SetInertialFrame(tree: number, position: Ptr, rotation: Ptr, teleport: number): Status;
   pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr, duration: number): Status;
   pdl_Tree_PerturbTwist(tree: number, joint: number, angle: number, duration: number): Status;
   pdl_Tree_Teleport(tree: number, position: Ptr, rotation: Ptr): Status;

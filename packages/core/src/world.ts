@@ -473,6 +473,27 @@ export class Tree {
   }
 
   /**
+   * Sets this frame's inertial frame: position (m, world) and unit rotation [x, y, z, w]. Inertia
+   * holds each mass point still in this frame instead of in the world, so its motion drags nothing
+   * (a VRM spring's `center`: a character's hips, so that walking does not drag the hair while
+   * the body's own sway still does). Its motion is spread over the substeps as the root's is.
+   * Default: the world (origin, identity); a frame set once and left still changes nothing.
+   * `teleport: true` puts the frame there with no motion felt (to choose another frame, or after
+   * a cut). Allocates nothing.
+   */
+  setInertialFrame(position: Vec3, rotation: Quat, teleport = false): void {
+    const id = this.alive();
+    const heap = this.world.heap;
+    checkVector(position, 3, 'position');
+    checkVector(rotation, 4, 'rotation');
+    if (typeof teleport !== 'boolean') throw invalidArgument('teleport', 'a boolean', teleport);
+    const pos = heap.scratch, rot = pos + 24;
+    heap.writeF64(pos, position, 3);
+    heap.writeF64(rot, rotation, 4);
+    heap.check(heap.exports.pdl_Tree_SetInertialFrame(id, pos, rot, teleport ? 1 : 0));
+  }
+
+  /**
    * Displaces the mass point of `joint` by `displacement` (m, world space) from the next step on:
    * the pendulum turns about its anchor toward the displaced point, pulls its ancestors (son
    * pursuit) and moves its descendants (father pursuit), then springs back. With

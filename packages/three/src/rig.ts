@@ -69,6 +69,13 @@ export interface PendulumRigOptions {
    * @default true
    */
   updateMatrices?: boolean;
+  /**
+   * An object whose motion inertia does not feel (the trees' inertial frame, read from its world
+   * matrix at each `capture()`): with the hips, walking does not drag hair and tails, while the
+   * body's own sway still does (a VRM spring's `center`). Settable later as `rig.inertialFrame`.
+   * @default null: the world
+   */
+  inertialFrame?: Object3D | null;
 }
 
 /** A collider on a bone (`rig.addCollider`): its shape in the bone's own frame and units. */
@@ -126,6 +133,10 @@ const _d = /*@__PURE__*/ new Vector3();
 const _w = /*@__PURE__*/ new Vector3();
 const _position = [0, 0, 0];
 const _rotation = [0, 0, 0, 1];
+const _framePosition = [0, 0, 0];
+const _frameRotation = [0, 0, 0, 1];
+const _origin = [0, 0, 0] as const;
+const _identity = [0, 0, 0, 1] as const;
 const _displacement = [0, 0, 0];
 const _hitOptions = { duration: 0, twist: 0 };
 
@@ -135,7 +146,7 @@ function rigError(message: string, field?: string, value?: unknown): PendulaErro
 
 const RIG_KEYS = [
   'defaults', 'bones', 'primaryChild', 'leafTail', 'rootKinematic', 'pinShorterThan', 'iterations', 'aggregate', 'updateMatrices',
-  'tail', 'include',
+  'tail', 'include', 'inertialFrame',
 ] as const;
 
 /** The rig's options, checked before anything is built (the joint parameters: by the core). */
@@ -161,6 +172,12 @@ function checkRigOptions(world: World, options: PendulumRigOptions): void {
   booleanOption(o.rootKinematic, true, P, 'rootKinematic');
   numberOption(o.pinShorterThan, 0.03, P, 'pinShorterThan', { min: 0, max: 1 });
   booleanOption(o.updateMatrices, true, P, 'updateMatrices');
+  checkFrame(o.inertialFrame, P);
+}
+
+/** An inertial frame: an Object3D, null or undefined. */
+function checkFrame(v: unknown, P: string): void {
+  if (v !== undefined && v !== null && (typeof v !== 'object' || !(v as Object3D).isObject3D)) throw optionError(P, 'inertialFrame', 'an Object3D or null', v);
 }
 
 function isBone(o: Object3D | null | undefined): o is Bone {
@@ -237,6 +254,7 @@ export class PendulumRig {
 
   private readonly roots: Object3D[] = [];
   private readonly updateMatrices: boolean;
+  private frame: Object3D | null;
   private readonly firstJoint: Int32Array;  // per tree: index of its first bone in `bones`
   private readonly jointOfBone = new Map<Object3D, number>();
   // Per joint: the nearest joint at or above it that is free to move (not kinematic), or -1:
@@ -272,6 +290,7 @@ export class PendulumRig {
     this.world = world;
     checkRigOptions(world, options);
     this.updateMatrices = options.updateMatrices ?? true;
+    this.frame = options.inertialFrame ?? null;
     if (target === null || typeof target !== 'object') {
       throw rigError(`PendulumRig: target must be a SkinnedMesh, a Skeleton or a root Bone, got ${describe(target)}`, 'target', target);
     }
@@ -517,9 +536,33 @@ export class PendulumRig {
     _rotation[0] = _q.x; _rotation[1] = _q.y; _rotation[2] = _q.z; _rotation[3] = _q.w;
   }
 
-  /** Copies the animated local rotations and each root's transform into the world. */
+  /**
+   * The object whose motion inertia does not feel (see the option), or null: the world. Setting it
+   * changes nothing until the object moves.
+   */
+  get inertialFrame(): Object3D | null { return this.frame; }
+  set inertialFrame(frame: Object3D | null) {
+    checkFrame(frame, 'PendulumRig: ');
+    this.frame = frame ?? null;
+    if (!this.frame) for (const tree of this.trees) tree.setInertialFrame(_origin, _identity, true);  // the world again
+    else this.placeFrame(true);
+  }
+
+  /** The trees' inertial frame where the object is now; `teleport`: with no motion felt. */
+  private placeFrame(teleport: boolean): void {
+    const frame = this.frame;
+    if (!frame) return;
+    frame.updateWorldMatrix(true, false);
+    frame.matrixWorld.decompose(_p, _q, _s);
+    _framePosition[0] = _p.x; _framePosition[1] = _p.y; _framePosition[2] = _p.z;
+    _frameRotation[0] = _q.x; _frameRotation[1] = _q.y; _frameRotation[2] = _q.z; _frameRotation[3] = _q.w;
+    for (const tree of this.trees) tree.setInertialFrame(_framePosition, _frameRotation, teleport);
+  }
+
+  /** Copies the animated local rotations, each root's transform and the inertial frame into the world. */
   capture(): void {
     const bones = this.bones;
+    this.placeFrame(false);
     for (let t = 0; t < this.trees.length; t++) {
       const tree = this.trees[t]!;
       this.rootTransform(t);
@@ -599,6 +642,7 @@ export class PendulumRig {
       this.rootTransform(t);
       this.trees[t]!.teleport(_position, _rotation);
     }
+    this.placeFrame(true);  // (the inertial frame moved with the model: not felt either)
   }
 
   /**

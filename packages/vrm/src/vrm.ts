@@ -186,8 +186,15 @@ export class PendulaVRM {
     } else {
       throw vrmError('avatar has neither a springBoneManager (three-vrm) nor parser.json and parser.associations (GLTFLoader)', 'avatar', avatar);
     }
-    for (const j of joints) {
-      if (j.center) warnings.push(`spring '${j.spring}': center '${j.center.name}' is not modelled: Pendula holds the tails in world space (root motion drags them)`);
+    // `center`: inertia holds the tails still in that node (the rig's inertial frame), so its
+    // motion drags nothing. One per avatar: the one most joints name.
+    const centers = new Map<Object3D | null, number>();
+    for (const j of joints) centers.set(j.center, (centers.get(j.center) ?? 0) + 1);
+    let center: Object3D | null = null;
+    for (const [c, n] of centers) if (c && (!center || n > centers.get(center)!)) center = c;
+    if (center && centers.size > 1) {
+      const others = [...centers.keys()].filter((c) => c !== center).map((c) => (c ? `'${c.name}'` : 'none'));
+      warnings.push(`springs name ${centers.size} centers: Pendula holds every tail in one, '${center.name}' (${centers.get(center)} of ${joints.length} joints; the others name ${others.join(', ')})`);
     }
     if (groups.length > 32) warnings.push(`${groups.length} collider groups: Pendula has 32, group g uses bit g % 32 (some joints may meet colliders of another group)`);
 
@@ -225,6 +232,7 @@ export class PendulaVRM {
     };
     this.rig = new PendulumRig(world, target, {
       include: [...include],
+      inertialFrame: center,
       tail: (b) => {
         const j = jointOf.get(b);
         return j ? [j.tail.x, j.tail.y, j.tail.z] : undefined;

@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 12
+#define PDL_ABI_VERSION 13
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -383,6 +383,12 @@ int32_t pdl_Tree_JointCount(pdl_TreeId tree); /* -1 for an invalid id */
 
 /* The root transform of this frame: position (3, m) and rotation (4, unit quaternion). */
 pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId tree, const double* position, const double* rotation);
+/* The inertial frame of this frame (world; default: the world itself, the origin and identity):
+ * inertia holds each mass point still in this frame instead of in the world, so its motion drags
+ * nothing (a VRM spring's `center`). Its motion is spread over the step's substeps as the root's
+ * is. teleport != 0: the frame is put there with no motion (choosing another frame). Validated as
+ * the root transform is (fields position and rotation). */
+pdl_Status pdl_Tree_SetInertialFrame(pdl_TreeId tree, const double* position, const double* rotation, int32_t teleport);
 /* Displaces the mass point of joint by displacement (3, m, world space), from the next step on,
  * spread evenly over duration seconds of steps (0: all at the next step). A push given while
  * another is under way on the same joint adds its displacement (the sum saturating at 1e6 m per
