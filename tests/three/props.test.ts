@@ -55,6 +55,14 @@ function throwBall(world: World, trees: readonly Tree[], joints: (t: Tree) => nu
   return { deepest, pushed, after: moved() };
 }
 
+/** Prints a throw and checks it: under 1 mm inside the ball, pushed more than 5 cm, back within 2 mm. */
+function holds(what: string, hz: number, r: { deepest: number; pushed: number; after: number }): void {
+  console.log(`ball through ${what} at ${hz} Hz: deepest bar ${(r.deepest * 1e3).toFixed(2)} mm into it, pushed ${r.pushed.toFixed(3)} m, ${(r.after * 1e3).toFixed(2)} mm from its rest 2 s after`);
+  expect(r.deepest, what).toBeLessThan(1e-3);
+  expect(r.pushed, what).toBeGreaterThan(0.05);
+  expect(r.after, what).toBeLessThan(2e-3);
+}
+
 describe('a thrown prop', () => {
   it("pushes an octopus's tentacle aside without passing through it, and it comes back", async () => {
     for (const hz of [30, 60]) {
@@ -63,11 +71,7 @@ describe('a thrown prop', () => {
       octopus.update(1 / hz);
       const tree = octopus.rig.trees[0]!;
       const through = new Vector3().fromArray(tree.tailPositions, 3 * 9);  // joint 9: halfway down the first tentacle
-      const r = throwBall(world, [tree], (t) => t.jointCount, through, hz, (dt) => octopus.update(dt));
-      console.log(`ball through a tentacle at ${hz} Hz: deepest bar ${(r.deepest * 1e3).toFixed(2)} mm into it, tentacle pushed ${r.pushed.toFixed(3)} m, ${(r.after * 1e3).toFixed(2)} mm from its rest 2 s after`);
-      expect(r.deepest).toBeLessThan(1e-3);
-      expect(r.pushed).toBeGreaterThan(0.05);
-      expect(r.after).toBeLessThan(2e-3);
+      holds('a tentacle', hz, throwBall(world, [tree], (t) => t.jointCount, through, hz, (dt) => octopus.update(dt)));
       octopus.dispose();
       world.dispose();
     }
@@ -79,11 +83,7 @@ describe('a thrown prop', () => {
       const sheet = new PendulumCloth(world, { position: [0, 2, 0] });
       const rows = 20;  // the default sheet: the first 20 joints of each tree are its vertical chain
       world.step(1 / hz);
-      const r = throwBall(world, sheet.cloth.trees, () => rows, new Vector3(0.05, 1.1, 0), hz, (dt) => sheet.update(dt));
-      console.log(`ball through the cloth at ${hz} Hz: deepest bar ${(r.deepest * 1e3).toFixed(2)} mm into it, sheet pushed ${r.pushed.toFixed(3)} m, ${(r.after * 1e3).toFixed(2)} mm from its rest 2 s after`);
-      expect(r.deepest).toBeLessThan(1e-3);
-      expect(r.pushed).toBeGreaterThan(0.05);
-      expect(r.after).toBeLessThan(2e-3);
+      holds('the cloth', hz, throwBall(world, sheet.cloth.trees, () => rows, new Vector3(0.05, 1.1, 0), hz, (dt) => sheet.update(dt)));
       sheet.dispose();
       world.dispose();
     }
