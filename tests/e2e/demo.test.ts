@@ -359,9 +359,16 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     // Issue 18, point 3: a push along the view ray moves a body in depth, which barely shows. A
     // drag that starts on the BCN man's chest swipes him along the drag (hitDirection 'swipe'):
     // his head must move that way on screen, left then right.
+    // His calm clip moves his head too (breathing): its vertical motion over the same second,
+    // measured just before each swipe, is what the swipe's own "across" is compared with.
     const { page, logs } = await open('characters');
-    const moved: Record<string, { along: number; across: number }> = {};
+    const moved: Record<string, { along: number; across: number; idle: number }> = {};
     for (const [name, dx] of [['left', -120], ['right', 120]] as const) {
+      const calm = await until(page, 'the BCN man on screen and at rest', (s) => !!s.targets['bcn.chest'] && !!s.targets['bcn.head'] && s.deviation!.bcn! < 0.01, 20);
+      const hy0 = calm.targets['bcn.head']![1];
+      await track(page, { idle: `Math.abs((s.targets['bcn.head'] ?? [0, ${hy0}])[1] - ${hy0})` });
+      await until(page, 'a second of his clip', (s) => s.simTime >= calm.simTime + 1, 1.5);
+      const idle = (await peaks(page)).idle!;
       const rest = await until(page, 'the BCN man on screen and at rest', (s) => !!s.targets['bcn.chest'] && !!s.targets['bcn.head'] && s.deviation!.bcn! < 0.01, 20);
       const [x, y] = rest.targets['bcn.chest']!, [hx, hy] = rest.targets['bcn.head']!;
       await track(page, {
@@ -376,12 +383,12 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
       const hit = await until(page, `the ${name} swipe to register`, (s) => s.hits > rest.hits, 0.5);
       await until(page, `1 s after the ${name} swipe`, (s) => s.simTime >= hit.lastHitSimTime! + 1, 1.5);
       const p = await peaks(page);
-      moved[name] = { along: +p.along!.toFixed(1), across: +p.across!.toFixed(1) };
+      moved[name] = { along: +p.along!.toFixed(1), across: +p.across!.toFixed(1), idle: +idle.toFixed(1) };
     }
-    console.log(`e2e swipes on the BCN chest, the head's largest move on screen within 1 s (px, along the drag and across it): ${JSON.stringify(moved)}`);
+    console.log(`e2e swipes on the BCN chest, the head's largest move on screen within 1 s (px, along the drag and across it; across in the second before, on his clip alone): ${JSON.stringify(moved)}`);
     for (const name of ['left', 'right']) {
-      expect(moved[name]!.along, name).toBeGreaterThan(8);  // (measured 13.9 and 14.6 px: the head moves 6 cm for a 0.25 m swipe of the chest)
-      expect(moved[name]!.along, name).toBeGreaterThan(moved[name]!.across);
+      expect(moved[name]!.along, name).toBeGreaterThan(8);  // (measured 13.6-14.7 px: the head moves 6 cm for a 0.25 m swipe of the chest)
+      expect(moved[name]!.along, name).toBeGreaterThan(moved[name]!.across - moved[name]!.idle);
     }
     expect(logs).toEqual([]);
     await page.close();
