@@ -113,6 +113,15 @@ float distance_from(const Tree* t, int32_t joint, const float* rest) {
   return worst;
 }
 
+// Every joint's error and twist (3 per joint: a, b, twist), into `out`.
+void keep_state(const Tree* t, float* out) {
+  for (int32_t i = 0; i < t->count; ++i) {
+    out[3 * i] = t->err[2 * i];
+    out[3 * i + 1] = t->err[2 * i + 1];
+    out[3 * i + 2] = t->twist[2 * i];
+  }
+}
+
 // A tree with gravity or colliders comes to rest where they hold it, not on its targets: the
 // settle time is measured from that rest. A copy is stepped at 1/240 s with no new input (the
 // colliders frozen where they are) until nothing moves (for 0.25 s every error and twist stays
@@ -126,14 +135,16 @@ double rest_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint, co
   const Wind calm{{0.f, 0.f, 0.f}, 0.0, 0.0, 0.0, 0};
   pdl_WorldDef calm_def = wd;
   calm_def.sleep = 0;
-  double span = double(t->deadline);
+  // How far to look: the longest push still to come, then the deadline and four settling times.
+  double longest_push = 0.0, longest_ts = 0.0;
   for (int32_t i = 0; i < t->count; ++i) {
-    if (double(t->push_time[i]) > 0.0) span = span > double(t->push_time[i]) + double(t->deadline) ? span : double(t->push_time[i]) + double(t->deadline);
+    if (double(t->push_time[i]) > longest_push) longest_push = double(t->push_time[i]);
     const pdl_JointParams& p = t->params[i];
     if (p.kinematic) continue;
-    const double ts = p.twist_settling_time > p.settling_time ? p.twist_settling_time : p.settling_time;
-    span = span > double(t->deadline) + 4.0 * ts ? span : double(t->deadline) + 4.0 * ts;
+    if (p.settling_time > longest_ts) longest_ts = p.settling_time;
+    if (p.twist_settling_time > longest_ts) longest_ts = p.twist_settling_time;
   }
+  const double span = longest_push + double(t->deadline) + 4.0 * longest_ts;
   int64_t cap = int64_t(span / kH) + kStill + 2;
   if (cap > 100000) cap = 100000;
   // Frozen copies of the colliders: where they were at the end of the last step.
@@ -164,7 +175,7 @@ double rest_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint, co
     bool rested = false;
     float spread = kInf;  // of the last whole window
     while (k < cap && !rested) {
-      for (size_t i = 0; i < n; ++i) { rest[3 * i] = c->err[2 * i]; rest[3 * i + 1] = c->err[2 * i + 1]; rest[3 * i + 2] = c->twist[2 * i]; }
+      keep_state(c, rest);
       float moved = 0.f;
       for (int32_t s = 0; s < kStill; ++s, ++k) {
         tree_step(c, calm_def, float(kH), 1, calm, 0.0, env);
@@ -178,7 +189,7 @@ double rest_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint, co
     // Still moving at the cap: taken as at rest only if it moves well within the band.
     if (!rested && spread <= float(wd.tolerance) * c->peak / 4.f && !tree_has_pushes(c)) rested = true;
     if (rested && finite_state(c)) {
-      for (size_t i = 0; i < n; ++i) { rest[3 * i] = c->err[2 * i]; rest[3 * i + 1] = c->err[2 * i + 1]; rest[3 * i + 2] = c->twist[2 * i]; }
+      keep_state(c, rest);
       double band = wd.tolerance * double(c->peak);
       if (band < double(kSleepAngle)) band = double(kSleepAngle);
       tree_destroy(c);

@@ -113,7 +113,6 @@ __attribute__((noinline)) ErrorRate limit_swing(const JointLimit& prm, Q4 dp, Q4
 constexpr float kFlush = 1e-30f;
 inline float flush(float x) { return (x < kFlush && x > -kFlush) ? 0.f : x; }
 
-
 // The shortest substep over which father pursuit is spread as a drift, s.
 constexpr float kMinDriftStep = 1e-9f;
 
@@ -460,7 +459,7 @@ bool take_pushes(Tree* t, float h) {
 // Whether a turn `spin` (a rotation vector) of a bar r is across it: its part along r is under
 // 1e-4 of it, or under 1e-6 rad (rounding: for a pull on the bar's axis, and in the direction of
 // tiny turns, which rotation_between takes from the cross product of nearly parallel vectors).
-inline bool own_only_axis(V3 spin, V3 r) {
+inline bool across_bar(V3 spin, V3 r) {
   const float along = dot(spin, r), r2 = dot(r, r);
   return along * along <= 1e-8f * dot(spin, spin) * r2 || along * along <= 1e-12f * r2;
 }
@@ -510,12 +509,13 @@ bool backward_pass(Tree* t, const pdl_WorldDef& wd, const float* hits, bool cont
     }
     // The parent moves rigidly: turned about its anchor, then dragged (FABRIK). For a single push
     // this puts the mass point exactly at B3 = B1 + delta, where the forward pass holds it.
-    vstore(t->mass + 3 * i, add(add(anchor, drag), rotate_by(spin, sub(m, anchor))));
+    const V3 bar = sub(m, anchor);
+    vstore(t->mass + 3 * i, add(add(anchor, drag), rotate_by(spin, bar)));
     // The turn's part about the bar's own axis leaves the mass point where it is: it is the
     // twist (a pull on a child attached off the axis, a shoulder on the chest, turns the bar
     // about it). A push's own spin, and a pull on the axis, are across it (only rounding is
     // along it, below 1e-4 of the turn). A contact does not twist.
-    if (!contact && !own_only_axis(spin, sub(m, anchor))) twist_pull(t, i, spin, sub(m, anchor));
+    if (!contact && !across_bar(spin, bar)) twist_pull(t, i, spin, bar);
     t->pulled[i] = 1;
     any = true;
     const int32_t p = t->parent[i];
