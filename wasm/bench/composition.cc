@@ -53,6 +53,11 @@ std::vector<Scene> scenes() {
   out.push_back(pushed("rope 20, zeta 0.05, top hit", pdltest::rope(20, 0.1, 0.05, 0.5), 0, 0.01));
   out.push_back(pushed("rope 20, zeta 3, middle hit", pdltest::rope(20, 0.1, 3.0, 0.5), 10, 0.02));
   out.push_back(pushed("rope 20 graded (x0.9), zeta 0.3, top hit", pdltest::rope(20, 0.1, 0.3, 0.5, 0.9), 0, 0.01));
+  for (int n : {10, 40}) {
+    auto r = pdltest::rope(n, 0.1, 0.3, 0.5);
+    for (auto& d : r) d.params.target_space = PDL_SPACE_PARENT;
+    out.push_back(pushed("rope " + std::to_string(n) + " in 'parent' space, zeta 0.3, top hit", r, 0, 0.01));
+  }
   out.push_back(pushed("octopus, uniform Ts 1.2, zeta 0.25, pull", pdltest::octopus(1.2, 0.25, 1.0), 1, -0.15));
   out.push_back(pushed("skeleton 54, hand hit", pdltest::skeleton(false), 19, 0, 0.05, 0.05));
   out.push_back(pushed("skeleton 54 with inertia, hand hit", pdltest::skeleton(true), 19, 0, 0.05, 0.05));

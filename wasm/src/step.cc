@@ -652,14 +652,21 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
           const Q4 f0 = parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, q) : f;
           auto from_g0 = [&](V3 v) { return parent_space ? to_g(f, axes, qrot(f0, from_g(axes, v))) : v; };
           const V3 bar = from_g0(mul(swing_bar_f(ma, mb), len));
-          V3 move = to_g(f, axes, move_w);
+          // In 'parent' space the target turns with the parent, and the mass is held against the
+          // parent's deviation only as far as inertia holds it: with inertia 0 the bar keeps its
+          // world direction and rides on the anchor (holding the mass as well would double the
+          // error the parent's turn gives, and a chain would crack like a whip).
+          V3 move = to_g(f, axes, (parent_space && coupled) ? mul(move_w, prm.inertia) : move_w);
           if (prm.holds) {  // inertia held the mass off the bar's end: that lag moves the anchor too
             const V3 lag = sub(to_g(f, axes, sub(vload(t->mass + 3 * i), a1)), from_g0(mul(swing_bar_f(a, b), len)));
             move = sub(move, lag);
           }
           dg = drag(bar, move, len, t->inv_length2[i]);
         } else {
-          dg = to_g(f, axes, sub(vload(t->mass + 3 * i), anchor));
+          V3 held = vload(t->mass + 3 * i);
+          // As above: in 'parent' space the parent's deviation carries the mass, but for inertia's share.
+          if (parent_space && coupled && t->pulled[i] != 1) held = add(held, mul(move_w, 1.f - prm.inertia));
+          dg = to_g(f, axes, sub(held, anchor));
         }
         if (dot(dg, dg) > 1e-12f * len * len) {
           float na, nb;

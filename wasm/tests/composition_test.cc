@@ -58,13 +58,14 @@ void expect_settled_on_time(const Result& r, double hz, const std::string& what)
   }
 }
 
-// 1. Ropes of every length, damping, hit point, frame rate and target space settle by T + dt. The
+// 1. Ropes of every length, damping, hit point, frame rate and target space settle by T + dt, and
+// gain no energy. The
 // band is 5% of the tree's real peak error: at zeta 0.05 a swing lasts 0.05 s (3 frames at 60 Hz),
 // and the frames alone catch only 0.67-0.81 of its peak, which would shrink the band and read the
 // settle late; so the peak is taken from the same scene at 2,400 Hz.
 TEST(Composition, TreeSettlesByItsDeadline) {
   int cases = 0, late = 0;
-  double worst = 0, worst_settle = 0, worst_err_gain = 0, worst_dist_gain = 0;
+  double worst = 0, worst_settle = 0, worst_err_gain = 0, worst_dist_gain = 0, parent_dist_gain = 0;
   std::string worst_case;
   for (int n : {2, 5, 10, 20, 40, 64})
     for (double zeta : {0.05, 0.3, 1.0, 3.0})
@@ -85,6 +86,12 @@ TEST(Composition, TreeSettlesByItsDeadline) {
             what << "rope " << n << ", zeta " << zeta << ", " << space_name(space) << " space, hit joint " << hit
                  << ", " << hz << " Hz";
             expect_settled_on_time(r, hz, what.str());
+            // No energy gain: the errors never grow past 1.5x what the push left, nor (in world
+            // space) the mass points' distance from rest. In 'parent' space the targets of the
+            // hit joint's descendants turn with it, and the rope follows them: that distance is
+            // the animation's, and is printed, not held.
+            EXPECT_LE(r.err_gain, 1.5) << what.str() << ": error gain";
+            if (space == PDL_SPACE_WORLD) EXPECT_LE(r.dist_gain, 1.5) << what.str() << ": distance gain";
             ++cases;
             late += r.settle[0] > r.deadline[0] + 1 / hz;
             if (r.settle[0] / r.deadline[0] > worst) {
@@ -93,11 +100,12 @@ TEST(Composition, TreeSettlesByItsDeadline) {
               worst_case = what.str();
             }
             worst_err_gain = std::max(worst_err_gain, r.err_gain);
-            worst_dist_gain = std::max(worst_dist_gain, r.dist_gain);
+            double& dist = space == PDL_SPACE_WORLD ? worst_dist_gain : parent_dist_gain;
+            dist = std::max(dist, r.dist_gain);
           }
   std::printf("[ ropes    ] %d cases, %d later than T + dt: latest settle %.4f s = %.3f T (%s); largest error gain %.3f, "
-              "distance gain %.3f (not asserted here)\n",
-              cases, late, worst_settle, worst, worst_case.c_str(), worst_err_gain, worst_dist_gain);
+              "distance gain %.3f in world space (%.3f in 'parent' space, following the turned targets)\n",
+              cases, late, worst_settle, worst, worst_case.c_str(), worst_err_gain, worst_dist_gain, parent_dist_gain);
 }
 
 // 2. Branching trees: the skeleton, the octopus and the cloth's chains.
@@ -150,13 +158,15 @@ TEST(Composition, BranchingTreesSettleByTheirDeadline) {
     }
 }
 
-// A random tree for NoEnergyGain: 1-12 joints, each under any earlier joint, bars and offsets of
-// 0.02-0.3 m in random directions (half of the children at their parent's mass point), Ts 0.1-1.5 s,
-// zeta 0.05-3 (log-uniform), a random target space, inertia in 40% of the joints; one push of a
-// random joint by up to 0.3 of its bar in a random direction.
+// Random trees for the property tests. Each joint hangs under any earlier joint, a bar of 0.02-0.3 m
+// in a random direction, Ts 0.1-1.5 s, zeta 0.05-3 (log-uniform), a random target space (unless
+// `space` says one), inertia in 40% of the joints; one push of a random joint by up to 0.3 of its
+// bar in a random direction. `chains`: every child at its parent's mass point with a bar 0.5-2x its
+// parent's (ropes, tentacles, hair, cloth columns, branching at the ends); otherwise half of the
+// children hang anywhere within 0.02-0.3 m of their parent's anchor, levers of any length.
 struct RandomTree { Scene scene; std::string what; };
 
-RandomTree random_tree(std::mt19937& rng, int index) {
+RandomTree random_tree(std::mt19937& rng, int index, bool chains, int space = -1) {
   auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   auto logu = [&](double a, double b) { return std::exp(uni(std::log(a), std::log(b))); };
   auto direction = [&](double out[3]) {
@@ -167,6 +177,7 @@ RandomTree random_tree(std::mt19937& rng, int index) {
     } while (l < 0.1 || l > 1);
     for (int c = 0; c < 3; ++c) out[c] /= l;
   };
+  auto length = [](const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
   const int n = std::uniform_int_distribution<int>(1, 12)(rng);
   std::vector<pdl_JointDef> j(static_cast<size_t>(n));
   std::ostringstream what;
@@ -177,9 +188,9 @@ RandomTree random_tree(std::mt19937& rng, int index) {
     d.parent = k == 0 ? -1 : std::uniform_int_distribution<int>(0, k - 1)(rng);
     double dir[3];
     direction(dir);
-    const double tail = uni(0.02, 0.3);
+    const double tail = chains && k > 0 ? length(j[size_t(d.parent)].tail) * logu(0.5, 2.0) : uni(0.02, 0.3);
     for (int c = 0; c < 3; ++c) d.tail[c] = tail * dir[c];
-    if (k > 0 && uni(0, 1) < 0.5) {
+    if (k > 0 && (chains || uni(0, 1) < 0.5)) {
       for (int c = 0; c < 3; ++c) d.offset[c] = j[size_t(d.parent)].tail[c];  // at the parent's mass point
     } else {
       direction(dir);
@@ -188,7 +199,7 @@ RandomTree random_tree(std::mt19937& rng, int index) {
     }
     d.params.settling_time = uni(0.1, 1.5);
     d.params.damping_ratio = logu(0.05, 3.0);
-    d.params.target_space = uni(0, 1) < 0.5 ? PDL_SPACE_WORLD : PDL_SPACE_PARENT;
+    d.params.target_space = space >= 0 ? space : uni(0, 1) < 0.5 ? PDL_SPACE_WORLD : PDL_SPACE_PARENT;
     d.params.inertia = uni(0, 1) < 0.4 ? uni(0, 1) : 0.0;
     char buf[200];
     std::snprintf(buf, sizeof buf, " [%d: parent %d, |tail| %.3f, Ts %.3f, zeta %.3f, %s, inertia %.2f]", k, d.parent,
@@ -197,8 +208,7 @@ RandomTree random_tree(std::mt19937& rng, int index) {
     what << buf;
   }
   const int hit = std::uniform_int_distribution<int>(0, n - 1)(rng);
-  const auto& tl = j[size_t(hit)].tail;
-  const double bar = std::sqrt(tl[0] * tl[0] + tl[1] * tl[1] + tl[2] * tl[2]);
+  const double bar = length(j[size_t(hit)].tail);
   double dir[3];
   direction(dir);
   const double mag = uni(0.01, 0.3) * bar;
@@ -212,55 +222,150 @@ RandomTree random_tree(std::mt19937& rng, int index) {
   return out;
 }
 
-// 3. Random trees neither gain energy nor miss their deadline.
-// DISABLED: the core misses the property as measured here. At 60 Hz 46 of the 200 trees break it:
-// 24 have an error gain > 1.5 (worst 6.35, #135), 35 a distance gain > 1.5 (worst 18.6, #162) and
-// 2 settle late (worst T + 0.029 s, #141: a single pendulum with zeta 0.09, the same frame-sampling
-// effect as in test 1). At 7,200 Hz 34 still break it (11 error gain, worst 3.90; 25 distance gain,
-// worst 9.9) and none settle late. The gains come from 'parent' space joints (the targets of a
-// hit joint's descendants turn with it), from children anchored farther out than the hit joint's
-// mass point (lever arms), from short bars under a moving anchor (the gain is in radians), and at
-// 60 Hz also from zeta < 0.3 (swings under 3-4 frames long). With all of these removed (world
-// space, children at their parent's mass point, zeta >= 0.3), 1 tree still has an error gain of
-// 2.24 (#171, a sibling pulled through the root by son pursuit). Inertia changes nothing here:
-// the root does not move. Run it with --gtest_also_run_disabled_tests.
-TEST(Composition, DISABLED_NoEnergyGain) {
-  std::mt19937 rng(20240611u);
-  const double hz = 60, dt = 1 / hz;
-  const int kTrees = 200;
-  struct Worst { double value = -1; int index = -1; std::string what; };
-  Worst err_gain, dist_gain, settle;
-  int failures = 0, err_failures = 0, dist_failures = 0, settle_failures = 0;
-  for (int i = 0; i < kTrees; ++i) {
-    const RandomTree t = random_tree(rng, i);
-    const Result r = run(t.scene, PDL_COUPLING_TREE, hz);
+// A random rope: 2-64 joints hanging straight down, the top bar 0.03-0.3 m, uniform or graded
+// (lengths x0.85-1 and settling times x0.9-1 per joint), one zeta (0.05-3), Ts 0.2-1.5 s, one target
+// space, inertia 0 or one value, hit at a random joint by up to 0.3 of its bar, mostly across.
+RandomTree random_rope(std::mt19937& rng, int index) {
+  auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const int n = std::uniform_int_distribution<int>(2, 64)(rng);
+  const double bar = uni(0.03, 0.3), grade = uni(0, 1) < 0.5 ? 1.0 : uni(0.85, 1.0);
+  const double zeta = std::exp(uni(std::log(0.05), std::log(3.0)));
+  const double ts = uni(0.2, 1.5), ts_grade = uni(0, 1) < 0.5 ? 1.0 : uni(0.9, 1.0);
+  const int space = uni(0, 1) < 0.5 ? PDL_SPACE_WORLD : PDL_SPACE_PARENT;
+  const double inertia = uni(0, 1) < 0.4 ? uni(0, 1) : 0.0;
+  std::vector<pdl_JointDef> j(static_cast<size_t>(n));
+  double len = bar, t = ts;
+  for (int k = 0; k < n; ++k) {
+    pdl_JointDef& d = j[size_t(k)];
+    pdl_DefaultJointDef(&d);
+    d.parent = k - 1;
+    if (k > 0) d.offset[1] = j[size_t(k - 1)].tail[1];
+    d.tail[1] = -len;
+    d.params.settling_time = t;
+    d.params.damping_ratio = zeta;
+    d.params.target_space = space;
+    d.params.inertia = inertia;
+    len *= grade;
+    t *= ts_grade;
+  }
+  const int hit = std::uniform_int_distribution<int>(0, n - 1)(rng);
+  const double mag = uni(0.01, 0.3) * std::fabs(j[size_t(hit)].tail[1]);
+  double dir[3] = {uni(-1, 1), uni(-0.3, 0.3), uni(-1, 1)};
+  const double l = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+  RandomTree out;
+  out.scene.trees.push_back(j);
+  out.scene.pushes.push_back(push(0, hit, mag * dir[0] / l, mag * dir[1] / l, mag * dir[2] / l));
+  char buf[300];
+  std::snprintf(buf, sizeof buf, "rope #%d: %d joints, top bar %.3f m x%.3f, Ts %.3f s x%.3f, zeta %.3f, %s space, inertia %.2f, hit joint %d by %.4f m",
+                index, n, bar, grade, ts, ts_grade, zeta, space_name(space), inertia, hit, mag);
+  out.what = buf;
+  return out;
+}
+
+// Gains and lateness over many random scenes, and the worst of each.
+struct Tally {
+  struct Worst { double value = -1; std::string what; };
+  Worst err_gain, dist_gain, late;
+  int scenes = 0, err_over = 0, dist_over = 0, late_over = 0;
+  void add(const Result& r, double dt, const std::string& what, bool count_err, bool count_dist) {
+    ++scenes;
     char buf[160];
     std::snprintf(buf, sizeof buf, " -> error gain %.4f, distance gain %.4f, settle %.4f s, T %.3f s", r.err_gain,
                   r.dist_gain, r.settle[0], r.deadline[0]);
-    const std::string what = t.what + buf;
-    const bool e = r.err_gain > 1.5, d = r.dist_gain > 1.5, l = r.settle[0] > r.deadline[0] + dt;
-    failures += e || d || l;
-    err_failures += e;
-    dist_failures += d;
-    settle_failures += l;
-    if (r.err_gain > err_gain.value) err_gain = {r.err_gain, i, what};
-    if (r.dist_gain > dist_gain.value) dist_gain = {r.dist_gain, i, what};
-    const double late = r.settle[0] - r.deadline[0];
-    if (late > settle.value || settle.index < 0) settle = {late, i, what};
+    const std::string w = what + buf;
+    if (count_err) {
+      err_over += r.err_gain > 1.5;
+      if (r.err_gain > err_gain.value) err_gain = {r.err_gain, w};
+    }
+    if (count_dist) {
+      dist_over += r.dist_gain > 1.5;
+      if (r.dist_gain > dist_gain.value) dist_gain = {r.dist_gain, w};
+    }
+    const double l = r.settle[0] - r.deadline[0];
+    late_over += l > dt;
+    if (l > late.value || late.what.empty()) late = {l, w};
   }
-  std::printf("[ random   ] %d trees: worst error gain %.4f (#%d), distance gain %.4f (#%d), settle - T %+.4f s (#%d); "
-              "%d trees over: %d error gain, %d distance gain, %d settle\n",
-              kTrees, err_gain.value, err_gain.index, dist_gain.value, dist_gain.index, settle.value, settle.index,
-              failures, err_failures, dist_failures, settle_failures);
-  EXPECT_EQ(failures, 0) << failures << " of " << kTrees << " random trees broke a property: " << err_failures
-                         << " error gain > 1.5, " << dist_failures << " distance gain > 1.5, " << settle_failures
-                         << " settle > T + dt";
-  EXPECT_LE(err_gain.value, 1.5) << "worst error gain: " << err_gain.what;
-  EXPECT_LE(dist_gain.value, 1.5) << "worst distance gain: " << dist_gain.what;
-  EXPECT_LE(settle.value, dt) << "latest settle (settle - T, s): " << settle.what;
+  void print(const char* name) const {
+    std::printf("[ random   ] %-40s %3d scenes: error gain over 1.5 in %d (worst %.3f), distance gain over 1.5 in %d (worst %.3f), late in %d (latest settle - T %+.4f s)\n",
+                name, scenes, err_over, err_gain.value, dist_over, dist_gain.value, late_over, late.value);
+  }
+};
+
+// The peak error of a scene's trees from a 2,400 Hz run: the band of the settle is 5% of it, which
+// frames that step over the peak would shrink and read the settle late (at zeta 0.15 and 30 Hz by
+// 0.12 s).
+std::vector<double> true_peak(const RandomTree& t) { return run(t.scene, PDL_COUPLING_TREE, 2400.0).peak; }
+
+const double kRates[3] = {30.0, 60.0, 144.0};
+
+// 3. No energy gain, on random ropes: their errors never grow past 1.5x what the push left (world
+// space, and 'parent' space without inertia), nor in world space the mass points' distance from
+// rest, and they settle by T + dt. Printed, not held: 'parent' space with inertia, where the mass is
+// held in the world like a spring bone's (three-vrm's model) while the target turns with the
+// parent, so the two add down the rope as a whip.
+TEST(Composition, RandomRopesGainNoEnergy) {
+  std::mt19937 rng(20261222u);
+  Tally held[3], spring_bones[3];
+  for (int i = 0; i < 40; ++i) {
+    const RandomTree t = random_rope(rng, i);
+    const pdl_JointParams& p = t.scene.trees[0][0].params;
+    const bool world = p.target_space == PDL_SPACE_WORLD, bone = !world && p.inertia > 0;
+    const std::vector<double> peak = true_peak(t);
+    for (int k = 0; k < 3; ++k) {
+      const double hz = kRates[k];
+      const Result r = run(t.scene, PDL_COUPLING_TREE, hz, false, &peak);
+      (bone ? spring_bones[k] : held[k]).add(r, 1 / hz, t.what, true, world);
+      EXPECT_LE(r.settle[0], r.deadline[0] + 1 / hz) << t.what << " at " << hz << " Hz: settles late";
+      if (bone) continue;
+      EXPECT_LE(r.err_gain, 1.5) << t.what << " at " << hz << " Hz: error gain";
+      if (world) EXPECT_LE(r.dist_gain, 1.5) << t.what << " at " << hz << " Hz: distance gain";
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    char name[80];
+    std::snprintf(name, sizeof name, "ropes, %g Hz", kRates[k]);
+    held[k].print(name);
+    std::snprintf(name, sizeof name, "ropes, 'parent' with inertia, %g Hz", kRates[k]);
+    spring_bones[k].print(name);
+  }
+  std::printf("[ random   ]   worst error gain of a 'parent' rope with inertia: %s\n", spring_bones[2].err_gain.what.c_str());
 }
 
-// 4. The measurement can fail: ABI 7's coupling amplifies a top hit down an underdamped rope.
+// 4. No energy gain, on random trees (branching chains in world space): the mass points never go
+// farther from rest than 1.5x where the push left them, and every random tree (any geometry, both
+// spaces) settles by T + dt. Printed, not held: the errors in radians, which a short bar under an
+// underdamped parent swinging through its rest (or hung on a long lever) can multiply by the ratio
+// of the lengths while no mass point goes farther; and the distances in 'parent' space.
+TEST(Composition, RandomTreesGainNoEnergy) {
+  std::mt19937 rng(20240611u);
+  Tally chains[3], any[3];
+  for (int i = 0; i < 100; ++i) {
+    const RandomTree c = random_tree(rng, i, true, PDL_SPACE_WORLD), t = random_tree(rng, i, false);
+    const std::vector<double> c_peak = true_peak(c), t_peak = true_peak(t);
+    for (int k = 0; k < 3; ++k) {
+      const double hz = kRates[k];
+      const Result r = run(c.scene, PDL_COUPLING_TREE, hz, false, &c_peak);
+      chains[k].add(r, 1 / hz, c.what, true, true);
+      EXPECT_LE(r.dist_gain, 1.5) << c.what << " at " << hz << " Hz: distance gain";
+      EXPECT_LE(r.settle[0], r.deadline[0] + 1 / hz) << c.what << " at " << hz << " Hz: settles late";
+      const Result q = run(t.scene, PDL_COUPLING_TREE, hz, false, &t_peak);
+      any[k].add(q, 1 / hz, t.what, true, true);
+      EXPECT_LE(q.settle[0], q.deadline[0] + 1 / hz) << t.what << " at " << hz << " Hz: settles late";
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    char name[80];
+    std::snprintf(name, sizeof name, "chains in world space, %g Hz", kRates[k]);
+    chains[k].print(name);
+    std::snprintf(name, sizeof name, "any trees, both spaces, %g Hz", kRates[k]);
+    any[k].print(name);
+  }
+  std::printf("[ random   ]   worst error gain of the chains (60 Hz): %s\n", chains[1].err_gain.what.c_str());
+  std::printf("[ random   ]   worst error gain of any trees (60 Hz): %s\n", any[1].err_gain.what.c_str());
+  std::printf("[ random   ]   worst distance gain of any trees (60 Hz): %s\n", any[1].dist_gain.what.c_str());
+}
+
+// 5. The measurement can fail: ABI 7's coupling amplifies a top hit down an underdamped rope.
 TEST(Composition, ChainsWithoutGainUnderJointCouplingDoAmplify) {
   Scene s;
   s.trees.push_back(pdltest::rope(20, 0.1, 0.3, 0.5));
@@ -275,7 +380,7 @@ TEST(Composition, ChainsWithoutGainUnderJointCouplingDoAmplify) {
   EXPECT_LE(tree.dist_gain, 1.5) << "coupling 'tree' amplified the mass points' distance";
 }
 
-// 5. Nothing to couple: a single pendulum and a joint under a kinematic parent are unchanged.
+// 6. Nothing to couple: a single pendulum and a joint under a kinematic parent are unchanged.
 TEST(Composition, SinglePendulumAndKinematicParentAreUnchanged) {
   struct Case { std::string name; std::vector<pdl_JointDef> joints; int hit; };
   std::vector<Case> cases;
@@ -314,7 +419,7 @@ TEST(Composition, SinglePendulumAndKinematicParentAreUnchanged) {
   }
 }
 
-// 6. The creation pose is not a motion: with inertia 1 the first step does not react to it.
+// 7. The creation pose is not a motion: with inertia 1 the first step does not react to it.
 TEST(Composition, FirstStepDoesNotReact) {
   const float s = float(std::sin(kPi / 4)), c = float(std::cos(kPi / 4));
   auto make = [](const pendula::World& w) {
@@ -351,7 +456,7 @@ TEST(Composition, FirstStepDoesNotReact) {
               reacted);
 }
 
-// 7. Short chains converge at second order in the frame time.
+// 8. Short chains converge at second order in the frame time.
 TEST(Composition, ConvergesAtSecondOrderForShortChains) {
   for (int n : {5, 10}) {
     Scene s;
@@ -402,7 +507,7 @@ Rates rates(const Scene& s, const char* tag) {
   return r;
 }
 
-// 8. A moving root with inertia: the frame rate hardly changes the motion, at second order.
+// 9. A moving root with inertia: the frame rate hardly changes the motion, at second order.
 TEST(Composition, RootMotionWithInertiaConverges) {
   Scene s = moving_root();
   s.name = "rope 10, inertia 0.5, root 0.3 m at 1 Hz";
@@ -412,7 +517,7 @@ TEST(Composition, RootMotionWithInertiaConverges) {
   EXPECT_GE(r.order, 1.8) << "log2(d60 / d120) = log2(" << r.d60 * 1e3 << " mm / " << r.d120 * 1e3 << " mm)";
 }
 
-// 9. A branching tree: the skeleton's hand hit (short fingers under a fast hand) converges at
+// 10. A branching tree: the skeleton's hand hit (short fingers under a fast hand) converges at
 // second order and is within 5 mm of the fine motion at 60 Hz.
 TEST(Composition, SkeletonHandHitConverges) {
   Scene s = hand_hit();
@@ -423,7 +528,7 @@ TEST(Composition, SkeletonHandHitConverges) {
   EXPECT_GE(r.order, 1.8) << "log2(d60 / d120) = log2(" << r.d60 * 1e3 << " mm / " << r.d120 * 1e3 << " mm)";
 }
 
-// 10. Frame times that vary (uniform in 8-50 ms: a mean of 29 ms, and frames over maxStep take two
+// 11. Frame times that vary (uniform in 8-50 ms: a mean of 29 ms, and frames over maxStep take two
 // substeps) stay within 1.5x of the 60 Hz bounds (2 mm for the rope, 5 mm for the hand hit, 10 mm
 // under a moving root). Against the measured 60 Hz distances they are 1.5-2.4x (printed): about
 // what a second-order scheme gives for substeps of 22 ms on average against 16.7.
@@ -458,7 +563,7 @@ TEST(Composition, VaryingFrameTimes) {
   }
 }
 
-// 11. Father pursuit is second order per step: one step of h and two of h / 2 from the same state
+// 12. Father pursuit is second order per step: one step of h and two of h / 2 from the same state
 // differ by O(h^3) (their ratio for h and h / 2 is 8 at third order, 4 at second).
 TEST(Composition, FatherPursuitIsThirdOrderPerStep) {
   auto bent = pdltest::rope(2, 0.1, 0.3, 0.5);
@@ -488,7 +593,7 @@ TEST(Composition, FatherPursuitIsThirdOrderPerStep) {
   EXPECT_GT(local[0], 1e-7) << "the comparison is vacuous: no difference at h = 1/60";
 }
 
-// 12. settleTime() forecasts the whole tree under coupling 'tree' (its driven parts, a push still to
+// 13. settleTime() forecasts the whole tree under coupling 'tree' (its driven parts, a push still to
 // come): read at the push, one frame later, and halfway, it matches the settle measured from the
 // frames that follow within one frame, for a rope hit at its top, the skeleton's hand hit and a
 // rope whose root turns (no inertia: the animation moves the frames the errors live in).
@@ -554,7 +659,7 @@ TEST(Composition, SettleTimeForecastsTheTree) {
   }
 }
 
-// 13. No swing error jumps across the antipode: short bars under fast parents (the README's pop
+// 14. No swing error jumps across the antipode: short bars under fast parents (the README's pop
 // scenes) at 30 and 60 Hz never change their error (a, b) by more than pi in a frame under
 // coupling 'tree'. Control: coupling 'joint' (which keeps ABI 7's geometry) does.
 TEST(Composition, NoSwingErrorCrossesTheAntipode) {
@@ -597,7 +702,7 @@ TEST(Composition, NoSwingErrorCrossesTheAntipode) {
   }
 }
 
-// 14. No pops where the bound is met today: the octopus's tapering tentacles, pushed at a base or in
+// 15. No pops where the bound is met today: the octopus's tapering tentacles, pushed at a base or in
 // the middle, turn no joint more in a 60 Hz frame than 1.25x the fine motion's turn plus 0.05 rad
 // (2.9 rad over it before father pursuit went to second order). The fingers and the underdamped
 // rope of pop_scenes() still exceed it (README, "Pops"), so they are printed, not held.

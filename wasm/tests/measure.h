@@ -3,7 +3,7 @@
 // that settle on time"). A first step of 1 us at the start pose, then the pushes, then frames; the
 // settle is the last frame where some joint of a tree is outside tolerance x the tree's peak error
 // since the push ended, minus the end of the push step; the gains are the largest joint error (and
-// mass-point distance from rest) over the reaction over their values at the end of the push step.
+// mass-point distance from rest) over the reaction over their values as the push left the tree.
 #ifndef PENDULA_TEST_MEASURE_H
 #define PENDULA_TEST_MEASURE_H
 
@@ -53,60 +53,122 @@ struct Result {
 
 inline double norm2(const float* e) { return std::hypot(double(e[0]), double(e[1])); }
 
-// Steps the scene at `hz` under `coupling`, sleep off. record: keep every frame's tails and tree 0's
-// errors. true_peak: per tree, the peak error of the same scene at a fine step (the frames may step
-// over it). frame_times (or null): the length of every frame instead (hz is then ignored).
-inline Result measure(const Scene& s, int coupling, double hz, bool record = false,
-                      const std::vector<double>* true_peak = nullptr,
-                      const std::vector<double>* frame_times = nullptr) {
-  pdl_WorldDef wd;
-  pdl_DefaultWorldDef(&wd);
-  wd.coupling = coupling;
-  wd.sleep = 0;
-  const pdl_WorldId w = pdl_World_Create(&wd);
-  Result r;
-  r.tolerance = wd.tolerance;
+// A scene's world, sleep off: its trees (or cloth), their joint counts and deadlines, and what
+// went wrong in making it.
+struct Staged {
+  pdl_WorldId w = 0;
   std::vector<pdl_TreeId> ids;
-  if (s.cloth) {
-    pdl_ClothDef cd;
-    pdl_DefaultClothDef(&cd);
-    ids.resize(size_t(cd.columns));
-    if (!pdl_World_AddCloth(w, &cd, ids.data())) r.failure += "pdl_World_AddCloth failed; ";
-  } else {
-    for (const auto& t : s.trees) {
-      ids.push_back(pdl_World_AddTree(w, t.data(), int32_t(t.size()), nullptr, nullptr));
-      if (!ids.back())
-        r.failure += "pdl_World_AddTree failed, field " + std::to_string(pdl_LastError()->field) + " joint " +
-                     std::to_string(pdl_LastError()->joint) + "; ";
-    }
-  }
   std::vector<int32_t> counts;
-  for (pdl_TreeId id : ids) {
-    const int32_t n = pdl_Tree_JointCount(id);
-    counts.push_back(n);
-    double T = 0;
-    for (int32_t j = 0; j < n; ++j) {
-      pdl_JointParams p;
-      pdl_Tree_GetJointParams(id, j, &p);
-      if (!p.kinematic) T = std::max(T, p.settling_time);
+  std::vector<double> deadline;  // per tree: the largest settling time of its non-kinematic joints
+  double tolerance = 0;
+  std::string failure;
+  std::vector<float> scratch;
+
+  Staged(const Scene& s, int coupling) {
+    pdl_WorldDef wd;
+    pdl_DefaultWorldDef(&wd);
+    wd.coupling = coupling;
+    wd.sleep = 0;
+    tolerance = wd.tolerance;
+    w = pdl_World_Create(&wd);
+    if (s.cloth) {
+      pdl_ClothDef cd;
+      pdl_DefaultClothDef(&cd);
+      ids.resize(size_t(cd.columns));
+      if (!pdl_World_AddCloth(w, &cd, ids.data())) failure += "pdl_World_AddCloth failed; ";
+    } else {
+      for (const auto& t : s.trees) {
+        ids.push_back(pdl_World_AddTree(w, t.data(), int32_t(t.size()), nullptr, nullptr));
+        if (!ids.back())
+          failure += "pdl_World_AddTree failed, field " + std::to_string(pdl_LastError()->field) + " joint " +
+                     std::to_string(pdl_LastError()->joint) + "; ";
+      }
     }
-    r.deadline.push_back(T);
+    for (pdl_TreeId id : ids) {
+      const int32_t n = pdl_Tree_JointCount(id);
+      counts.push_back(n);
+      double T = 0;
+      for (int32_t j = 0; j < n; ++j) {
+        pdl_JointParams p;
+        pdl_Tree_GetJointParams(id, j, &p);
+        if (!p.kinematic) T = std::max(T, p.settling_time);
+      }
+      deadline.push_back(T);
+    }
   }
-  auto tails = [&](std::vector<float>& out) {
+  ~Staged() { pdl_World_Destroy(w); }
+  Staged(const Staged&) = delete;
+  Staged& operator=(const Staged&) = delete;
+
+  // Every tree's tail positions, one after the other.
+  void tails(std::vector<float>& out) const {
     out.clear();
     for (size_t k = 0; k < ids.size(); ++k) {
       const float* tp = pdl_Tree_GetView(ids[k], PDL_VIEW_TAIL_POSITIONS);
       out.insert(out.end(), tp, tp + 3 * counts[k]);
     }
-  };
-  // A first step of 1 us at the start pose: the first step takes its pose as the previous one.
-  pdl_World_Step(w, 1e-6);
+  }
+  // Per tree, its largest joint error.
+  void errors(std::vector<double>& out) const {
+    out.assign(ids.size(), 0.0);
+    for (size_t k = 0; k < ids.size(); ++k) {
+      const float* ev = pdl_Tree_GetView(ids[k], PDL_VIEW_ERRORS);
+      for (int32_t j = 0; j < counts[k]; ++j) out[k] = std::max(out[k], norm2(ev + 2 * j));
+    }
+  }
+  // The largest mass-point distance from `rest` (now: filled with the tails).
+  double distance(const std::vector<float>& rest, std::vector<float>& now) const {
+    tails(now);
+    double dist = 0;
+    for (size_t c = 0; c + 2 < now.size(); c += 3) {
+      const double dx = now[c] - rest[c], dy = now[c + 1] - rest[c + 1], dz = now[c + 2] - rest[c + 2];
+      dist = std::max(dist, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    return dist;
+  }
+  // A first step of 1 us at the start pose (the first step takes its pose as the previous one),
+  // the rest pose, then the pushes; returns when the last push ends.
+  double start(const Scene& s, std::vector<float>& rest) {
+    pdl_World_Step(w, 1e-6);
+    tails(rest);
+    double push_end = 0;
+    for (const Push& p : s.pushes) {
+      if (pdl_Tree_Perturb(ids[size_t(p.tree)], p.joint, p.d, p.duration) != PDL_OK) failure += "a push was refused; ";
+      push_end = std::max(push_end, p.duration);
+    }
+    return push_end;
+  }
+};
+
+// Steps the scene at `hz` under `coupling`, sleep off. record: keep every frame's tails and tree 0's
+// errors. true_peak: per tree, the peak error of the same scene at a fine step (the frames may step
+// over it). frame_times (or null): the length of every frame instead (hz is then ignored).
+// The gains of pushes that are jumps are measured against the tree as the push leaves it: a twin
+// world steps 1 us past the push. (The frame that takes the push would let an underdamped joint
+// swing back within it: at zeta 0.05 and 60 Hz a lone pendulum ends that frame at 0.42 of its
+// push, and its own free swing would read as a gain.)
+inline Result measure(const Scene& s, int coupling, double hz, bool record = false,
+                      const std::vector<double>* true_peak = nullptr,
+                      const std::vector<double>* frame_times = nullptr) {
+  Staged st(s, coupling);
+  const pdl_WorldId w = st.w;
+  const std::vector<pdl_TreeId>& ids = st.ids;
+  const std::vector<int32_t>& counts = st.counts;
+  Result r;
+  r.tolerance = st.tolerance;
+  r.deadline = st.deadline;
   std::vector<float> rest, now;
-  tails(rest);
-  double push_end = 0;
-  for (const Push& p : s.pushes) {
-    if (pdl_Tree_Perturb(ids[size_t(p.tree)], p.joint, p.d, p.duration) != PDL_OK) r.failure += "a push was refused; ";
-    push_end = std::max(push_end, p.duration);
+  const double push_end = st.start(s, rest);
+  double reference_dist = -1;
+  std::vector<double> reference_err;
+  if (push_end == 0 && !s.pushes.empty()) {
+    Staged twin(s, coupling);
+    std::vector<float> twin_rest;
+    twin.start(s, twin_rest);
+    pdl_World_Step(twin.w, 1e-6);
+    twin.errors(reference_err);
+    reference_dist = twin.distance(twin_rest, now);
+    r.failure += twin.failure;
   }
   const double seconds = s.seconds > 0 ? s.seconds : s.span * r.max_deadline();
   const size_t trees = ids.size();
@@ -126,7 +188,7 @@ inline Result measure(const Scene& s, int coupling, double hz, bool record = fal
       for (pdl_TreeId id : ids) pdl_Tree_SetRootTransform(id, pos, identity);
     }
     pdl_World_Step(w, dt);
-    tails(now);
+    const double dist = st.distance(rest, now);
     if (record) {
       r.times.push_back(t);
       r.tails.push_back(now);
@@ -138,21 +200,13 @@ inline Result measure(const Scene& s, int coupling, double hz, bool record = fal
       r.rotations.emplace_back(q, q + 4 * counts[0]);
       r.swings.emplace_back(e0, e0 + 2 * counts[0]);
     }
-    std::vector<double> fe(trees, 0.0);
-    for (size_t k2 = 0; k2 < trees; ++k2) {
-      const float* ev = pdl_Tree_GetView(ids[k2], PDL_VIEW_ERRORS);
-      for (int32_t j = 0; j < counts[k2]; ++j) fe[k2] = std::max(fe[k2], norm2(ev + 2 * j));
-    }
-    double dist = 0;
-    for (size_t c = 0; c + 2 < now.size(); c += 3) {
-      const double dx = now[c] - rest[c], dy = now[c + 1] - rest[c + 1], dz = now[c + 2] - rest[c + 2];
-      dist = std::max(dist, std::sqrt(dx * dx + dy * dy + dz * dz));
-    }
+    std::vector<double> fe;
+    st.errors(fe);
     if (!started && t >= push_end - 1e-9) {
       started = true;
       t0 = t;
-      start_dist = dist;
-      start_err = fe;
+      start_dist = reference_dist >= 0 ? reference_dist : dist;
+      start_err = reference_dist >= 0 ? reference_err : fe;
     }
     if (started) {
       max_dist = std::max(max_dist, dist);
@@ -165,14 +219,14 @@ inline Result measure(const Scene& s, int coupling, double hz, bool record = fal
     for (size_t k2 = 0; k2 < trees && k2 < true_peak->size(); ++k2) r.peak[k2] = std::max(r.peak[k2], (*true_peak)[k2]);
   for (size_t f = 0; f < frame_err.size(); ++f)
     for (size_t k2 = 0; k2 < trees; ++k2) {
-      if (r.peak[k2] > 0 && frame_err[f][k2] > wd.tolerance * r.peak[k2]) last[k2] = ends[f];
+      if (r.peak[k2] > 0 && frame_err[f][k2] > r.tolerance * r.peak[k2]) last[k2] = ends[f];
       if (start_err[k2] > 0) r.err_gain = std::max(r.err_gain, frame_err[f][k2] / start_err[k2]);
     }
   r.settle.assign(trees, 0.0);
   for (size_t k2 = 0; k2 < trees; ++k2)
     if (last[k2] >= 0) r.settle[k2] = last[k2] - t0;
   r.dist_gain = start_dist > 0 ? max_dist / start_dist : 0;
-  pdl_World_Destroy(w);
+  r.failure += st.failure;
   return r;
 }
 
