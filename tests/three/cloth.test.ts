@@ -131,16 +131,32 @@ describe('PendulumCloth', () => {
     world.dispose();
   });
 
-  it("swinging horizontals ('pendulum') stretch more than rigid ones, for the same poke", async () => {
-    const worst = async (horizontals: 'rigid' | 'pendulum'): Promise<number> => {
+  it("swinging horizontals ('pendulum') swing and stretch more than rigid ones, for the same poke, with no whip", async () => {
+    const rows = 20;  // each tree: its vertical's 20 joints, then the horizontals
+    const worst = async (horizontals: 'rigid' | 'pendulum'): Promise<{ stretch: number; swing: number }> => {
       const cloth = await sheet({ horizontals });
       cloth.poke([0, -0.75, 0], [0, 0, 0.1], 0.4);
-      let w = 0;
-      for (let f = 0; f < 120; f++) { cloth.update(1 / 60); w = Math.max(w, cloth.stretch); }
+      let stretch = 0, swing = 0;
+      for (let f = 0; f < 120; f++) {
+        cloth.update(1 / 60);
+        stretch = Math.max(stretch, cloth.stretch);
+        for (const t of cloth.cloth.trees) {
+          const e = t.errors;
+          for (let j = rows; j < t.jointCount; j++) swing = Math.max(swing, Math.hypot(e[2 * j]!, e[2 * j + 1]!));
+        }
+      }
       cloth.world.dispose();
-      return w;
+      return { stretch, swing };
     };
-    expect(await worst('pendulum')).toBeGreaterThan(2 * (await worst('rigid')));
+    const rigid = await worst('rigid'), pendulum = await worst('pendulum');
+    console.log(`10 cm poke: rigid horizontals stretch ${(100 * rigid.stretch).toFixed(1)}%, swing ${rigid.swing.toFixed(3)} rad; ` +
+      `pendulum ones ${(100 * pendulum.stretch).toFixed(1)}%, ${pendulum.swing.toFixed(3)} rad`);
+    expect(rigid.swing).toBe(0);
+    expect(pendulum.swing).toBeGreaterThan(0.2);
+    expect(pendulum.stretch).toBeGreaterThan(2 * rigid.stretch);
+    // World-space pendulums: nothing whips them. (As 'parent'-space ones, before, the drag added to
+    // their node's turn: 0.81 rad and 30.7% for this poke.)
+    expect(pendulum.stretch).toBeLessThan(0.3);
   });
 
   it('pins at the corners with a sagging top edge', async () => {

@@ -181,7 +181,10 @@ pdl_ClothId pdl_World_AddCloth(pdl_WorldId world, const pdl_ClothDef* def, pdl_T
       d.params.settling_time = def->settling_time[0] + (def->settling_time[1] - def->settling_time[0]) * f;
       d.params.damping_ratio = def->damping_ratio[0] + (def->damping_ratio[1] - def->damping_ratio[0]) * f;
       d.params.inertia = def->inertia;
-      d.params.target_space = vertical ? PDL_SPACE_WORLD : PDL_SPACE_PARENT;  // horizontals ride
+      // Rigid horizontals ride their vertical ('parent' space, kinematic); swinging ones are world
+      // space pendulums (in 'parent' space they would keep their world direction as their node
+      // moves, not swing).
+      d.params.target_space = vertical || !def->rigid_horizontals ? PDL_SPACE_WORLD : PDL_SPACE_PARENT;
       d.params.kinematic = !vertical && def->rigid_horizontals ? 1 : 0;
     };
     for (int32_t r = 0; r < R; ++r) joint(r - 1, 0.0, r > 0 ? -dy : 0.0, 0.0, r, true);

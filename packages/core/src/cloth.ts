@@ -40,8 +40,8 @@ export interface ClothOptions {
   inertia?: number;
   /**
    * `'rigid'`: the horizontal pendulums ride their vertical (kinematic in its frame), so a poked
-   * chain carries its strip of cloth along; `'pendulum'`: they swing too, and father pursuit
-   * whips them (a 4 cm arm whose anchor moves 8 cm turns by 60 degrees): livelier, more stretch.
+   * chain carries its strip of cloth along; `'pendulum'`: they swing too, as world-space
+   * pendulums behind their node (a 10 cm poke turns them up to 0.56 rad): livelier, more stretch.
    * @default 'rigid'
    */
   horizontals?: 'rigid' | 'pendulum';

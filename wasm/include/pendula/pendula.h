@@ -308,7 +308,7 @@ typedef struct pdl_ClothDef {
   int32_t per_side;        /* horizontal pendulums toward each neighbour, in [1, 8]. Default 2. */
   int32_t pin;             /* pdl_Pin. Default PDL_PIN_EDGE. */
   int32_t rigid_horizontals; /* 1: the horizontals ride their vertical rigidly (kinematic, 'parent'
-                              * space); 0: they swing as pendulums (father pursuit whips them). Default 1. */
+                              * space); 0: they swing as world-space pendulums. Default 1. */
   int32_t reserved_;       /* set by pdl_DefaultClothDef */
 } pdl_ClothDef;
 void pdl_DefaultClothDef(pdl_ClothDef* def);
