@@ -447,7 +447,9 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     }
     const mean = Object.values(lit).reduce((a, b) => a + b, 0) / 4;
     console.log(`e2e ninja lighting, mean luma around each point: ${JSON.stringify(lit)}, mean ${mean.toFixed(0)}`);
-    expect(mean).toBeGreaterThan(40);
+    // Lit, the mean read 38.5-43 over runs (his pose at the screenshot varies with the machine's
+    // load); 35 is above the brightest point unlit (the arm, 32).
+    expect(mean).toBeGreaterThan(35);
     expect(logs).toEqual([]);
     await page.close();
   }, LONG);
