@@ -182,7 +182,11 @@ describe.skipIf(!haveChromium)('the vrm scene in Chromium', () => {
     await page.screenshot({ path: join(shots, 'vrm-pendula-only.png') });
     await choose('spring bones', 'side by side');
     const back = await seconds('0.1 s', 0.1);
-    expect(back.targets['vrm.body']![0]).toBeCloseTo(side[0], -1);
+    // Back at her side: nearer where she stood than the middle. (Her idle sways the chest: under
+    // load, with the frames 2.4 s of clip apart, it read 11 px from where it was.)
+    const returned = Math.abs(back.targets['vrm.body']![0] - side[0]);
+    console.log(`e2e vrm "side by side" again: her chest ${returned.toFixed(0)} px from where it stood`);
+    expect(returned).toBeLessThan(moved / 2);
     expect(back.errors).toEqual([]);
   }, LONG);
 
