@@ -185,9 +185,13 @@ inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h
   float oa = *a - d[0], ob = *b - d[1], ova = *va - dv[0], ovb = *vb - dv[1];
   if (oa != 0.f || ob != 0.f || ova != 0.f || ovb != 0.f || fa != 0.f || fb != 0.f)
     integrate(t, wd, i, h, fa, fb, 0.f, 0.f, &oa, &ob, &ova, &ovb);
-  // The fade in two halves about the integration (Strang splitting: second order in h).
+  // The fade in two halves about the integration (Strang splitting: second order in h). The
+  // drift the parent's motion feeds is taken at the fade's level at mid-step, fade[2]: what the
+  // driven part no longer takes, the bar follows its anchor with (as it does from the deadline on),
+  // so the driven part goes to zero at the deadline with its rate, and the tree does not snap
+  // into place there.
   const Transition m = follow_transition(t, i, h);
-  const float r[2] = {ra, rb};
+  const float r[2] = {ra * fade[2], rb * fade[2]};
   for (int c = 0; c < 2; ++c) {
     const float x = d[c] * fade[0], v = dv[c] * fade[0];
     d[c] = flush((m.p00 * x + m.p01 * v + m.d0 * r[c]) * fade[1]);
@@ -196,7 +200,7 @@ inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h
   *a = oa + d[0]; *b = ob + d[1]; *va = ova + dv[0]; *vb = ovb + dv[1];
 }
 
-constexpr float kNoFade[2] = {1.f, 1.f};
+constexpr float kNoFade[3] = {1.f, 1.f, 1.f};
 
 // Coupling 'tree', exact integrator: where joint i's error would be after h with no input (no
 // drift, no wind), from (a, b) and its rate; d and dv (or null): its driven part.
@@ -1152,7 +1156,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     // input that lasts the substep (motion felt through inertia, wind) starts it at its end; a push
     // is applied at the start of its substep, so the deadline counts from there, the same instant
     // at any frame rate.
-    float fade[2] = {1.f, 1.f};
+    float fade[3] = {1.f, 1.f, 1.f};  // the two halves' ratios, and the level at mid-step
     if (felt || wind.strength > 0.0 || t->heavy || (!pushed && !coupled)) {
       t->quiet = 0.f;
     } else if (pushed) {
@@ -1163,6 +1167,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
                    w1 = fade_at(q1, t->deadline);
       fade[0] = w0 > 0.0 ? float(wm / w0) : 0.f;
       fade[1] = wm > 0.0 ? float(w1 / wm) : 0.f;
+      fade[2] = float(wm);
       t->quiet = float(q1 < double(t->deadline) ? q1 : double(t->deadline));
     }
     memset(t->changed, 0, size_t(uint32_t(t->count)));

@@ -721,4 +721,48 @@ TEST(Composition, OctopusTipsDoNotPopAt60Hz) {
   EXPECT_EQ(held, 2);
 }
 
+// 16. No snap at the deadline: the driven parts go to zero at T with their rates, so the step that
+// reaches T moves the mass points no more than the steps before it. (When the driven part took the
+// parent's drift in full until T and the fade alone brought it to zero, the octopus's tentacle
+// tips, still dragged by their moving anchors, snapped into place in the step that reached T:
+// 3.1 mm in 1/7,200 s, where a step moved them 0.02 mm.)
+TEST(Composition, NoSnapAtTheDeadline) {
+  struct Case { const char* name; Scene scene; };
+  std::vector<Case> cases(3);
+  cases[0].name = "octopus, uniform Ts 1.2, zeta 0.25, tentacle root pulled 0.15 m";
+  cases[0].scene.trees.push_back(pdltest::octopus(1.2, 0.25, 1.0));
+  cases[0].scene.pushes.push_back(push(0, 1, -0.15, 0, 0));
+  cases[1].name = "rope 20, zeta 0.3, top pushed 1 cm";
+  cases[1].scene.trees.push_back(pdltest::rope(20, 0.1, 0.3, 0.5));
+  cases[1].scene.pushes.push_back(push(0, 0, 0.01, 0, 0));
+  cases[2].name = "cloth, chains 7 and 8 poked 0.1 m";
+  cases[2].scene.cloth = true;
+  for (int c = 7; c <= 8; ++c) cases[2].scene.pushes.push_back(push(c, 10, 0, 0, 0.1));
+  const double hz = 2400.0;
+  for (Case& c : cases) {
+    c.scene.span = 1.2;
+    const Result r = run(c.scene, PDL_COUPLING_TREE, hz, true);
+    const double T = r.max_deadline();
+    auto move = [&](size_t k) {  // the largest mass-point move of frame k, m
+      double most = 0;
+      for (size_t i = 0; i + 2 < r.tails[k].size(); i += 3) {
+        const double dx = r.tails[k][i] - r.tails[k - 1][i], dy = r.tails[k][i + 1] - r.tails[k - 1][i + 1],
+                     dz = r.tails[k][i + 2] - r.tails[k - 1][i + 2];
+        most = std::max(most, std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+      return most;
+    };
+    size_t at = 1;  // the frame that reaches T
+    while (at + 1 < r.times.size() && r.times[at] < T - 1e-9) ++at;
+    ASSERT_GT(at, 40u) << c.name;
+    double before = 0;
+    for (size_t k = at - 40; k < at; ++k) before = std::max(before, move(k));
+    const double reach = move(at), after = move(at + 1);
+    std::printf("[ deadline ] %-62s T %.2f s: the step to T moves %.4f mm, the 40 before it at most %.4f mm, the next %.4f mm\n",
+                c.name, T, reach * 1e3, before * 1e3, after * 1e3);
+    EXPECT_LE(reach, 1.5 * before + 1e-7) << c.name << ": the mass points snap into place at the deadline";
+    EXPECT_LE(after, 1.5 * before + 1e-7) << c.name;
+  }
+}
+
 }  // namespace
