@@ -1,7 +1,7 @@
 // composition.cc: measures how whole trees settle, amplify and converge (README, "Trees that settle
 // on time"). Every figure of that section comes from this program:
 //   cmake -S wasm -B build/native && cmake --build build/native --target pendula_composition
-//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops]
+//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S]
 // For each scene it prints, under coupling 'tree' (the default) and 'joint' (ABI 7's): the
 // requested deadline T (the largest settling time), the whole-tree settle time after the push
 // (the last frame where some joint is outside tolerance x the tree's peak error since the push
@@ -12,6 +12,8 @@
 // --pops adds the frame rotation check of short bars under fast parents (issue 12, point 4): for
 // each scene and frame rate, the worst excess of a frame's output rotation change over 1.25 x the
 // 7,200 Hz motion's change over the same interval plus 0.05 rad (within the check when negative).
+// --max-step S (seconds, or a fraction such as 1/120) sets the worlds' maxStep (default 1/30 s) for
+// the frame rates compared; the fine 7,200 Hz steps are shorter than any.
 // --plot DIR writes the joint errors (signed: the push is in one swing plane) of a 10-joint rope hit
 // at its top, both couplings, as CSV (node scripts/plot-composition.mjs DIR draws them).
 #include <algorithm>
@@ -112,11 +114,14 @@ void print_row(Scene s, int coupling) {
   std::fflush(stdout);
 }
 
+double g_max_step = 0;  // --max-step (0: the default)
+
 void print_pops() {
   std::printf("\n| scene (frames over 1.5 s) | coupling | worst excess at 30 Hz (rad) | at 60 Hz (rad) | worst at 60 Hz: joint, frame change / fine change (rad) | largest error jump in a frame, 30 / 60 Hz (rad) |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  for (const Scene& s : pdltest::pop_scenes())
+  for (Scene s : pdltest::pop_scenes())
     for (int coupling : {PDL_COUPLING_TREE, PDL_COUPLING_JOINT}) {
+      s.max_step = g_max_step;
       const Result fine = measure(s, coupling, kFine, true);
       const Pop p30 = pdltest::worst_pop(measure(s, coupling, 30, true), fine);
       const Pop p60 = pdltest::worst_pop(measure(s, coupling, 60, true), fine);
@@ -135,10 +140,20 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--plot") && i + 1 < argc) plot = argv[++i];
     else if (!std::strcmp(argv[i], "--tree-only")) joint = false;
     else if (!std::strcmp(argv[i], "--pops")) pops = true;
+    else if (!std::strcmp(argv[i], "--max-step") && i + 1 < argc) {
+      const char* v = argv[++i];
+      const char* slash = std::strchr(v, '/');
+      g_max_step = slash ? std::atof(v) / std::atof(slash + 1) : std::atof(v);
+      if (!(g_max_step > 0 && g_max_step <= 1)) { std::fprintf(stderr, "--max-step: a time in (0, 1] s, got '%s'\n", v); return 2; }
+    } else {
+      std::fprintf(stderr, "unknown argument '%s'\nusage: pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S]\n", argv[i]);
+      return 2;
+    }
   }
   std::printf("| scene | coupling | T (s) | settled after (s, / T) | error gain | distance gain | 30 Hz (mm) | 60 Hz (mm) | 120 Hz (mm) | order 30/60 | order 60/120 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const Scene& s : scenes()) {
+  for (Scene s : scenes()) {
+    s.max_step = g_max_step;
     print_row(s, PDL_COUPLING_TREE);
     if (joint) print_row(s, PDL_COUPLING_JOINT);
   }

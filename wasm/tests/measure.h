@@ -34,6 +34,7 @@ struct Scene {
   double root_amplitude = 0;  // m: every root moves x = amplitude sin(2 pi t), identity rotation
   double seconds = 0;         // simulated time; 0: span x the largest deadline
   double span = 4;
+  double max_step = 0;        // s: the world's maxStep (0: its default)
 };
 
 struct Result {
@@ -69,6 +70,7 @@ struct Staged {
     pdl_DefaultWorldDef(&wd);
     wd.coupling = coupling;
     wd.sleep = 0;
+    if (s.max_step > 0) wd.max_step = s.max_step;
     tolerance = wd.tolerance;
     w = pdl_World_Create(&wd);
     if (s.cloth) {
