@@ -285,7 +285,9 @@ struct Tally {
     late_over += l > dt;
     if (l > late.value || late.what.empty()) late = {l, w};
   }
-  void print(const char* name) const {
+  void print(const char* family, double hz) const {
+    char name[80];
+    std::snprintf(name, sizeof name, "%s, %g Hz", family, hz);
     std::printf("[ random   ] %-40s %3d scenes: error gain over 1.5 in %d (worst %.3f), distance gain over 1.5 in %d (worst %.3f), late in %d (latest settle - T %+.4f s)\n",
                 name, scenes, err_over, err_gain.value, dist_over, dist_gain.value, late_over, late.value);
   }
@@ -322,11 +324,8 @@ TEST(Composition, RandomRopesGainNoEnergy) {
     }
   }
   for (int k = 0; k < 3; ++k) {
-    char name[80];
-    std::snprintf(name, sizeof name, "ropes, %g Hz", kRates[k]);
-    held[k].print(name);
-    std::snprintf(name, sizeof name, "ropes, 'parent' with inertia, %g Hz", kRates[k]);
-    spring_bones[k].print(name);
+    held[k].print("ropes", kRates[k]);
+    spring_bones[k].print("ropes, 'parent' with inertia", kRates[k]);
   }
   std::printf("[ random   ]   worst error gain of a 'parent' rope with inertia: %s\n", spring_bones[2].err_gain.what.c_str());
 }
@@ -354,11 +353,8 @@ TEST(Composition, RandomTreesGainNoEnergy) {
     }
   }
   for (int k = 0; k < 3; ++k) {
-    char name[80];
-    std::snprintf(name, sizeof name, "chains in world space, %g Hz", kRates[k]);
-    chains[k].print(name);
-    std::snprintf(name, sizeof name, "any trees, both spaces, %g Hz", kRates[k]);
-    any[k].print(name);
+    chains[k].print("chains in world space", kRates[k]);
+    any[k].print("any trees, both spaces", kRates[k]);
   }
   std::printf("[ random   ]   worst error gain of the chains (60 Hz): %s\n", chains[1].err_gain.what.c_str());
   std::printf("[ random   ]   worst error gain of any trees (60 Hz): %s\n", any[1].err_gain.what.c_str());
