@@ -63,7 +63,6 @@ struct Staged {
   std::vector<double> deadline;  // per tree: the largest settling time of its non-kinematic joints
   double tolerance = 0;
   std::string failure;
-  std::vector<float> scratch;
 
   Staged(const Scene& s, int coupling) {
     pdl_WorldDef wd;
