@@ -76,7 +76,7 @@ describe('parameters', () => {
     expect(tree.getJointParams(0)).toEqual(DEFAULT_JOINT_PARAMS);
     expect(world.options).toEqual(DEFAULT_WORLD_OPTIONS);
     expect(DEFAULT_WORLD_OPTIONS).toEqual({
-      integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, maxSubsteps: 64, iterations: 1, aggregate: 'sum', sleep: true, coupling: 'tree', maxDelta: 0.1,
+      integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, maxSubsteps: 64, iterations: 1, aggregate: 'sum', sleep: true, coupling: 'tree', fineSteps: true, maxDelta: 0.1,
     });
     const joint = (await pendula()).createWorld({ coupling: 'joint' });
     expect(joint.options.coupling).toBe('joint');  // read back from the core's def

@@ -564,6 +564,48 @@ describe('bad input specific to trees', () => {
     same.dispose();
   });
 
+  it('fineSteps: a rope under its hard-pushed top does not pop at 30 Hz, and false takes every substep whole', async () => {
+    // Issue 12, point 4 (the C suite's Composition.ShortBarsDoNotPop, through the WASM core): a
+    // 10-joint rope at zeta 0.1 pushed 0.3 m at its top. The largest frame turn of any joint's
+    // output rotation, over 1.25x the 2,400 Hz motion's turn over that frame plus 0.05 rad.
+    const p = await pendula();
+    const run = (hz: number, fineSteps: boolean): Float32Array[] => {
+      const world = p.createWorld({ sleep: false, fineSteps });
+      expect(world.options.fineSteps).toBe(fineSteps);
+      const tree = world.addTree({ joints: chain(straight(10, 0.1), { dampingRatio: 0.1, settlingTime: 0.5 }) });
+      world.step(1e-6);
+      tree.perturb(0, [0.3, 0, 0]);
+      const frames = [Float32Array.from(tree.outputRotations)];
+      for (let k = 0; k < Math.round(0.6 * hz); k++) {
+        world.step(1 / hz);
+        frames.push(Float32Array.from(tree.outputRotations));
+      }
+      world.dispose();
+      return frames;
+    };
+    const turn = (a: Float32Array, b: Float32Array, j: number): number => {
+      const d = Math.abs(a[4 * j]! * b[4 * j]! + a[4 * j + 1]! * b[4 * j + 1]! + a[4 * j + 2]! * b[4 * j + 2]! + a[4 * j + 3]! * b[4 * j + 3]!);
+      return 2 * Math.acos(Math.min(1, d));
+    };
+    const excess = (coarse: Float32Array[], fine: Float32Array[]): number => {
+      const k = (fine.length - 1) / (coarse.length - 1);
+      let worst = -Infinity;
+      for (let f = 1; f < coarse.length; f++)
+        for (let j = 0; j < 10; j++) worst = Math.max(worst, turn(coarse[f]!, coarse[f - 1]!, j) - (1.25 * turn(fine[f * k]!, fine[(f - 1) * k]!, j) + 0.05));
+      return worst;
+    };
+    const fine = run(2400, true);
+    const withFine = excess(run(30, true), fine), whole = excess(run(30, false), run(2400, false));
+    console.log(`fineSteps: rope 10, zeta 0.1, top pushed 0.3 m, 30 Hz: worst excess ${withFine.toFixed(3)} rad with fine steps, ${whole.toFixed(3)} with whole substeps`);
+    expect(withFine).toBeLessThanOrEqual(0);
+    expect(whole).toBeGreaterThan(0.1);
+    for (const bad of ['yes', 1, null]) {
+      const e = thrown(() => p.createWorld({ fineSteps: bad as unknown as boolean }));
+      expect([e.code, e.field]).toEqual(['INVALID_ARGUMENT', 'fineSteps']);
+      expect(e.message).toMatch(/^fineSteps must be a boolean, got /);
+    }
+  });
+
   it('rejects a bad push duration and a zero teleport rotation, changing nothing', async () => {
     const [world, tree] = await make({ sleep: false }, { joints: chain(straight(3)) });
     tree.perturb(2, [0.1, 0, 0]);

@@ -1,14 +1,15 @@
 // composition.cc: measures how whole trees settle, amplify and converge (README, "Trees that settle
 // on time"). Every figure of that section comes from this program:
 //   cmake -S wasm -B build/native && cmake --build build/native --target pendula_composition
-//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S]
+//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S] [--whole-substeps]
 // For each scene it prints, under coupling 'tree' (the default) and 'joint' (ABI 7's): the
 // requested deadline T (the largest settling time), the whole-tree settle time after the push
 // (the last frame where some joint is outside tolerance x the tree's peak error since the push
 // ended, minus that end), the peak amplification (largest joint error over the reaction / the
 // largest at the end of the push step; the same for the mass points' distances from rest), and
 // the largest mass-point distance from the same scene stepped at 7,200 Hz, at 30, 60 and 120 Hz,
-// with the convergence order log2(d30 / d60) and log2(d60 / d120).
+// with the convergence order log2(d30 / d60) and log2(d60 / d120) of whole substeps (the same
+// distances with the fine steps off, which adapt to the motion).
 // --pops adds the frame rotation check of short bars under fast parents (issue 12, point 4): for
 // each scene and frame rate, the worst excess of a frame's output rotation change over 1.25 x the
 // 7,200 Hz motion's change over the same interval plus 0.05 rad (within the check when negative).
@@ -25,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "../src/core.h"
 #include "../tests/measure.h"
 #include "../tests/scenes.h"
 #include "pendula/pendula.h"
@@ -109,8 +111,19 @@ void print_row(Scene s, int coupling) {
     std::printf(" %.2f | %.3f (%.2fx) | %.2fx | %.2fx |", deadline, settle, settle / deadline, slow.err_gain,
                 slow.dist_gain);
   }
-  std::printf(" %.2f | %.2f | %.2f | %.2f | %.2f |\n", d30 * 1e3, d60 * 1e3, d120 * 1e3, std::log2(d30 / d60),
-              std::log2(d60 / d120));
+  // The orders: of whole substeps (the fine steps adapt to the motion, so with them the distances
+  // follow their tolerance more than the frame rate). Coupling 'joint' takes no fine steps.
+  double w30 = d30, w60 = d60, w120 = d120;
+  if (coupling == PDL_COUPLING_TREE && pdl::g_fine_steps) {
+    pdl::g_fine_steps = false;
+    const Result whole = measure(s, coupling, kFine, true);
+    w30 = pdltest::distance(measure(s, coupling, 30, true), whole);
+    w60 = pdltest::distance(measure(s, coupling, 60, true), whole);
+    w120 = pdltest::distance(measure(s, coupling, 120, true), whole);
+    pdl::g_fine_steps = true;
+  }
+  std::printf(" %.2f | %.2f | %.2f | %.2f | %.2f |\n", d30 * 1e3, d60 * 1e3, d120 * 1e3, std::log2(w30 / w60),
+              std::log2(w60 / w120));
   std::fflush(stdout);
 }
 
@@ -140,13 +153,14 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--plot") && i + 1 < argc) plot = argv[++i];
     else if (!std::strcmp(argv[i], "--tree-only")) joint = false;
     else if (!std::strcmp(argv[i], "--pops")) pops = true;
+    else if (!std::strcmp(argv[i], "--whole-substeps")) pdl::g_fine_steps = false;
     else if (!std::strcmp(argv[i], "--max-step") && i + 1 < argc) {
       const char* v = argv[++i];
       const char* slash = std::strchr(v, '/');
       g_max_step = slash ? std::atof(v) / std::atof(slash + 1) : std::atof(v);
       if (!(g_max_step > 0 && g_max_step <= 1)) { std::fprintf(stderr, "--max-step: a time in (0, 1] s, got '%s'\n", v); return 2; }
     } else {
-      std::fprintf(stderr, "unknown argument '%s'\nusage: pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S]\n", argv[i]);
+      std::fprintf(stderr, "unknown argument '%s'\nusage: pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S] [--whole-substeps]\n", argv[i]);
       return 2;
     }
   }

@@ -96,6 +96,7 @@ void run(Input& in) {
         d.sleep = in.small(2);
         if (in.byte() & 1) d.coupling = in.small(3);  // 2: refused
         if (in.byte() & 1) d.max_substeps = in.small(80);  // 0: refused
+        if (in.byte() & 1) d.whole_substeps = in.small(3);  // 2: refused
         pdl_WorldId& slot = worlds[in.small(kWorlds)];
         pdl_World_Destroy(slot);  // the program keeps 3 worlds: the one it replaces goes
         slot = pdl_World_Create(&d);

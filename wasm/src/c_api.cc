@@ -92,7 +92,7 @@ PDL_EXPORT(pdl_DefaultWorldDef) void pdl_DefaultWorldDef(pdl_WorldDef* d) {
   d->sleep = 1;
   d->coupling = PDL_COUPLING_TREE;
   d->max_substeps = 64;
-  d->reserved_ = 0;
+  d->whole_substeps = 0;
 }
 
 PDL_EXPORT(pdl_DefaultJointParams) void pdl_DefaultJointParams(pdl_JointParams* p) {

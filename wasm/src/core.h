@@ -186,6 +186,8 @@ struct Tree {
   uint8_t* changed;         // n, the forward pass moved the joint's frame (D or A)
   uint8_t* deviated;        // n, D_i differs from W_i (some error on the way from the root)
   uint8_t* reach;           // n, a contact pass re-poses the joint (take_contacts' scratch)
+  uint8_t* fine_group;      // n, 0: the joint takes the substep whole; r + 1: in fine subtree r
+                            //     (fine_steps)
 };
 
 // The world's wind, ready for the step.
@@ -248,6 +250,9 @@ extern bool g_broad_phase;
 // A contact pass re-poses only the joints a contact moved and what hangs below them (on; tests
 // turn it off to check it changes no output).
 extern bool g_contact_subset;
+// Coupling 'tree': fine steps for joints that turn fast (on; tests turn them off to measure the
+// convergence order of the whole substeps, which the adaptive fine steps blur).
+extern bool g_fine_steps;
 
 // Builds the tree's storage from validated defs (null when out of memory).
 Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int32_t count);
@@ -273,6 +278,10 @@ int32_t find_contacts(Tree* tree, const Contacts& contacts, int32_t s, int32_t n
 // The substeps a tree needs this step so that no collider moves more than half its radius per
 // substep relative to it (at least n).
 int32_t contact_substeps(const Tree* tree, const Contacts& contacts, int32_t n, int32_t max_substeps);
+// Coupling 'tree': a joint that would turn by more than kMaxTurn in a substep takes it, with its
+// descendants, in up to kMaxFineSteps finer steps (for up to kMaxFineRoots such subtrees).
+constexpr float kMaxTurn = 0.25f;  // rad
+constexpr int32_t kMaxFineSteps = 16, kMaxFineRoots = 16;
 void colliders_begin_step(World* world);  // this step's transforms: from the last step's end to now
 void colliders_end_step(World* world);
 bool carries_colliders(const World* world, pdl_TreeId tree);  // some collider rides on it

@@ -213,7 +213,7 @@ bool same_def(const pdl_WorldDef& a, const pdl_WorldDef& b) {
   return a.tolerance == b.tolerance && a.max_step == b.max_step && a.integrator == b.integrator &&
          a.settling == b.settling && a.iterations == b.iterations && a.aggregate == b.aggregate &&
          a.sleep == b.sleep && a.coupling == b.coupling && a.max_substeps == b.max_substeps &&
-         a.reserved_ == b.reserved_;
+         a.whole_substeps == b.whole_substeps;
 }
 
 // Everything restore checks, before it changes anything. On success the world's trees match the

@@ -345,7 +345,7 @@ inline Q4 joint_local(const float* axes, float a, float b, float tw) {
   return tw == 0.f ? s : qmul(s, twist_of(axes, tw));
 }
 
-inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b, float tw, Q4* dev, V3* tip,
+__attribute__((always_inline)) inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b, float tw, Q4* dev, V3* tip,
                     Q4* local) {
   const float* axes = t->axes + 9 * i;
   if (a == 0.f && b == 0.f) {
@@ -992,6 +992,15 @@ double fade_at(double quiet, double deadline) {
   return (1.0 - x) * (1.0 - x) * (1.0 + 2.0 * x);
 }
 
+// The fade's factors over a step of h from `quiet` (integrate_driven): the ratios over its two
+// halves, and its level at mid-step.
+void fade_over(double quiet, double h, float deadline, float* fade) {
+  const double w0 = fade_at(quiet, deadline), wm = fade_at(quiet + 0.5 * h, deadline), w1 = fade_at(quiet + h, deadline);
+  fade[0] = w0 > 0.0 ? float(wm / w0) : 0.f;
+  fade[1] = wm > 0.0 ? float(w1 / wm) : 0.f;
+  fade[2] = float(wm);
+}
+
 // The rotation a fraction k of the way from p to q (normalised lerp, the short way round).
 Q4 qblend(Q4 p, Q4 q, float k) {
   if (p.x * q.x + p.y * q.y + p.z * q.z + p.w * q.w < 0.f) q = Q4{-q.x, -q.y, -q.z, -q.w};
@@ -1059,6 +1068,188 @@ void take_contacts(Tree* t, const pdl_WorldDef& wd, float h, bool last, V3 air, 
   t->awake = 1;
 }
 
+// Fine steps (coupling 'tree'): a joint that would turn by more than kMaxTurn over a substep (a
+// short bar under a parent that was hit hard: a finger under a hand, a tentacle's tip) takes the
+// substep in finer steps, with all its descendants, its parent's motion over the substep
+// interpolated (its anchor on the arc the parent's turn sweeps). Over one long step its drag would
+// follow one chord of that path, and its swing could wrap: a pop. The rest of the tree takes the
+// substep whole, as before.
+
+// About how much of its error a spring of natural frequency w0 and damping ratio zeta closes from
+// rest over h, 1 - p00 of its transition, from y = w0 h: y^2 / 2 for a short step, y / (2 zeta)
+// for a long one overdamped, at most 2 (within 1.5x of it for y up to 3: an estimate, without the
+// exponentials).
+inline float closing(float y, float zeta) {
+  const float c = y * y / (2.f + 2.f * zeta * y);
+  return c < 2.f ? c : 2.f;
+}
+
+// The subtrees that take a substep in finer steps (fine_steps): each one's root's parent (-1: the
+// tree's root or a kinematic joint, whose motion there is nothing to interpolate of) and its count.
+struct FineRoots {
+  int32_t count;
+  int32_t parent[kMaxFineRoots];
+  int32_t steps[kMaxFineRoots];
+};
+
+// Coupling 'tree': the finer steps this substep of h needs (the most of any subtree; 1: none).
+// t->fine_group labels each joint: 0, it takes the substep whole; r + 1, it is in the subtree of
+// root r (a joint that would turn by more than kMaxTurn, with all its descendants; past
+// kMaxFineRoots roots, the rest take it whole), whose count is the most any of its joints needs.
+// Joint i's lever: its anchor's offset from its parent over its bar (how far, in radians of its own
+// bar, its parent's turn sweeps its anchor).
+inline float lever_of(const Tree* t, int32_t i) {
+  const float* o = t->offset + 3 * i;
+  return sqrt_f((o[0] * o[0] + o[1] * o[1] + o[2] * o[2]) * t->inv_length2[i]);
+}
+
+int32_t fine_steps(Tree* t, float h, FineRoots* fr) {
+  const int32_t n = t->count;
+  uint8_t* group = t->fine_group;
+  int32_t fine = 1;
+  fr->count = 0;
+  float* turns = t->pull_weight;  // each joint's turn over the substep (son pursuit's scratch)
+  float* lever = t->goal;         // its children's longest lever_of (the pushes' scratch)
+  for (int32_t i = 0; i < n; ++i) lever[i] = 0.f;
+  for (int32_t i = n - 1; i > 0; --i) {
+    const int32_t p = t->parent[i];
+    if (p < 0) continue;
+    const float l = lever_of(t, i);
+    if (l > lever[p]) lever[p] = l;
+  }
+  for (int32_t i = 0; i < n; ++i) {
+    const int32_t p = t->parent[i];
+    group[i] = p >= 0 ? group[p] : 0;  // (under a finely stepped joint: finely stepped as well)
+    turns[i] = 0.f;
+    if (t->hot[i].kinematic) continue;
+    // Its turn over the substep, where one long step would be off: its driven part's (from where it
+    // is now toward zero by about 1 - p00 of its follower's transition), and its own part's (the
+    // same with its own spring, its rate's on top) only where it sweeps a child's anchor by more
+    // than kMaxTurn of that child's bar (the children follow a chord of its path: a joint's own
+    // motion is exact over any step). Then its anchor's sweep by its parent's turn, over its bar.
+    const float va = t->rate[2 * i], vb = t->rate[2 * i + 1], ea = t->err[2 * i], eb = t->err[2 * i + 1];
+    const float da = t->drv[2 * i], db = t->drv[2 * i + 1];
+    float own = 0.f, driven = 0.f;
+    if (va != 0.f || vb != 0.f || ea != 0.f || eb != 0.f) {
+      const float oa = ea - da, ob = eb - db;
+      own = sqrt_f(va * va + vb * vb) * h;
+      if (oa != 0.f || ob != 0.f) own += sqrt_f(oa * oa + ob * ob) * closing(float(t->w0[i]) * h, float(t->params[i].damping_ratio));
+      if (da != 0.f || db != 0.f) driven = sqrt_f(da * da + db * db) * closing(float(t->wf[i]) * h, 1.f);
+    }
+    turns[i] = own + driven;
+    // (Under the root or the animation, there is no parent's motion to interpolate: the anchor is
+    // where the pre-pose put it.)
+    const bool free_parent = p >= 0 && !t->hot[p].kinematic;
+    const float turn = driven + (own * lever[i] > kMaxTurn ? own : 0.f) +
+                       (free_parent && turns[p] > 0.f ? turns[p] * lever_of(t, i) : 0.f);
+    if (!(turn > kMaxTurn)) continue;
+    if (group[i] == 0) {
+      if (fr->count == kMaxFineRoots) continue;
+      fr->parent[fr->count] = free_parent ? p : -1;
+      fr->steps[fr->count] = 1;
+      group[i] = uint8_t(++fr->count);
+    }
+    const double want = double(turn) / double(kMaxTurn);
+    const int32_t k = want >= double(kMaxFineSteps) ? kMaxFineSteps : int32_t(want) + 1;
+    int32_t& steps = fr->steps[group[i] - 1];
+    if (k > steps) steps = k;
+    if (k > fine) fine = k;
+  }
+  return fine;
+}
+
+// The substep's integrating pass when fine_steps found subtrees that take finer steps: the rest of
+// the tree whole, then the subtrees of each count together. faded_from: the quiet time the
+// substep's fade starts from (-1: `fade` is not a fade). (Out of line: most passes have none.)
+__attribute__((noinline)) void fine_pass(Tree* t, const pdl_WorldDef& wd, float h, bool last, V3 air,
+                                         const float* input, const float* fade, double faded_from, const FineRoots& fr) {
+  const int32_t n = t->count;
+  const uint8_t* group = t->fine_group;
+  uint8_t* part = t->reach;  // the joints of a pass (the contact passes' scratch)
+  for (int32_t i = 0; i < n; ++i) part[i] = group[i] == 0 ? 1 : 0;
+  forward_pass(t, wd, h, true, last, air, input, fade, part);
+  uint8_t done[kMaxFineRoots] = {};
+  for (;;) {
+    int32_t fine = 0;  // the largest count left
+    for (int32_t r = 0; r < fr.count; ++r)
+      if (!done[r] && fr.steps[r] > fine) fine = fr.steps[r];
+    if (fine == 0) break;
+    // This count's subtrees; their roots' parents' frames and anchors at the substep's start and
+    // end, and whether they moved.
+    int32_t parents[kMaxFineRoots], count = 0;
+    Q4 from_rot[kMaxFineRoots], to_rot[kMaxFineRoots];
+    V3 from_pos[kMaxFineRoots], to_pos[kMaxFineRoots];
+    uint8_t moved[kMaxFineRoots];
+    uint8_t in[kMaxFineRoots + 1] = {};
+    for (int32_t r = 0; r < fr.count; ++r) {
+      if (done[r] || fr.steps[r] != fine) continue;
+      done[r] = 1;
+      in[r + 1] = 1;
+      const int32_t p = fr.parent[r];
+      if (p < 0) continue;
+      int32_t k = 0;
+      while (k < count && parents[k] != p) ++k;
+      if (k < count) continue;
+      parents[count] = p;
+      from_rot[count] = qload(t->pre_rot + 4 * p);
+      to_rot[count] = qload(t->dev_rot + 4 * p);
+      from_pos[count] = vload(t->pre_pos + 3 * p);
+      to_pos[count] = vload(t->dev_pos + 3 * p);
+      moved[count] = t->changed[p];
+      ++count;
+    }
+    for (int32_t i = 0; i < n; ++i) part[i] = in[group[i]];
+    // Inertia's hold (the mass kept off the pre-pose's bar end): a share of it in each finer step.
+    float* lag = t->spin;  // (son pursuit's scratch)
+    for (int32_t i = 0; i < n; ++i) {
+      if (!part[i] || t->pulled[i] != 2) continue;
+      const int32_t p = t->parent[i];
+      const Q4 f = t->hot[i].parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, qnormalize(qload(input + 4 * i)))
+                                          : qload(t->anim_rot + 4 * i);
+      Q4 dev, local;
+      V3 tip;
+      deviate(t, i, f, vload(t->pre_pos + 3 * i), t->err[2 * i], t->err[2 * i + 1], t->twisting ? t->twist[2 * i] : 0.f,
+              &dev, &tip, &local);
+      vstore(lag + 3 * i, mul(sub(vload(t->mass + 3 * i), tip), 1.f / float(fine)));
+      vstore(t->mass + 3 * i, add(tip, vload(lag + 3 * i)));
+    }
+    const float hf = float(double(h) / double(fine));
+    float fade_k[3] = {fade[0], fade[1], fade[2]};
+    for (int32_t k = 1; k <= fine; ++k) {
+      const float u = float(k) / float(fine);
+      for (int32_t r = 0; r < count; ++r) {
+        if (!moved[r]) continue;
+        const int32_t p = parents[r];
+        qstore(t->pre_rot + 4 * p, k == 1 ? from_rot[r] : qload(t->dev_rot + 4 * p));  // (where the last step left it)
+        qstore(t->dev_rot + 4 * p, k == fine ? to_rot[r] : qblend(from_rot[r], to_rot[r], u));
+        vstore(t->dev_pos + 3 * p, k == fine ? to_pos[r] : add(from_pos[r], mul(sub(to_pos[r], from_pos[r]), u)));
+        t->changed[p] = 1;
+      }
+      if (faded_from >= 0.0) fade_over(faded_from + double(k - 1) * double(hf), double(hf), t->deadline, fade_k);
+      forward_pass(t, wd, hf, true, last && k == fine, air, input, fade_k, part);
+      if (k == fine) break;
+      for (int32_t i = 0; i < n; ++i) {  // this step's pose is the next one's pre-pose
+        if (!part[i]) continue;
+        memcpy(t->pre_rot + 4 * i, t->dev_rot + 4 * i, sizeof(float) * 4);
+        memcpy(t->pre_pos + 3 * i, t->dev_pos + 3 * i, sizeof(float) * 3);
+        if (t->pulled[i] == 2) {
+          vstore(t->mass + 3 * i, add(vload(t->memory + 3 * i), vload(lag + 3 * i)));
+        } else {
+          memcpy(t->mass + 3 * i, t->memory + 3 * i, sizeof(float) * 3);
+          t->pulled[i] = 0;
+        }
+      }
+    }
+    for (int32_t r = 0; r < count; ++r) {
+      const int32_t p = parents[r];
+      qstore(t->pre_rot + 4 * p, from_rot[r]);
+      t->changed[p] = moved[r];
+    }
+  }
+  // (The pre-pose of the fine joints is their last finer step's: what a contact pass reads of it,
+  // the anchors and frames at the substep's end, are the same.)
+}
+
 // Moves the root to `position` within a step: the inertia memory, relative to the root, follows.
 void move_root(Tree* t, const double* position, Q4 rotation) {
   shift_memory(t, t->root_position, position);
@@ -1067,6 +1258,8 @@ void move_root(Tree* t, const double* position, Q4 rotation) {
 }
 
 }  // namespace
+
+bool g_fine_steps = true;
 
 void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const Wind& wind, double t0,
                const Contacts* contacts) {
@@ -1157,17 +1350,15 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     // is applied at the start of its substep, so the deadline counts from there, the same instant
     // at any frame rate.
     float fade[3] = {1.f, 1.f, 1.f};  // the two halves' ratios, and the level at mid-step
+    double faded_from = -1.0;         // the quiet time the fade starts from (-1: no fade)
     if (felt || wind.strength > 0.0 || t->heavy || (!pushed && !coupled)) {
       t->quiet = 0.f;
     } else if (pushed) {
       t->quiet = h < t->deadline ? h : t->deadline;
     } else {
-      const double q0 = double(t->quiet), q1 = q0 + double(h);
-      const double w0 = fade_at(q0, t->deadline), wm = fade_at(q0 + 0.5 * double(h), t->deadline),
-                   w1 = fade_at(q1, t->deadline);
-      fade[0] = w0 > 0.0 ? float(wm / w0) : 0.f;
-      fade[1] = wm > 0.0 ? float(w1 / wm) : 0.f;
-      fade[2] = float(wm);
+      faded_from = double(t->quiet);
+      const double q1 = faded_from + double(h);
+      fade_over(faded_from, double(h), t->deadline, fade);
       t->quiet = float(q1 < double(t->deadline) ? q1 : double(t->deadline));
     }
     memset(t->changed, 0, size_t(uint32_t(t->count)));
@@ -1196,7 +1387,9 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     }
     float* start = t->pull;  // the mass points at the substep's start (son pursuit's scratch)
     if (contacts) memcpy(start, t->memory, sizeof(float) * 3 * size_t(t->count));
-    forward_pass(t, wd, h, true, last, air, input, fade);
+    FineRoots fr;
+    if (coupled && g_fine_steps && !wd.whole_substeps && fine_steps(t, h, &fr) > 1) fine_pass(t, wd, h, last, air, input, fade, faded_from, fr);
+    else forward_pass(t, wd, h, true, last, air, input, fade);
     if (contacts) {
       // Several joints pushed at once do not all land exactly (son pursuit sums their pulls,
       // father pursuit holds the children of what moved): a few passes settle them.

@@ -195,7 +195,7 @@ pdl_Status check_world_def(const pdl_WorldDef& d) {
   if ((s = check_enum(d.coupling, 2, PDL_FIELD_COUPLING, -1))) return s;
   if (d.max_substeps < 1 || d.max_substeps > kMaxSubsteps)
     return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_MAX_SUBSTEPS, -1, -1, d.max_substeps, 1, kMaxSubsteps);
-  if (d.reserved_ != 0) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_WORLD, -1, -1, d.reserved_, 0, 0);
+  if ((s = check_enum(d.whole_substeps, 2, PDL_FIELD_FINE_STEPS, -1))) return s;
   return PDL_OK;
 }
 

@@ -75,6 +75,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->changed, n);
   c.take(t->deviated, n);
   c.take(t->reach, n);
+  c.take(t->fine_group, n);
 }
 
 size_t block_bytes(int32_t count) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core.h"
 #include "measure.h"
 #include "scenes.h"
 #include "testing.h"
@@ -490,38 +491,53 @@ Scene hand_hit() {
 }
 
 // The scene's largest mass-point distance from its 7,200 Hz run at 30, 60 and 120 Hz, printed.
-struct Rates { double d30, d60, d120, order; };
+// The order is that of whole substeps (fine steps off: they adapt to the motion, so the distance
+// follows their tolerance more than the step); w30 and w60 are their distances.
+struct Rates { double d30, d60, d120, order, w30, w60; };
 Rates rates(const Scene& s, const char* tag) {
   const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
   Rates r{};
   r.d30 = checked_distance(run(s, PDL_COUPLING_TREE, 30, true), fine);
   r.d60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), fine);
   r.d120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), fine);
-  r.order = std::log2(r.d60 / r.d120);
-  std::printf("[ %-8s ] %s: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm, at 120 Hz %.3f mm (order 60/120 %.2f)\n",
-              tag, s.name.c_str(), r.d30 * 1e3, r.d60 * 1e3, r.d120 * 1e3, r.order);
+  pdl::g_fine_steps = false;
+  const Result whole = run(s, PDL_COUPLING_TREE, kFine, true);
+  r.w30 = checked_distance(run(s, PDL_COUPLING_TREE, 30, true), whole);
+  r.w60 = checked_distance(run(s, PDL_COUPLING_TREE, 60, true), whole);
+  const double w120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), whole);
+  pdl::g_fine_steps = true;
+  r.order = std::log2(r.w60 / w120);
+  std::printf("[ %-8s ] %s: distance from 7200 Hz at 30 Hz %.3f mm, at 60 Hz %.3f mm, at 120 Hz %.3f mm; whole substeps "
+              "%.3f, %.3f, %.3f mm (order 60/120 %.2f)\n",
+              tag, s.name.c_str(), r.d30 * 1e3, r.d60 * 1e3, r.d120 * 1e3, r.w30 * 1e3, r.w60 * 1e3, w120 * 1e3, r.order);
   return r;
 }
 
-// 9. A moving root with inertia: the frame rate hardly changes the motion, at second order.
+// 9. A moving root with inertia: the frame rate hardly changes the motion; whole substeps converge
+// at second order, and the fine steps only bring it closer.
 TEST(Composition, RootMotionWithInertiaConverges) {
   Scene s = moving_root();
   s.name = "rope 10, inertia 0.5, root 0.3 m at 1 Hz";
   const Rates r = rates(s, "root");
   EXPECT_LE(r.d60, 10e-3) << "60 Hz is " << r.d60 * 1e3 << " mm from the 7200 Hz run";
   EXPECT_LE(r.d30, 4 * r.d60) << "30 Hz is " << r.d30 * 1e3 << " mm, more than 4x the 60 Hz " << r.d60 * 1e3 << " mm";
-  EXPECT_GE(r.order, 1.8) << "log2(d60 / d120) = log2(" << r.d60 * 1e3 << " mm / " << r.d120 * 1e3 << " mm)";
+  EXPECT_GE(r.order, 1.8) << "whole substeps";
+  EXPECT_LE(r.d30, r.w30) << "the fine steps moved 30 Hz away from the fine run";
+  EXPECT_LE(r.d60, r.w60) << "the fine steps moved 60 Hz away from the fine run";
 }
 
-// 10. A branching tree: the skeleton's hand hit (short fingers under a fast hand) converges at
-// second order and is within 5 mm of the fine motion at 60 Hz.
+// 10. A branching tree: the skeleton's hand hit (short fingers under a fast hand) is within 5 mm of
+// the fine motion at 60 Hz; whole substeps converge at second order, and the fine steps only bring
+// it closer.
 TEST(Composition, SkeletonHandHitConverges) {
   Scene s = hand_hit();
   s.name = "skeleton 54, hand hit";
   const Rates r = rates(s, "hand");
   EXPECT_LE(r.d60, 5e-3) << "60 Hz is " << r.d60 * 1e3 << " mm from the 7200 Hz run";
   EXPECT_LE(r.d30, 4 * 5e-3) << "30 Hz is " << r.d30 * 1e3 << " mm from the 7200 Hz run";
-  EXPECT_GE(r.order, 1.8) << "log2(d60 / d120) = log2(" << r.d60 * 1e3 << " mm / " << r.d120 * 1e3 << " mm)";
+  EXPECT_GE(r.order, 1.8) << "whole substeps";
+  EXPECT_LE(r.d30, r.w30) << "the fine steps moved 30 Hz away from the fine run";
+  EXPECT_LE(r.d60, r.w60) << "the fine steps moved 60 Hz away from the fine run";
 }
 
 // 11. Frame times that vary (uniform in 8-50 ms: a mean of 29 ms, and frames over maxStep take two
@@ -698,23 +714,62 @@ TEST(Composition, NoSwingErrorCrossesTheAntipode) {
   }
 }
 
-// 15. No pops where the bound is met today: the octopus's tapering tentacles, pushed at a base or in
-// the middle, turn no joint more in a 60 Hz frame than 1.25x the fine motion's turn plus 0.05 rad
-// (2.9 rad over it before father pursuit went to second order). The fingers and the underdamped
-// rope of pop_scenes() still exceed it (README, "Pops"), so they are printed, not held.
-TEST(Composition, OctopusTipsDoNotPopAt60Hz) {
-  int held = 0;
+// 15. No pops: short bars under fast parents (pop_scenes(): the skeleton's free fingers under a
+// hand or forearm push, the octopus's tapering tentacles, an underdamped rope pushed at its top, a
+// short bar folded back) turn no joint more in a 60 Hz frame than 1.25x the fine motion's turn over
+// it plus 0.05 rad; at 30 Hz, one scene is 0.002 rad over that (the forearm push), so 30 Hz is held
+// to 0.01 rad. The fine steps do it: with whole substeps (control) the fingers are 0.11-0.32 rad
+// over at 60 Hz and 0.69 at 30 Hz (2.3-2.4 rad under coupling 'joint').
+TEST(Composition, ShortBarsDoNotPop) {
+  double whole_worst = -1e9;
   for (const Scene& s : pdltest::pop_scenes()) {
     const Result fine = run(s, PDL_COUPLING_TREE, kFine, true);
-    const pdltest::Pop pop = pdltest::worst_pop(run(s, PDL_COUPLING_TREE, 60, true), fine);
-    const bool octopus = s.name.rfind("octopus", 0) == 0;
-    std::printf("[ pops     ] %s, 60 Hz: worst excess %+.3f rad (joint %d at %.3f s: %.3f against %.3f)%s\n", s.name.c_str(),
-                pop.excess, pop.joint, pop.time, pop.coarse, pop.fine, octopus ? "" : " (not held)");
-    if (!octopus) continue;
-    ++held;
-    EXPECT_LE(pop.excess, 0.0) << s.name << ": joint " << pop.joint << " turned " << pop.coarse << " rad in a frame where the fine motion turned " << pop.fine;
+    for (double hz : {30.0, 60.0}) {
+      const pdltest::Pop pop = pdltest::worst_pop(run(s, PDL_COUPLING_TREE, hz, true), fine);
+      pdl::g_fine_steps = false;
+      const pdltest::Pop whole = pdltest::worst_pop(run(s, PDL_COUPLING_TREE, hz, true), run(s, PDL_COUPLING_TREE, kFine, true));
+      pdl::g_fine_steps = true;
+      whole_worst = std::max(whole_worst, whole.excess);
+      std::printf("[ pops     ] %s, %.0f Hz: worst excess %+.3f rad (joint %d at %.3f s: %.3f against %.3f); whole substeps %+.3f\n",
+                  s.name.c_str(), hz, pop.excess, pop.joint, pop.time, pop.coarse, pop.fine, whole.excess);
+      EXPECT_LE(pop.excess, hz == 60.0 ? 0.0 : 0.01)
+          << s.name << " at " << hz << " Hz: joint " << pop.joint << " turned " << pop.coarse << " rad in a frame where the fine motion turned " << pop.fine;
+    }
   }
-  EXPECT_EQ(held, 2);
+  EXPECT_GT(whole_worst, 0.1) << "control: whole substeps were expected to pop";
+}
+
+// 15b. The world option: whole_substeps = 1 takes every substep whole, bit for bit as with the fine
+// steps turned off, and differs from the default where a joint turns fast (a zeta 0.1 rope pushed
+// 0.3 m at its top, 30 Hz).
+TEST(Composition, WholeSubstepsOptionTurnsTheFineStepsOff) {
+  auto tails = [](int whole) {
+    pdl_WorldDef wd = pdltest::world_def();
+    wd.sleep = 0;
+    wd.whole_substeps = whole;
+    pendula::World w(wd);
+    const auto joints = pdltest::rope(10, 0.1, 0.1, 0.5);
+    pendula::Tree t = w.add_tree(joints.data(), 10);
+    EXPECT_TRUE(t);
+    w.step(1e-6);
+    EXPECT_EQ(t.perturb(0, 0.3, 0, 0), PDL_OK);
+    std::vector<float> out;
+    for (int f = 0; f < 18; ++f) {
+      w.step(1.0 / 30);
+      const auto v = t.tail_positions();
+      out.insert(out.end(), v.data, v.data + 30);
+    }
+    return out;
+  };
+  const std::vector<float> fine = tails(0), whole = tails(1);
+  pdl::g_fine_steps = false;
+  const std::vector<float> off = tails(0);
+  pdl::g_fine_steps = true;
+  EXPECT_EQ(std::memcmp(whole.data(), off.data(), whole.size() * sizeof(float)), 0) << "whole_substeps differs from the fine steps off";
+  double most = 0;
+  for (size_t i = 0; i < fine.size(); ++i) most = std::max(most, std::abs(double(fine[i]) - whole[i]));
+  std::printf("[ whole    ] rope 10, zeta 0.1, top pushed 0.3 m, 30 Hz: fine steps and whole substeps differ by up to %.2f mm\n", most * 1e3);
+  EXPECT_GT(most, 1e-3) << "the fine steps changed nothing here";
 }
 
 // 16. No snap at the deadline: the driven parts go to zero at T with their rates, so the step that

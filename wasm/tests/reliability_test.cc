@@ -40,7 +40,9 @@ TEST(Reliability, VerletStaysFiniteAtItsEdges) {
     pdl_WorldDef wd = pdltest::world_def(PDL_INTEGRATOR_VERLET);
     wd.max_step = c.max_step;
     pendula::World w(wd);
-    auto joints = pdltest::rope(4, 0.1, 0.5, 0.5);
+    // (The others settle over several frames: in one long frame they would be back at its end, now
+    // that the joints that turn fast take fine steps within it.)
+    auto joints = pdltest::rope(4, 0.1, 0.5, std::max(0.5, 5 * c.dt));
     joints[2].params.settling_time = c.ts;
     joints[2].params.damping_ratio = c.zeta;
     pendula::Tree t = w.add_tree(joints.data(), 4);
@@ -185,9 +187,10 @@ TEST(Reliability, SubstepsPerStepAreBounded) {
     EXPECT_EQ(pdl_LastError()->max, 10000);
   }
   pdl_WorldDef e = pdltest::world_def();
-  e.reserved_ = 3;
+  e.whole_substeps = 3;
   EXPECT_EQ(pdl_World_Create(&e), 0u);
-  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_WORLD);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_FINE_STEPS);
+  EXPECT_EQ(pdl_LastError()->value, 3);
 }
 
 // A restored driven part far beyond any swing (its checksum recomputed, as the fuzzer's resealed

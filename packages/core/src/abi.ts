@@ -31,7 +31,7 @@ export const FIELD_NAMES = [
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
   'maxSubsteps', 'collisionRadius', 'collisionMask', 'collider', 'shape', 'radius', 'halfLength', 'group',
   'snapshot.colliders', 'limitSwing', 'limitRest', 'twistSettlingTime', 'twistDampingRatio', 'limitTwist', 'twist',
-  'gravity',
+  'gravity', 'fineSteps',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -50,7 +50,7 @@ export enum View {
 /** Byte layouts, checked against `pdl_SizeOf` at load. */
 export const WORLD_DEF = {
   size: 48, tolerance: 0, maxStep: 8, integrator: 16, settling: 20, iterations: 24, aggregate: 28, sleep: 32, coupling: 36,
-  maxSubsteps: 40,
+  maxSubsteps: 40, wholeSubsteps: 44,
 } as const;
 export const JOINT_PARAMS = {
   size: 184, settlingTime: 0, dampingRatio: 8, inertia: 16, mass: 24, weight: 32, maxAngle: 40, wind: 48,

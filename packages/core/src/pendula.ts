@@ -6,7 +6,7 @@ import { DEFAULT_WORLD_OPTIONS, type Gains, type GainsOptions, type WorldOptions
 import { World } from './world.js';
 
 const GAINS_KEYS = ['settling', 'tolerance'] as const;
-const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'maxSubsteps', 'iterations', 'aggregate', 'sleep', 'coupling', 'maxDelta'] as const;
+const WORLD_KEYS = ['integrator', 'settling', 'tolerance', 'maxStep', 'maxSubsteps', 'iterations', 'aggregate', 'sleep', 'coupling', 'fineSteps', 'maxDelta'] as const;
 
 let warnedHeapInUse = false;
 
@@ -75,6 +75,10 @@ export class Pendula {
     if (options.sleep !== undefined) {
       if (typeof options.sleep !== 'boolean') throw invalidArgument('sleep', 'a boolean', options.sleep);
       i32[(def + WORLD_DEF.sleep) >> 2] = options.sleep ? 1 : 0;
+    }
+    if (options.fineSteps !== undefined) {
+      if (typeof options.fineSteps !== 'boolean') throw invalidArgument('fineSteps', 'a boolean', options.fineSteps);
+      i32[(def + WORLD_DEF.wholeSubsteps) >> 2] = options.fineSteps ? 0 : 1;
     }
     if (options.coupling !== undefined) {
       const code = ['tree', 'joint'].indexOf(options.coupling);

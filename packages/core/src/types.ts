@@ -88,6 +88,18 @@ export interface WorldOptions {
    */
   coupling?: Coupling;
   /**
+   * Under `coupling: 'tree'`, a joint that would turn by more than 0.25 rad in a substep takes it
+   * in up to 16 finer steps, with its descendants, its parent's motion over the substep
+   * interpolated, so that short bars under fast parents (fingers under a hand hit hard, tentacle
+   * tips, an underdamped rope under its pushed top) do not pop: at 60 Hz no frame turns a joint
+   * more than 1.25x the 7,200 Hz motion's turn plus 0.05 rad. `false` takes every substep whole:
+   * cheaper where trees are hit hard (the fine steps cost the character benchmark about 1.2x its
+   * instructions), with pops of up to 0.3 rad at 60 Hz and 0.7 at 30 Hz (see
+   * https://github.com/pendula/pendula/blob/main/docs/model.md#trees-that-settle-on-time).
+   * @default true
+   */
+  fineSteps?: boolean;
+  /**
    * The longest frame, s, in (0, 1]: `step(dt)` with a longer dt steps this instead, so the
    * first frame after a tab switch, a breakpoint or a load (a raw `THREE.Clock` gives 1.35 s)
    * does not swing every pendulum through a second of unseen motion. The simulation then runs
@@ -347,5 +359,6 @@ export const DEFAULT_WORLD_OPTIONS: Readonly<Required<WorldOptions>> = Object.fr
   aggregate: 'sum',
   sleep: true,
   coupling: 'tree',
+  fineSteps: true,
   maxDelta: 0.1,
 });

@@ -51,6 +51,7 @@ export class World {
       aggregate: AGGREGATES[i32[(def + WORLD_DEF.aggregate) >> 2]!] as Aggregate,
       sleep: i32[(def + WORLD_DEF.sleep) >> 2] === 1,
       coupling: (['tree', 'joint'] as const)[i32[(def + WORLD_DEF.coupling) >> 2]!] as Coupling,
+      fineSteps: i32[(def + WORLD_DEF.wholeSubsteps) >> 2] === 0,
       maxDelta,
     });
   }

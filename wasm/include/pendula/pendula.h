@@ -122,6 +122,7 @@ typedef enum pdl_Field {
   PDL_FIELD_LIMIT_TWIST = 70,
   PDL_FIELD_TWIST = 71,  /* pdl_Tree_PerturbTwist's angle */
   PDL_FIELD_GRAVITY = 72,
+  PDL_FIELD_FINE_STEPS = 73,
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -182,7 +183,11 @@ typedef struct pdl_WorldDef {
                            cost. A step that max_step would split into more takes this many longer
                            substeps instead (less accurate, still stable) and reports it in the
                            stats. Default 64 (never reached with the default max_step). */
-  int32_t reserved_;  /* 0; set by pdl_DefaultWorldDef */
+  int32_t whole_substeps; /* 0 or 1: 1 turns off the fine steps of PDL_COUPLING_TREE (a joint that
+                             would turn by more than 0.25 rad in a substep takes it in up to 16
+                             finer steps, with its descendants, so that short bars under fast
+                             parents do not pop): cheaper, and the trajectories of before them.
+                             Default 0. */
 } pdl_WorldDef;
 
 /* Parameters of one joint, changeable at run time. Fill with pdl_DefaultJointParams(). 184 bytes. */
