@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Counts the instructions of this checkout's native step against other revisions, on the same
 # scenes: each revision's native bench (-O3) replays F frames of the scene file under callgrind
-# (valgrind), and again 0 frames; the difference over F is the frame's instructions (the scene's
-# loading cancels out; the bench's few timed frames after them, 20 or so, are within 2-3%).
+# (valgrind), and again 0 frames; the difference over the difference in frames stepped is the
+# frame's instructions (the scene's loading cancels out; the bench's timed frames after the F, a
+# number it picks from the time, are counted).
 # Instructions hardly vary from run to run, where the time on a shared machine varies by 20%: a
 # cost that the timed benchmark cannot resolve still shows here. Prints one line per scene: the
 # thousands of instructions per frame of each revision, then this checkout, with the ratio of each
@@ -43,9 +44,13 @@ node --input-type=module -e "
   for (const name of process.argv.slice(1)) writeFileSync('build/bench/scenes/' + name + '.txt', writeScene(await sceneByName(name)));
 " "${scenes[@]}"
 
-count() {  # instructions of bench $1 replaying scene $2 for $3 frames
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" "build/bench/scenes/$2.txt" \
-    --check-frames "$3" --warmup 0 --seconds 0 2>&1 >/dev/null | grep -o 'Collected : [0-9]*' | awk '{ print $3 }'
+count() {  # instructions of bench $1 replaying scene $2 for $3 frames, and the frames it stepped
+  # (the bench steps one more frame to size its timed batches, then at least 20 batches whose size
+  # it picks from the time: under callgrind a few frames each, not the same from run to run)
+  local out
+  out=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" "build/bench/scenes/$2.txt" \
+    --check-frames "$3" --warmup 0 --seconds 0 2>&1)
+  echo "$(grep -o 'Collected : [0-9]*' <<<"$out" | awk '{ print $3 }') $(( $3 + 1 + $(grep -o '"frames_timed":[0-9]*' <<<"$out" | cut -d: -f2) ))"
 }
 echo "scene (frames): thousands of instructions per frame of $* and this checkout (ratio to the first)"
 for scene in "${scenes[@]}"; do
@@ -55,7 +60,9 @@ for scene in "${scenes[@]}"; do
   line="$scene ($frames):"
   first=
   for bench in "${benches[@]}"; do
-    n=$(( ($(count "$bench" "$scene" "$frames") - $(count "$bench" "$scene" 0)) / frames ))
+    read -r i1 f1 < <(count "$bench" "$scene" "$frames")
+    read -r i0 f0 < <(count "$bench" "$scene" 0)
+    n=$(( (i1 - i0) / (f1 - f0) ))
     [ -n "$first" ] || first=$n
     line="$line $((n / 1000))k ($(awk -v a="$n" -v b="$first" 'BEGIN { printf "%.2f", a / b }'))"
   done
