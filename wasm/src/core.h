@@ -122,6 +122,9 @@ struct Tree {
   float* tail;              // 3n, m, in the joint's frame
   float* tail_length;       // n, m
   float* inv_length2;       // n, 1 / tail_length^2, 1/m^2
+  float* lever;             // n, |offset| / tail_length: how far, in radians of its own bar, a turn
+                            //     of its parent sweeps its anchor (the fine steps' estimate)
+  float* child_lever;       // n, the longest lever among its children (0: a leaf)
   float* rest;              // 4n, the rotation taking +Y onto the tail direction
   float* axes;              // 9n, rest's X, Y (the tail direction) and Z axes: the target frame G
                             //     in F's, so that the step turns vectors instead of composing rotations

@@ -579,7 +579,7 @@ __attribute__((noinline)) float step_twist(Tree* t, int32_t i, float h, bool adv
 // they nor an ancestor moved (a contact pass: only what the contacts moved).
 template <bool kExtras>
 void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
-                       const float* input, const float* fade, const uint8_t* only) {
+                       const float* input, const float* fade, const uint8_t* only, int32_t first, int32_t end) {
   const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
   const bool coupled = wd.coupling == PDL_COUPLING_TREE;
   const int32_t n = t->count;
@@ -590,7 +590,8 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
   const float inv_h = drift ? 1.f / h : 0.f;
   const bool twisting = kExtras && (t->twisting || t->twist_pushed);
   bool any_twist = only != nullptr;  // (a part of the tree: the others may twist)
-  for (int32_t i = 0; i < n; ++i) {
+  if (end < 0) end = n;
+  for (int32_t i = first; i < end; ++i) {
     if (only && !only[i]) continue;
     const int32_t p = t->parent[i];
     const JointHot& prm = t->hot[i];
@@ -789,10 +790,12 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
   }
 }
 
+// only: the joints it takes (null: all), all of them in [first, end) (end -1: the count).
 void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
-                  const float* input, const float* fade, const uint8_t* only = nullptr) {
-  if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade, only);
-  else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade, only);
+                  const float* input, const float* fade, const uint8_t* only = nullptr, int32_t first = 0,
+                  int32_t end = -1) {
+  if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade, only, first, end);
+  else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade, only, first, end);
 }
 
 // The positions that pushes aim at (iterations > 1): the mass point plus the push.
@@ -1096,27 +1099,12 @@ struct FineRoots {
 // t->fine_group labels each joint: 0, it takes the substep whole; r + 1, it is in the subtree of
 // root r (a joint that would turn by more than kMaxTurn, with all its descendants; past
 // kMaxFineRoots roots, the rest take it whole), whose count is the most any of its joints needs.
-// Joint i's lever: its anchor's offset from its parent over its bar (how far, in radians of its own
-// bar, its parent's turn sweeps its anchor).
-inline float lever_of(const Tree* t, int32_t i) {
-  const float* o = t->offset + 3 * i;
-  return sqrt_f((o[0] * o[0] + o[1] * o[1] + o[2] * o[2]) * t->inv_length2[i]);
-}
-
 int32_t fine_steps(Tree* t, float h, FineRoots* fr) {
   const int32_t n = t->count;
   uint8_t* group = t->fine_group;
   int32_t fine = 1;
   fr->count = 0;
   float* turns = t->pull_weight;  // each joint's turn over the substep (son pursuit's scratch)
-  float* lever = t->goal;         // its children's longest lever_of (the pushes' scratch)
-  for (int32_t i = 0; i < n; ++i) lever[i] = 0.f;
-  for (int32_t i = n - 1; i > 0; --i) {
-    const int32_t p = t->parent[i];
-    if (p < 0) continue;
-    const float l = lever_of(t, i);
-    if (l > lever[p]) lever[p] = l;
-  }
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
     group[i] = p >= 0 ? group[p] : 0;  // (under a finely stepped joint: finely stepped as well)
@@ -1140,8 +1128,8 @@ int32_t fine_steps(Tree* t, float h, FineRoots* fr) {
     // (Under the root or the animation, there is no parent's motion to interpolate: the anchor is
     // where the pre-pose put it.)
     const bool free_parent = p >= 0 && !t->hot[p].kinematic;
-    const float turn = driven + (own * lever[i] > kMaxTurn ? own : 0.f) +
-                       (free_parent && turns[p] > 0.f ? turns[p] * lever_of(t, i) : 0.f);
+    const float turn = driven + (own * t->child_lever[i] > kMaxTurn ? own : 0.f) +
+                       (free_parent && turns[p] > 0.f ? turns[p] * t->lever[i] : 0.f);
     if (!(turn > kMaxTurn)) continue;
     if (group[i] == 0) {
       if (fr->count == kMaxFineRoots) continue;
@@ -1198,10 +1186,14 @@ __attribute__((noinline)) void fine_pass(Tree* t, const pdl_WorldDef& wd, float 
       moved[count] = t->changed[p];
       ++count;
     }
-    for (int32_t i = 0; i < n; ++i) part[i] = in[group[i]];
+    int32_t first = n, end = 0;  // the range of the part's joints
+    for (int32_t i = 0; i < n; ++i) {
+      part[i] = in[group[i]];
+      if (part[i]) { if (i < first) first = i; end = i + 1; }
+    }
     // Inertia's hold (the mass kept off the pre-pose's bar end): a share of it in each finer step.
     float* lag = t->spin;  // (son pursuit's scratch)
-    for (int32_t i = 0; i < n; ++i) {
+    for (int32_t i = first; i < end; ++i) {
       if (!part[i] || t->pulled[i] != 2) continue;
       const int32_t p = t->parent[i];
       const Q4 f = t->hot[i].parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, qnormalize(qload(input + 4 * i)))
@@ -1226,9 +1218,9 @@ __attribute__((noinline)) void fine_pass(Tree* t, const pdl_WorldDef& wd, float 
         t->changed[p] = 1;
       }
       if (faded_from >= 0.0) fade_over(faded_from + double(k - 1) * double(hf), double(hf), t->deadline, fade_k);
-      forward_pass(t, wd, hf, true, last && k == fine, air, input, fade_k, part);
+      forward_pass(t, wd, hf, true, last && k == fine, air, input, fade_k, part, first, end);
       if (k == fine) break;
-      for (int32_t i = 0; i < n; ++i) {  // this step's pose is the next one's pre-pose
+      for (int32_t i = first; i < end; ++i) {  // this step's pose is the next one's pre-pose
         if (!part[i]) continue;
         memcpy(t->pre_rot + 4 * i, t->dev_rot + 4 * i, sizeof(float) * 4);
         memcpy(t->pre_pos + 3 * i, t->dev_pos + 3 * i, sizeof(float) * 3);

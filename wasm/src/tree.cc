@@ -25,6 +25,8 @@ void carve(Tree* t, Carver& c) {
   c.take(t->tail, 3 * n);
   c.take(t->tail_length, n);
   c.take(t->inv_length2, n);
+  c.take(t->lever, n);
+  c.take(t->child_lever, n);
   c.take(t->rest, 4 * n);
   c.take(t->axes, 9 * n);
   c.take(t->params, n);
@@ -131,6 +133,15 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     qstore(t->local_out + 4 * j, qidentity());
     qstore(t->last_input + 4 * j, qidentity());
     tree_set_params(t, world_def, j, d.params);
+  }
+  for (int32_t j = 0; j < count; ++j) {
+    const float* o = t->offset + 3 * j;
+    t->lever[j] = sqrt_f((o[0] * o[0] + o[1] * o[1] + o[2] * o[2]) * t->inv_length2[j]);
+    t->child_lever[j] = 0.f;
+  }
+  for (int32_t j = count - 1; j > 0; --j) {
+    const int32_t p = t->parent[j];
+    if (p >= 0 && t->lever[j] > t->child_lever[p]) t->child_lever[p] = t->lever[j];
   }
   tree_update_flags(t, world_def);
   t->prev_root_rotation = qidentity();
