@@ -40,6 +40,33 @@ describe('PendulumRig structure', () => {
     w.dispose();
   });
 
+  it('pins no rig whole by default: a rope of 50 one-centimetre bones swings, and pinShorterThan given pins it as asked', async () => {
+    const w = await world({ sleep: false });
+    const kinematic = (rig: PendulumRig): number => rig.bones.filter((_b, j) => rig.trees[0]!.getJointParams(j).kinematic).length;
+    // Its size is 0.49 m, so 3% of it (14.7 mm) is longer than every bar (10 mm, the leaf's 5 mm).
+    const rope = new PendulumRig(w, skinnedColumn(50, 0.01, 0.003).mesh);
+    expect(rope.size).toBeCloseTo(0.49, 12);
+    expect(rope.pinnedBelow).toBeCloseTo(0.0025, 12);  // a quarter of its longest bar
+    expect(kinematic(rope)).toBe(1);                    // the root alone
+    expect(rope.hitBone(rope.bones[25]!, [0.005, 0, 0])).toBe(1);
+    rope.update(1 / 60);
+    rope.update(1 / 60);
+    const swing = Math.max(...rope.bones.map((_b, j) => Math.hypot(rope.trees[0]!.errors[2 * j]!, rope.trees[0]!.errors[2 * j + 1]!)));
+    console.log(`rope of 50 x 1 cm: size ${rope.size.toFixed(3)} m, pinned below ${(1000 * rope.pinnedBelow).toFixed(2)} mm, ${kinematic(rope)} kinematic, largest swing after a 5 mm push ${swing.toFixed(3)} rad`);
+    expect(swing).toBeGreaterThan(0.1);
+    // Asked for, 3% of its size pins every bar but none longer.
+    const pinned = new PendulumRig(w, skinnedColumn(50, 0.01, 0.003).mesh, { pinShorterThan: 0.03 });
+    expect(pinned.pinnedBelow).toBeCloseTo(0.0147, 12);
+    expect(kinematic(pinned)).toBe(50);
+    expect(pinned.hitBone(pinned.bones[25]!, [0.005, 0, 0])).toBe(0);  // nothing can take a push
+    // Where the skeleton has long bars, the default is 3% of its size as before (four 0.5 m bones,
+    // 1.5 m from the first joint to the last: 0.045 m, under a quarter of 0.5 m).
+    const column = new PendulumRig(w, skinnedColumn(4, 0.5).mesh);
+    expect(column.pinnedBelow).toBeCloseTo(0.03 * 1.5, 12);
+    expect(kinematic(column)).toBe(1);
+    w.dispose();
+  });
+
   it('rejects a non-uniform scale and a target without bones, with a PendulaError', async () => {
     const w = await world();
     const { mesh } = skinnedColumn(3, 0.5);

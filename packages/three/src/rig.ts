@@ -49,11 +49,13 @@ export interface PendulumRigOptions {
   /**
    * Bones whose bar is shorter than this fraction of the skeleton's size (the diagonal of its
    * joints' bounding box) are pinned to the animation (kinematic): fingers, face bones and
-   * twist helpers are too short to show a swing, and father pursuit would flip them (a 1 cm
+   * twist helpers are too short to show a swing and turn far when their anchor moves (a 1 cm
    * bar whose anchor moves 5 cm turns by 80 degrees). A pinned bone keeps its animated local
    * rotation (`kinematic` in `'parent'` space): it rides on its parent. 0 pins none; `bones`
-   * overrides win.
-   * @default 0.03
+   * overrides win. Left out, it is 0.03, and a bar is pinned only if it is also shorter than a
+   * quarter of the rig's longest bar (its root's excepted): a rig made of short bones (a rope, a
+   * tail, tentacles, hair) is never pinned whole. `rig.pinnedBelow` tells the length it used.
+   * @default 0.03, at most a quarter of the longest bar
    */
   pinShorterThan?: number;
   /** Son-pursuit passes of the rig's trees, in [1, 16]. @default the world's */
@@ -246,6 +248,12 @@ export class PendulumRig {
    * size, whatever its scale.
    */
   readonly size: number;
+  /**
+   * The bar length (world units, as `size`) under which bones were pinned: `pinShorterThan *
+   * size`, or by default the smaller of 3% of `size` and a quarter of the longest bar below a
+   * root. 0: none was pinned for its length.
+   */
+  readonly pinnedBelow: number;
   // Per tree: what world.addTree was given, and the world scale of its root's parent then.
   private readonly defs: TreeDef[] = [];
   private readonly baseScale: number[] = [];
@@ -381,33 +389,57 @@ export class PendulumRig {
       hi.max(_p);
     }
     this.size = hi.distanceTo(lo);
-    const pinBelow = (options.pinShorterThan ?? 0.03) * this.size;
+    // Every bone's bar first (a leaf's virtual tail is a share of its parent's bar), in world
+    // units, then which are pinned.
+    const bases: number[] = [];
+    const tails: number[][] = [];
+    const bars = new Float64Array(ordered.length);
+    for (let t = 0; t < this.roots.length; t++) {
+      const root = this.roots[t]!;
+      const parent = root.parent;
+      let base = 1;
+      if (parent) {
+        parent.updateWorldMatrix(true, false);
+        parent.matrixWorld.decompose(_p, _q, _s);
+        base = uniform(_s, `the parent '${parent.name || parent.type}' of root bone '${root.name}'`);
+      }
+      bases.push(base);
+      const end = t + 1 < first.length ? first[t + 1]! : ordered.length;
+      for (let i = first[t]!; i < end; i++) {
+        const b = ordered[i]!;
+        const pb = b.parent && inRig.has(b.parent) ? b.parent : null;
+        const s = (pb ? scaleOf.get(pb)! : base) * uniform(b.scale, `bone '${b.name}'`);
+        scaleOf.set(b, s);
+        depthOf.set(b, pb ? depthOf.get(pb)! + 1 : 0);
+        const tail = this.tailOf(b, children.get(b)!, size, s, pb ? bars[this.jointOfBone.get(pb)!]! : 0, options);
+        tails.push(tail);
+        bars[i] = Math.hypot(tail[0]!, tail[1]!, tail[2]!);
+      }
+    }
+    // By default a bar under 3% of the skeleton's size is pinned only if it is also under a
+    // quarter of the rig's longest bar below a root, so that a rig made of short bones (a rope, a
+    // tail, a tentacle, hair) is never pinned whole.
+    let longest = 0;
+    for (let i = 0; i < ordered.length; i++) {
+      const b = ordered[i]!;
+      if (b.parent && inRig.has(b.parent) && bars[i]! > longest) longest = bars[i]!;
+    }
+    this.pinnedBelow = options.pinShorterThan !== undefined ? options.pinShorterThan * this.size : Math.min(0.03 * this.size, 0.25 * longest);
+    const pinBelow = this.pinnedBelow;
     const trees: Tree[] = [];
     try {
       for (let t = 0; t < this.roots.length; t++) {
-        const root = this.roots[t]!;
-        const parent = root.parent;
-        this.parentWorld.push(parent);
-        let base = 1;
-        if (parent) {
-          parent.updateWorldMatrix(true, false);
-          parent.matrixWorld.decompose(_p, _q, _s);
-          base = uniform(_s, `the parent '${parent.name || parent.type}' of root bone '${root.name}'`);
-        }
+        this.parentWorld.push(this.roots[t]!.parent);
+        const base = bases[t]!;
         const end = t + 1 < first.length ? first[t + 1]! : ordered.length;
         const joints: JointDef[] = [];
-        const barLength: number[] = [];
         for (let i = first[t]!; i < end; i++) {
           const b = ordered[i]!;
           const pb = b.parent && inRig.has(b.parent) ? b.parent : null;
-          const s = (pb ? scaleOf.get(pb)! : base) * uniform(b.scale, `bone '${b.name}'`);
-          scaleOf.set(b, s);
           const parentScale = pb ? scaleOf.get(pb)! : base;
-          const depth = pb ? depthOf.get(pb)! + 1 : 0;
-          depthOf.set(b, depth);
-          const tail = this.tailOf(b, children.get(b)!, size, s, pb ? barLength[this.jointOfBone.get(pb)! - first[t]!]! : 0, options);
-          const bar = Math.hypot(tail[0]!, tail[1]!, tail[2]!);
-          barLength.push(bar);
+          const depth = depthOf.get(b)!;
+          const tail = tails[i]!;
+          const bar = bars[i]!;
           // The rest pose is the cone of an anatomical limit (limitSwing): its local rotation now.
         const params: JointParams = { limitRest: [b.quaternion.x, b.quaternion.y, b.quaternion.z, b.quaternion.w], ...options.defaults };
           if (!pb) params.kinematic = options.rootKinematic ?? true;
@@ -735,6 +767,7 @@ export class PendulumRig {
       colliders[i] = { ...c, collider };
     }
     (this as { size: number }).size = this.size * Math.abs(first);
+    (this as { pinnedBelow: number }).pinnedBelow = this.pinnedBelow * Math.abs(first);
     return first;
   }
 
