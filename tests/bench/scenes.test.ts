@@ -45,6 +45,13 @@ describe('benchmark scenes', () => {
     expect(n.hash).toBe(w.hash);
   });
 
+  it.each(['character-92', 'scale-1000'])('%s: root transforms set in one world.setRootTransforms call replay to the same hash', async (name) => {
+    const scene = await sceneByName(name);
+    const opts = { seconds: 0, warmup: 1, checkFrames: 2 * scene.frames };
+    const each = await runWasm(scene, opts), batch = await runWasm(scene, { ...opts, batchRoots: true });
+    expect(batch.hash).toBe(each.hash);
+  });
+
   it('the native benchmark refuses a bad scene file by line and key', () => {
     if (!haveNative) return;
     const file = join(dir, 'bad.txt');

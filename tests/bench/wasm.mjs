@@ -5,8 +5,11 @@
 //   const r = await runWasm(buildScene('character-92'), { seconds: 1 });
 //   // { engine: 'wasm', name, joints, frames_timed, median_us, p95_us, hash }
 //
-// CLI: node tests/bench/wasm.mjs <scene-name | scene-file.txt> [--seconds S] [--check-frames N] [--warmup N]
+// CLI: node tests/bench/wasm.mjs <scene-name | scene-file.txt> [--seconds S] [--check-frames N] [--warmup N] [--batch-roots]
 //   prints the JSON result line. Scene files are the text of tests/bench/scene-file.mjs.
+//   --batch-roots (option batchRoots): the animated trees' root transforms go in one
+//   world.setRootTransforms call a frame instead of one tree.setRootTransform per tree (the same
+//   hash).
 //
 // World construction (the same in every engine): createWorld(scene.world); then every tree in
 // order, addTree({ joints, rootPosition }) (root rotation identity, local rotations identity);
@@ -50,7 +53,7 @@ function treeJoints(scene) {
 function frameFactory(s) {
   const {
     F, dt, world, A, animTrees, animPhase, animInput, animFrames, animRoot, animBase, animRootRotation, position,
-    eventFirst, eventTree, eventJoint, eventDelta, eventOptions, K, cloths, pokeFirst, pokePoint, pokeDelta, pokeRadius,
+    eventFirst, eventTree, eventJoint, eventDelta, eventOptions, K, cloths, pokeFirst, pokePoint, pokeDelta, pokeRadius, roots,
   } = s;
   return frame;
 
@@ -65,11 +68,20 @@ function frameFactory(s) {
       if (input.length === 0) input = animInput[a] = tree.localRotations;
       input.set(animFrames[a][k]);
       const root = animRoot[a], r = 7 * k, b = 3 * a;
+      if (roots) {  // batchRoots: into one array, set below in one call
+        const q = animRootRotation[a][k], o = 7 * a;
+        roots[o] = animBase[b] + root[r];
+        roots[o + 1] = animBase[b + 1] + root[r + 1];
+        roots[o + 2] = animBase[b + 2] + root[r + 2];
+        roots[o + 3] = q[0]; roots[o + 4] = q[1]; roots[o + 5] = q[2]; roots[o + 6] = q[3];
+        continue;
+      }
       position[0] = animBase[b] + root[r];
       position[1] = animBase[b + 1] + root[r + 1];
       position[2] = animBase[b + 2] + root[r + 2];
       tree.setRootTransform(position, animRootRotation[a][k]);
     }
+    if (roots) world.setRootTransforms(animTrees, roots);
     // 2. Events of this cycle frame, in array order.
     for (let e = eventFirst[c], end = eventFirst[c + 1]; e < end; e++) {
       eventTree[e].perturb(eventJoint[e], eventDelta[e], eventOptions[e]);
@@ -95,7 +107,7 @@ function freshFrameFactory() {
  * Builds the scene's world and returns the frame function of the spec's loop.
  * frame(f) runs frame f (cycle frame f % F); hash() is the spec's FNV-1a of the outputs.
  */
-export function createReplay(pendula, scene) {
+export function createReplay(pendula, scene, { batchRoots = false } = {}) {
   const F = scene.frames, dt = scene.dt;
   if (!(Number.isInteger(F) && F > 0)) throw new Error(`scene ${scene.name}: frames must be a positive integer, got ${F}`);
   const world = pendula.createWorld(scene.world ?? {});
@@ -173,6 +185,7 @@ export function createReplay(pendula, scene) {
   const frame = freshFrameFactory()({
     F, dt, world, A, animTrees, animPhase, animInput, animFrames, animRoot, animBase, animRootRotation, position,
     eventFirst, eventTree, eventJoint, eventDelta, eventOptions, K, cloths, pokeFirst, pokePoint, pokeDelta, pokeRadius,
+    roots: batchRoots ? new Float64Array(7 * A) : null,
   });
 
   /** FNV-1a (32 bits) over the little-endian float32 bytes of the outputs, 8 hex digits. */
@@ -200,11 +213,11 @@ let shared = null;
  * at least 20 batches. median_us and p95_us are the batches' per-frame times, sorted, at indices
  * floor(n / 2) and floor(0.95 n), in microseconds.
  */
-export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendula } = {}) {
+export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendula, batchRoots = false } = {}) {
   pendula ??= shared ??= await loadPendula();
   seconds ??= Number(process.env.BENCH_SECONDS ?? 1);
   checkFrames ??= 2 * scene.frames;
-  const replay = createReplay(pendula, scene);
+  const replay = createReplay(pendula, scene, { batchRoots });
   try {
     const { frame } = replay;
     let f = 0;
@@ -252,11 +265,12 @@ if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) 
     if (a === '--seconds') opts.seconds = value();
     else if (a === '--check-frames') opts.checkFrames = value();
     else if (a === '--warmup') opts.warmup = value();
+    else if (a === '--batch-roots') opts.batchRoots = true;
     else if (target === undefined && !a.startsWith('--')) target = a;
     else throw new Error(`unknown argument '${a}'`);
   }
   if (target === undefined) {
-    console.error('usage: node tests/bench/wasm.mjs <scene-name | scene-file> [--seconds S] [--check-frames N] [--warmup N]');
+    console.error('usage: node tests/bench/wasm.mjs <scene-name | scene-file> [--seconds S] [--check-frames N] [--warmup N] [--batch-roots]');
     process.exit(2);
   }
   let scene;

@@ -157,11 +157,23 @@ void run(Input& in) {
       case 7: {
         for (int c = 0; c < 7; ++c) v[c] = in.number();
         if (in.byte() & 1) { v[3] = v[4] = v[5] = 0.0; v[6] = 1.0; }
-        const uint8_t how = in.byte() % 4;  // move the root, teleport it, end every reaction, or move the inertial frame
+        // Move the root, teleport it, end every reaction, move the inertial frame, or move the
+        // roots of several trees (of any world) at once.
+        const uint8_t how = in.byte() % 5;
         if (how == 0) pdl_Tree_SetRootTransform(trees[in.small(kTrees)], v, v + 3);
         else if (how == 1) pdl_Tree_Teleport(trees[in.small(kTrees)], v, v + 3);
         else if (how == 2) pdl_Tree_Reset(trees[in.small(kTrees)]);
-        else pdl_Tree_SetInertialFrame(trees[in.small(kTrees)], v, v + 3, in.byte() & 1);
+        else if (how == 3) pdl_Tree_SetInertialFrame(trees[in.small(kTrees)], v, v + 3, in.byte() & 1);
+        else {
+          const int32_t count = int32_t(in.small(kTrees + 1));
+          pdl_TreeId ids[kTrees];
+          double many[7 * kTrees];
+          for (int32_t k = 0; k < count; ++k) {
+            ids[k] = trees[in.small(kTrees)];
+            for (int c = 0; c < 7; ++c) many[7 * k + c] = (in.byte() & 3) ? v[c] : in.number();
+          }
+          pdl_World_SetRootTransforms(worlds[in.small(kWorlds)], ids, count, many);
+        }
         break;
       }
       case 8: {  // write animated rotations, anything at all (the core must cope)

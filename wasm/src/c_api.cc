@@ -30,10 +30,11 @@ Q4 to_rotation(const double* q) {
 }
 
 // Validates a root transform: position (3, m) and rotation (4, unit quaternion).
-pdl_Status check_root_transform(const double* position, const double* rotation) {
+// entry: the index reported as the error's joint (pdl_World_SetRootTransforms's entry; -1: none).
+pdl_Status check_root_transform(const double* position, const double* rotation, int32_t entry = -1) {
   pdl_Status s;
-  if ((s = check_vector(position, 3, PDL_FIELD_ROOT_POSITION, -1, kLengthLimit))) return s;
-  return check_rotation(rotation, PDL_FIELD_ROOT_ROTATION, -1);
+  if ((s = check_vector(position, 3, PDL_FIELD_ROOT_POSITION, entry, kLengthLimit))) return s;
+  return check_rotation(rotation, PDL_FIELD_ROOT_ROTATION, entry);
 }
 
 }  // namespace
@@ -339,6 +340,27 @@ pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId id, const double* position, cons
   if (pdl_Status s = check_root_transform(position, rotation)) return s;
   for (int c = 0; c < 3; ++c) t->root_position[c] = position[c];
   t->root_rotation = to_rotation(rotation);
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_SetRootTransforms)
+pdl_Status pdl_World_SetRootTransforms(pdl_WorldId world, const pdl_TreeId* trees, int32_t count, const double* transforms) {
+  World* w = get_world(world);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (count < 0 || count > 1000000) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TREES, -1, -1, count, 0, 1000000);
+  if (count > 0 && (!trees || !transforms)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_TREES, -1, -1, count);
+  // Every entry checked before any is set: all or nothing.
+  for (int32_t k = 0; k < count; ++k) {
+    const Tree* t = static_cast<const Tree*>(g_trees.find(trees[k]));
+    if (!t || t->world != world) return fail(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, k, -1, double(trees[k]));
+    if (pdl_Status s = check_root_transform(transforms + 7 * k, transforms + 7 * k + 3, k)) return s;
+  }
+  for (int32_t k = 0; k < count; ++k) {
+    Tree* t = static_cast<Tree*>(g_trees.find(trees[k]));
+    const double* x = transforms + 7 * k;
+    for (int c = 0; c < 3; ++c) t->root_position[c] = x[c];
+    t->root_rotation = to_rotation(x + 3);
+  }
   return ok();
 }
 

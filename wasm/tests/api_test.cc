@@ -156,6 +156,68 @@ TEST(Api, FailedCallsLeaveTheWorldIntact) {
   EXPECT_EQ(snapshot(tree), snapshot(twin_tree));
 }
 
+// pdl_World_SetRootTransforms: one call sets what pdl_Tree_SetRootTransform sets tree by tree (the
+// same steps, bit for bit), and a bad entry, a tree of another world or a bad count sets none.
+TEST(Api, RootTransformsInOneCall) {
+  pendula::World each, batch, other;
+  pdl_JointDef rope[3];
+  for (int k = 0; k < 3; ++k) {
+    rope[k] = pdltest::pendulum(0.5, 0.3, 0.2);
+    rope[k].parent = k - 1;
+    if (k > 0) rope[k].offset[1] = -0.2;
+    rope[k].tail[1] = -0.2;
+    rope[k].params.inertia = 0.7;  // the root's motion drags the rope
+  }
+  std::vector<pendula::Tree> a, b;
+  for (int t = 0; t < 4; ++t) { a.push_back(each.add_tree(rope, 3)); b.push_back(batch.add_tree(rope, 3)); }
+  pendula::Tree stranger = other.add_tree(rope, 3);
+  std::vector<pdl_TreeId> ids;
+  for (const pendula::Tree& t : b) ids.push_back(t.id());
+  std::vector<double> x(7 * 4);
+  for (int f = 0; f < 60; ++f) {
+    for (int t = 0; t < 4; ++t) {
+      const double ang = 0.4 * std::sin(0.2 * f + t), pos[3] = {0.3 * std::sin(0.3 * f + t), 0.1 * t, 0}, rot[4] = {0, std::sin(ang / 2), 0, std::cos(ang / 2)};
+      ASSERT_EQ(a[t].set_root_transform(pos, rot), PDL_OK);
+      std::memcpy(&x[7 * t], pos, sizeof pos);
+      std::memcpy(&x[7 * t + 3], rot, sizeof rot);
+    }
+    ASSERT_EQ(pdl_World_SetRootTransforms(batch.id(), ids.data(), 4, x.data()), PDL_OK);
+    each.step(1.0 / 60);
+    batch.step(1.0 / 60);
+    for (int t = 0; t < 4; ++t) ASSERT_EQ(snapshot(a[t]), snapshot(b[t])) << "frame " << f << ", tree " << t;
+  }
+  EXPECT_GT(std::fabs(b[3].errors().data[4]), 1e-3f);  // the roots' motion made the ropes swing
+
+  // All or nothing: entry 2's rotation is not a unit quaternion; entries 0 and 1 are not set
+  // either (the next step is the one `each`, which saw no such call, takes with the same roots).
+  std::vector<double> moved = x;
+  for (int t = 0; t < 4; ++t) moved[7 * t] += 1.0;
+  const double saved[4] = {moved[7 * 2 + 3], moved[7 * 2 + 4], moved[7 * 2 + 5], moved[7 * 2 + 6]};
+  moved[7 * 2 + 3] = moved[7 * 2 + 4] = moved[7 * 2 + 5] = 0.0;
+  moved[7 * 2 + 6] = 2.0;
+  EXPECT_EQ(pdl_World_SetRootTransforms(batch.id(), ids.data(), 4, moved.data()), PDL_ERR_OUT_OF_RANGE);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_ROOT_ROTATION, 2, 2.0);
+  std::memcpy(&moved[7 * 2 + 3], saved, sizeof saved);
+  moved[7 * 3 + 1] = NAN;
+  EXPECT_EQ(pdl_World_SetRootTransforms(batch.id(), ids.data(), 4, moved.data()), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(err().field, PDL_FIELD_ROOT_POSITION);
+  EXPECT_EQ(err().joint, 3);
+  EXPECT_EQ(err().component, 1);
+  // A tree of another world, a destroyed one, a bad count, no arrays.
+  std::vector<pdl_TreeId> mixed = ids;
+  mixed[1] = stranger.id();
+  EXPECT_EQ(pdl_World_SetRootTransforms(batch.id(), mixed.data(), 4, x.data()), PDL_ERR_INVALID_HANDLE);
+  expect_error(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, 1, double(stranger.id()));
+  EXPECT_EQ(pdl_World_SetRootTransforms(batch.id(), ids.data(), -1, x.data()), PDL_ERR_OUT_OF_RANGE);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TREES, -1, -1);
+  EXPECT_EQ(pdl_World_SetRootTransforms(batch.id(), nullptr, 4, x.data()), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(pdl_World_SetRootTransforms(batch.id(), ids.data(), 0, nullptr), PDL_OK);
+  EXPECT_EQ(pdl_World_SetRootTransforms(0, ids.data(), 4, x.data()), PDL_ERR_INVALID_HANDLE);
+  each.step(1.0 / 60);
+  batch.step(1.0 / 60);
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(snapshot(a[t]), snapshot(b[t])) << "after the refused calls, tree " << t;
+}
+
 TEST(Api, StaleHandles) {
   pendula::World world;
   const pdl_JointDef j = pdltest::pendulum(0.5, 0.3);

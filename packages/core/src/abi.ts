@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 13;
+export const ABI_VERSION = 14;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -31,7 +31,7 @@ export const FIELD_NAMES = [
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
   'maxSubsteps', 'collisionRadius', 'collisionMask', 'collider', 'shape', 'radius', 'halfLength', 'group',
   'snapshot.colliders', 'limitSwing', 'limitRest', 'twistSettlingTime', 'twistDampingRatio', 'limitTwist', 'twist',
-  'gravity', 'fineSteps',
+  'gravity', 'fineSteps', 'trees',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -108,6 +108,7 @@ export interface Exports {
   pdl_Tree_Destroy(tree: number): Status;
   pdl_Tree_JointCount(tree: number): number;
   pdl_Tree_SetRootTransform(tree: number, position: Ptr, rotation: Ptr): Status;
+  pdl_World_SetRootTransforms(world: number, trees: Ptr, count: number, transforms: Ptr): Status;
   pdl_Tree_SetInertialFrame(tree: number, position: Ptr, rotation: Ptr, teleport: number): Status;
   pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr, duration: number): Status;
   pdl_Tree_PerturbTwist(tree: number, joint: number, angle: number, duration: number): Status;

@@ -74,6 +74,11 @@ export interface ErrorContext {
   jointArray?: boolean;
   /** Number of joints of the tree, for unknown-joint messages. */
   jointCount?: number;
+  /**
+   * The array whose entry the error's joint index names, instead of a joint: `'transforms'` for
+   * `world.setRootTransforms` (→ `transforms[3].rootRotation`).
+   */
+  entryArray?: string;
 }
 
 /** Reads `pdl_LastError()` and turns it into a PendulaError with a message for people. */
@@ -95,7 +100,7 @@ export function errorFromCore(view: DataView, ptr: number, ctx: ErrorContext = {
 
   let path: string = name + (component >= 0 ? `[${component}]` : '');
   if (joint >= 0 && fieldId !== 3) {
-    path = ctx.jointArray ? `joints[${joint}].${path}` : `${path} (joint ${joint})`;
+    path = ctx.entryArray ? `${ctx.entryArray}[${joint}].${path}` : ctx.jointArray ? `joints[${joint}].${path}` : `${path} (joint ${joint})`;
   }
 
   let message: string;

@@ -31,6 +31,9 @@ export class World {
   private id: number;
   private readonly trees = new Set<Tree>();
   private readonly colliders = new Set<Collider>();
+  // setRootTransforms's staging in the core's memory: 7 doubles and an id per tree, for `batchRoom` trees.
+  private batch = 0;
+  private batchRoom = 0;
   /** The options this world was created with, defaults filled in. */
   readonly options: Readonly<Required<WorldOptions>>;
 
@@ -161,6 +164,56 @@ export class World {
     this.heap.checkStaleViews();
     const status = this.heap.exports.pdl_World_Step(id, dt);
     if (status !== 0) throw this.heap.lastError();
+  }
+
+  /**
+   * Sets the root transforms of many trees of this world in one call into the core, so that a
+   * crowd pays one crossing a frame instead of one per tree: `transforms` holds 7 numbers per
+   * tree, its position (m) then its unit rotation [x, y, z, w], as `tree.setRootTransform(position,
+   * rotation)` takes them (a `Float64Array` is copied in one go). The animation needs no call:
+   * each tree's `localRotations` is already a view of the core's memory.
+   * ```ts
+   * for (let k = 0; k < crowd.length; k++) transforms.set(rootOf(k), 7 * k);  // x y z qx qy qz qw
+   * world.setRootTransforms(crowd, transforms);
+   * ```
+   * All or nothing: a tree that is disposed or of another world, a `transforms` of another length
+   * than 7 per tree, or a value that `setRootTransform` refuses (named as
+   * `transforms[k].rootRotation`) throws a `PendulaError` and sets none. Allocates nothing once it
+   * has had as many trees.
+   */
+  setRootTransforms(trees: readonly Tree[], transforms: ArrayLike<number>): void {
+    const id = this.alive();
+    const heap = this.heap;
+    if (!Array.isArray(trees)) throw invalidArgument('trees', 'an array of trees of this world', trees);
+    const n = trees.length;
+    if (transforms === null || typeof transforms !== 'object' || typeof transforms.length !== 'number') {
+      throw invalidArgument('transforms', 'an array of 7 numbers per tree', transforms);
+    }
+    if (transforms.length !== 7 * n) {
+      throw new PendulaError('INVALID_ARGUMENT', `transforms must hold 7 numbers per tree (position x, y, z, then rotation x, y, z, w): ${7 * n} for ${n} tree${n === 1 ? '' : 's'}, got ${transforms.length}`, 'transforms', transforms.length);
+    }
+    if (n > this.batchRoom) {
+      const room = Math.max(n, 2 * this.batchRoom);
+      const block = heap.exports.pdl_Alloc(60 * room);
+      if (!block) throw new PendulaError('OUT_OF_MEMORY', `could not allocate room for the root transforms of ${room} trees`);
+      if (this.batch) heap.exports.pdl_Free(this.batch);
+      this.batch = block;
+      this.batchRoom = room;
+    }
+    const f64 = heap.f64, i32 = heap.i32;
+    const at = this.batch >> 3, ids = (this.batch + 56 * this.batchRoom) >> 2;
+    for (let k = 0; k < n; k++) {  // (what a throw leaves in the staging area is never read)
+      const tree = trees[k];
+      if (!(tree instanceof Tree)) throw invalidArgument(`trees[${k}]`, 'a Tree', tree);
+      if (tree.world !== this) throw new PendulaError('INVALID_ARGUMENT', `trees[${k}] is a tree of another world`, `trees[${k}]`);
+      const handle = tree.handle;
+      if (handle === 0) throw new PendulaError('DISPOSED', `trees[${k}] was disposed; create a new one`, `trees[${k}]`);
+      i32[ids + k] = handle;
+    }
+    if (transforms instanceof Float64Array) f64.set(transforms, at);
+    else for (let i = 0; i < 7 * n; i++) f64[at + i] = transforms[i]!;
+    const status = heap.exports.pdl_World_SetRootTransforms(id, ids << 2, n, this.batch);
+    if (status !== 0) throw heap.lastError({ entryArray: 'transforms' });
   }
 
   /**
@@ -368,7 +421,11 @@ export class World {
     this.trees.clear();
     for (const collider of this.colliders) collider.forget();
     this.colliders.clear();
-    if (!this.heap.dead) this.heap.exports.pdl_World_Destroy(this.id);
+    if (!this.heap.dead) {
+      this.heap.exports.pdl_World_Destroy(this.id);
+      if (this.batch) this.heap.exports.pdl_Free(this.batch);
+    }
+    this.batch = this.batchRoom = 0;
     this.id = 0;
   }
 
@@ -404,6 +461,11 @@ export class Tree {
   /** True after `dispose()` (of the tree or of its world). */
   get disposed(): boolean {
     return this.id === 0;
+  }
+
+  /** @internal The core's id, 0 once disposed (`world.setRootTransforms` checks it itself). */
+  get handle(): number {
+    return this.id;
   }
 
   /** @internal */

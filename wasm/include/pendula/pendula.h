@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 13
+#define PDL_ABI_VERSION 14
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -123,6 +123,7 @@ typedef enum pdl_Field {
   PDL_FIELD_TWIST = 71,  /* pdl_Tree_PerturbTwist's angle */
   PDL_FIELD_GRAVITY = 72,
   PDL_FIELD_FINE_STEPS = 73,
+  PDL_FIELD_TREES = 74,          /* pdl_World_SetRootTransforms's tree array as a whole (count) */
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -388,6 +389,13 @@ int32_t pdl_Tree_JointCount(pdl_TreeId tree); /* -1 for an invalid id */
 
 /* The root transform of this frame: position (3, m) and rotation (4, unit quaternion). */
 pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId tree, const double* position, const double* rotation);
+/* The root transforms of count trees of world in one call (a crowd pays one crossing, not one
+ * per tree): transforms holds 7 doubles per tree, its position (3, m) then its rotation (4, unit
+ * quaternion), as pdl_Tree_SetRootTransform takes them. All or nothing: a tree that is unknown or
+ * of another world (PDL_ERR_INVALID_HANDLE, field tree), or a transform that pdl_Tree_SetRootTransform
+ * would refuse, sets none; the error's joint is the entry's index. count 0 sets nothing; count
+ * must be in [0, 1e6] (field trees). */
+pdl_Status pdl_World_SetRootTransforms(pdl_WorldId world, const pdl_TreeId* trees, int32_t count, const double* transforms);
 /* The inertial frame of this frame (world; default: the world itself, the origin and identity):
  * inertia holds each mass point still in this frame instead of in the world, so its motion drags
  * nothing (a VRM spring's `center`). Its motion is spread over the step's substeps as the root's
