@@ -10,13 +10,14 @@ import { Session } from 'node:inspector/promises';
 import { fileURLToPath } from 'node:url';
 import { DEFAULT_JOINT_PARAMS, DEFAULT_WORLD_OPTIONS, loadPendula } from '../../packages/core/dist/index.js';
 import { CLOTH_DEFAULTS, COLLIDER_DEFAULTS, JOINT_DEFAULTS, readScene, WORLD_DEFAULTS, writeScene } from './scene-file.mjs';
-import { buildScene, SCALING_SIZES, SCENE_NAMES } from './scenes.mjs';
+import { buildScene, REACTING_SIZES, SCALING_SIZES, SCENE_NAMES } from './scenes.mjs';
 import { createReplay } from './wasm.mjs';
 
 const quick = process.argv.includes('--quick');
 const EXPECTED_JOINTS = {
-  'octopus-145': 145, 'character-92': 92, 'colliders-292': 292, 'crowd-1000x100': 100000, 'cloth-1520': 1520,
+  'octopus-145': 145, 'octopus-reacting-145': 145, 'character-92': 92, 'colliders-292': 292, 'crowd-1000x100': 100000, 'cloth-1520': 1520,
   ...Object.fromEntries(SCALING_SIZES.map((n) => [`scale-${n}`, n])),
+  ...Object.fromEntries(REACTING_SIZES.map((n) => [`scale-reacting-${n}`, n])),
 };
 const FRAMES = 10;  // per WASM run
 

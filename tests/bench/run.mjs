@@ -30,7 +30,7 @@ const only = option('--only')?.split(',');
 const REPEAT = Math.max(1, Number(option('--repeat') ?? 1));
 const fastest = (runs) => runs.filter(Boolean).reduce((best, r) => (!best || r.median_us < best.median_us ? r : best), null);
 
-const MAIN = ['octopus-145', 'character-92', 'bcn-54', 'cloth-1520', 'crowd-1000x100'];
+const MAIN = ['octopus-145', 'octopus-reacting-145', 'character-92', 'bcn-54', 'cloth-1520', 'crowd-1000x100', 'scale-reacting-1000', 'scale-reacting-10000'];
 const SCALING = flag('--no-scaling') ? [] : SCALING_SIZES.map((n) => `scale-${n}`);
 
 /** Runs a command, returns its last stdout line as JSON (or null with the reason printed). */
@@ -93,13 +93,15 @@ async function bench(name, { peer = true } = {}) {
 
 const f = (x, d = 1) => (x === undefined || x === null || Number.isNaN(x) ? '-' : x.toFixed(d));
 const ratio = (a, b) => (a && b ? `${(a / b).toFixed(2)}x` : '-');
-const header = `${'scene'.padEnd(17)} ${'joints'.padStart(7)} | ${'WASM us'.padStart(9)} ${'p95'.padStart(8)} ${'ns/j'.padStart(6)} | ${'native us'.padStart(9)} ${'WASM/nat'.padStart(8)} ${'same'.padStart(4)} | ${'peer us'.padStart(9)} ${'ns/j'.padStart(6)} ${'peer/WASM'.padStart(9)} | ${'graph us'.padStart(8)}`;
+const header = `${'scene'.padEnd(17)} ${'joints'.padStart(7)} ${'react'.padStart(6)} | ${'WASM us'.padStart(9)} ${'p95'.padStart(8)} ${'ns/j'.padStart(6)} | ${'native us'.padStart(9)} ${'WASM/nat'.padStart(8)} ${'same'.padStart(4)} | ${'peer us'.padStart(9)} ${'ns/j'.padStart(6)} ${'peer/WASM'.padStart(9)} | ${'graph us'.padStart(8)}`;
 function print(r) {
   const w = r.wasm?.median_us, n = r.native?.median_us, p = r.peer?.spring_direct_us;
-  console.log(`${r.name.padEnd(17)} ${String(r.joints).padStart(7)} | ${f(w, 2).padStart(9)} ${f(r.wasm?.p95_us, 1).padStart(8)} ${f(w && (w * 1000) / r.joints).padStart(6)} | ${f(n, 2).padStart(9)} ${ratio(w, n).padStart(8)} ${(r.same === null ? '-' : r.same ? 'yes' : 'NO').padStart(4)} | ${f(p, 1).padStart(9)} ${f(p && (p * 1000) / (r.peer?.springs ?? r.joints)).padStart(6)} ${ratio(p, w).padStart(9)} | ${f(r.peer?.scenegraph_us, 1).padStart(8)}`);
+  const react = r.wasm?.reacting === undefined ? '-' : `${f(100 * r.wasm.reacting)}%`;
+  console.log(`${r.name.padEnd(17)} ${String(r.joints).padStart(7)} ${react.padStart(6)} | ${f(w, 2).padStart(9)} ${f(r.wasm?.p95_us, 1).padStart(8)} ${f(w && (w * 1000) / r.joints).padStart(6)} | ${f(n, 2).padStart(9)} ${ratio(w, n).padStart(8)} ${(r.same === null ? '-' : r.same ? 'yes' : 'NO').padStart(4)} | ${f(p, 1).padStart(9)} ${f(p && (p * 1000) / (r.peer?.springs ?? r.joints)).padStart(6)} ${ratio(p, w).padStart(9)} | ${f(r.peer?.scenegraph_us, 1).padStart(8)}`);
 }
 
 console.log(`\nPer frame, median of batches over >= ${SECONDS} s per cell${REPEAT > 1 ? `, the fastest of ${REPEAT} runs` : ''}. WASM/native: the core in Node over native C++ -O3;`);
+console.log(`react: the share of joint-steps that integrate (a joint at rest on its animation or asleep does not; WASM's check frames);`);
 console.log(`same: the two produced bit-identical outputs; peer: three-vrm-springbone's manager.update alone (ns per spring);`);
 console.log(`graph: the peer's animation copy + three.js updateMatrixWorld for the same bones, the floor of any three.js solution.\n`);
 console.log(header);
@@ -143,6 +145,7 @@ const scenes = {};
 for (const r of rows) {
   scenes[r.name] = {
     joints: r.joints,
+    reacting: r.wasm?.reacting ?? null,
     wasm_us: r.wasm?.median_us ?? null,
     wasm_p95_us: r.wasm?.p95_us ?? null,
     native_us: r.native?.median_us ?? null,

@@ -12,11 +12,12 @@ import { pathToFileURL } from 'node:url';
 // this module has no dependency; check-scenes.mjs compares the first two with the package's.
 export const WORLD_DEFAULTS = Object.freeze({
   integrator: 'exact', settling: 'exact', tolerance: 0.05, maxStep: 1 / 30, maxSubsteps: 64, iterations: 1, aggregate: 'sum', sleep: true, coupling: 'tree',
+  fineSteps: true, maxDelta: 0.1,
 });
 export const JOINT_DEFAULTS = Object.freeze({
   settlingTime: 0.5, dampingRatio: 0.5, inertia: 0, mass: 1, weight: 1, maxAngle: Math.PI - 0.01, wind: 1,
   targetSpace: 'world', kinematic: false, collisionRadius: 0, collisionMask: -1, limitSwing: [Math.PI, Math.PI],
-  limitRest: [0, 0, 0, 1], twistSettlingTime: 0, twistDampingRatio: 0, limitTwist: [-Math.PI, Math.PI],
+  limitRest: [0, 0, 0, 1], twistSettlingTime: 0, twistDampingRatio: 0, limitTwist: [-Math.PI, Math.PI], gravity: [0, 0, 0],
 });
 export const COLLIDER_DEFAULTS = Object.freeze({
   shape: 'sphere', radius: 0.1, halfLength: 0, position: [0, 0, 0], rotation: [0, 0, 0, 1], group: 0,
@@ -30,7 +31,7 @@ const WORLD_STRINGS = new Set(['integrator', 'settling', 'aggregate', 'coupling'
 const JOINT_STRINGS = new Set(['targetSpace']);
 const CLOTH_STRINGS = new Set(['pin', 'horizontals']);
 const COLLIDER_STRINGS = new Set(['shape']);
-const BOOLEANS = new Set(['sleep', 'kinematic']);
+const BOOLEANS = new Set(['sleep', 'kinematic', 'fineSteps']);
 
 const num = (x) => {
   if (typeof x !== 'number' || !Number.isFinite(x)) throw new Error(`scene file: not a finite number: ${x}`);

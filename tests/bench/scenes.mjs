@@ -21,7 +21,13 @@ import { skeleton54 } from '../scenes/skeleton.mjs';
 /** Joint counts of the scaling series: scale-<N> has N joints (N/10 mini-characters of 10). */
 export const SCALING_SIZES = [10, 30, 100, 300, 1000, 3000, 10000, 30000, 100000, 200000];
 
-export const SCENE_NAMES = ['octopus-145', 'character-92', 'colliders-292', 'crowd-1000x100', 'cloth-1520', ...SCALING_SIZES.map((n) => `scale-${n}`)];
+/** Joint counts of the reacting scaling scenes: scale-reacting-<N>, every joint reacting. */
+export const REACTING_SIZES = [1000, 10000];
+
+export const SCENE_NAMES = [
+  'octopus-145', 'octopus-reacting-145', 'character-92', 'colliders-292', 'crowd-1000x100', 'cloth-1520',
+  ...SCALING_SIZES.map((n) => `scale-${n}`), ...REACTING_SIZES.map((n) => `scale-reacting-${n}`),
+];
 
 const DT = 1 / 60;
 const TAU = 2 * Math.PI;
@@ -96,6 +102,29 @@ function octopusScene() {
     trees: [{ joints, rootPosition: [0, 0, 0], clip: -1, phase: 0 }],
     events,
     cloths: [],
+  };
+}
+
+/**
+ * octopus-145 as it reacts when it moves: every joint with inertia 1, the body swimming (bobbing
+ * 0.1 m, swaying, turning 0.3 rad) and the tentacles curling, a 2 s loop, and the same pulls over
+ * it. Its pose changes every frame, so no step reuses the last one (octopus-145 does).
+ */
+function octopusReactingScene() {
+  const F = 120;
+  const base = octopusScene();
+  const joints = base.trees[0].joints.map((j) => (j.kinematic ? j : { ...j, inertia: 1 }));
+  const motion = joints.map((_, i) => (i === 0
+    ? (t) => [0, 0.2 * Math.sin(t), 0]
+    : (t) => [0.03 * Math.sin(t + 0.35 * i), 0, 0.03 * Math.cos(t + 0.25 * i)]));
+  return {
+    ...base,
+    name: 'octopus-reacting-145',
+    note: 'octopus-145 swimming: inertia 1 on every joint, the body bobbing 0.1 m, swaying and turning, the tentacles curling (a 2 s loop), the same pulls',
+    frames: F,
+    clips: [walkClip(motion, F, { distance: 0, bob: 0.05, sway: 0.03, yaw: 0.2 })],
+    trees: [{ ...base.trees[0], joints, clip: 0 }],
+    events: base.events.filter((e) => e.frame < F),
   };
 }
 
@@ -394,6 +423,25 @@ function scaleScene(N) {
   };
 }
 
+/**
+ * scale-<N> with every joint reacting: the mini-characters' free joints with inertia 1 under a
+ * walk that bobs 0.06 m and sways, so that the root's motion drags every joint every frame (in
+ * scale-N most joints rest on the animation: the cost of an animated joint at rest).
+ */
+function scaleReactingScene(N) {
+  if (!REACTING_SIZES.includes(N)) throw new Error(`no reacting scaling scene of ${N} joints (sizes: ${REACTING_SIZES.join(', ')})`);
+  const base = scaleScene(N);
+  const joints = base.trees[0].joints.map((j) => (j.kinematic ? j : { ...j, inertia: 1 }));
+  const { motion } = miniCharacter();
+  return {
+    ...base,
+    name: `scale-reacting-${N}`,
+    note: `scale-${N} with every joint reacting: inertia 1 on the free joints, a walk bobbing 0.06 m and swaying 0.04 m, one random hit per frame`,
+    clips: [walkClip(motion, base.frames, { distance: 0.8, bob: 0.06, sway: 0.04 })],
+    trees: base.trees.map((t) => ({ ...t, joints })),
+  };
+}
+
 /** Replaces every -0 of the scene by +0 (in place): a reader that loses the sign still replays the same scene. */
 function scrubNegativeZeros(value) {
   if (ArrayBuffer.isView(value)) {
@@ -419,11 +467,13 @@ function scrubNegativeZeros(value) {
 export function buildScene(name) {
   let scene;
   if (name === 'octopus-145') scene = octopusScene();
+  else if (name === 'octopus-reacting-145') scene = octopusReactingScene();
   else if (name === 'character-92') scene = characterScene();
   else if (name === 'colliders-292') scene = collidersScene();
   else if (name === 'crowd-1000x100') scene = crowdScene();
   else if (name === 'cloth-1520') scene = clothScene();
   else if (/^scale-\d+$/.test(name)) scene = scaleScene(Number(name.slice(6)));
+  else if (/^scale-reacting-\d+$/.test(name)) scene = scaleReactingScene(Number(name.slice(15)));
   else throw new Error(`unknown scene '${name}' (known: ${SCENE_NAMES.join(', ')})`);
   // Shared joint arrays are scrubbed once per tree; cheap enough, and idempotent.
   const seen = new Set();

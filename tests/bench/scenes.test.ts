@@ -15,7 +15,7 @@ import { runPeer } from './peer.mjs';
 const native = fileURLToPath(new URL('../../build/native/pendula_bench', import.meta.url));
 const haveNative = existsSync(native);
 if (!haveNative && process.env.CI) throw new Error(`the native benchmark is missing (${native}): npm run test:native builds it`);
-const SCENES = ['octopus-145', 'character-92', 'colliders-292', 'bcn-54', 'cloth-1520', 'scale-100'];
+const SCENES = ['octopus-145', 'octopus-reacting-145', 'character-92', 'colliders-292', 'bcn-54', 'cloth-1520', 'scale-100', 'scale-reacting-1000'];
 const dir = mkdtempSync(join(tmpdir(), 'pendula-scenes-'));
 
 describe('benchmark scenes', () => {

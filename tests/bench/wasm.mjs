@@ -3,13 +3,14 @@
 //
 //   import { runWasm } from './wasm.mjs';
 //   const r = await runWasm(buildScene('character-92'), { seconds: 1 });
-//   // { engine: 'wasm', name, joints, frames_timed, median_us, p95_us, hash }
+//   // { engine: 'wasm', name, joints, frames_timed, median_us, p95_us, reacting, hash }
 //
 // CLI: node tests/bench/wasm.mjs <scene-name | scene-file.txt> [--seconds S] [--check-frames N] [--warmup N] [--batch-roots]
 //   prints the JSON result line. Scene files are the text of tests/bench/scene-file.mjs.
 //   --batch-roots (option batchRoots): the animated trees' root transforms go in one
 //   world.setRootTransforms call a frame instead of one tree.setRootTransform per tree (the same
-//   hash).
+//   hash). --world key=value (repeatable) sets a world option over the scene's: --world
+//   fineSteps=false, --world coupling=joint.
 //
 // World construction (the same in every engine): createWorld(scene.world); then every tree in
 // order, addTree({ joints, rootPosition }) (root rotation identity, local rotations identity);
@@ -211,7 +212,8 @@ let shared = null;
  * same world `warmup` frames (default 300) and timed batches of B frames (B = max(1, round(2 ms /
  * the warm-up's mean frame time))) for at least `seconds` (default env BENCH_SECONDS, else 1) and
  * at least 20 batches. median_us and p95_us are the batches' per-frame times, sorted, at indices
- * floor(n / 2) and floor(0.95 n), in microseconds.
+ * floor(n / 2) and floor(0.95 n), in microseconds. reacting: the joint-steps integrated over
+ * joints x substeps during the check frames (the share of the scene's joints that react).
  */
 export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendula, batchRoots = false } = {}) {
   pendula ??= shared ??= await loadPendula();
@@ -219,9 +221,18 @@ export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendu
   checkFrames ??= 2 * scene.frames;
   const replay = createReplay(pendula, scene, { batchRoots });
   try {
-    const { frame } = replay;
+    const { frame, world } = replay;
+    // The share of the work that reacts: joint-steps integrated over joints x substeps, over the
+    // check frames (a joint at rest on its animation, or asleep, integrates nothing; each finer step counts).
+    const stats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0, contacts: 0 };
+    let integrated = 0, slots = 0;
     let f = 0;
-    for (; f < checkFrames; f++) frame(f);
+    for (; f < checkFrames; f++) {
+      frame(f);
+      world.stats(stats);
+      integrated += stats.integratedJoints;
+      slots += stats.substeps * replay.joints;
+    }
     const hash = replay.hash();
 
     const w0 = performance.now();
@@ -244,6 +255,7 @@ export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendu
       frames_timed: samples.length * B,
       median_us: median,
       p95_us: p95,
+      reacting: slots > 0 ? integrated / slots : 0,
       hash,
     };
   } finally {
@@ -254,6 +266,7 @@ export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendu
 if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) {
   const args = process.argv.slice(2);
   const opts = {};
+  const world = {};  // --world key=value: world options over the scene's (a variant of it)
   let target;
   for (let i = 0; i < args.length; i++) {
     const a = args[i];
@@ -266,15 +279,19 @@ if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) 
     else if (a === '--check-frames') opts.checkFrames = value();
     else if (a === '--warmup') opts.warmup = value();
     else if (a === '--batch-roots') opts.batchRoots = true;
-    else if (target === undefined && !a.startsWith('--')) target = a;
+    else if (a === '--world' && /^\w+=\S+$/.test(args[i + 1] ?? '')) {
+      const [key, text] = args[++i].split('=');
+      world[key] = text === 'true' ? true : text === 'false' ? false : Number.isFinite(Number(text)) ? Number(text) : text;
+    } else if (target === undefined && !a.startsWith('--')) target = a;
     else throw new Error(`unknown argument '${a}'`);
   }
   if (target === undefined) {
-    console.error('usage: node tests/bench/wasm.mjs <scene-name | scene-file> [--seconds S] [--check-frames N] [--warmup N] [--batch-roots]');
+    console.error('usage: node tests/bench/wasm.mjs <scene-name | scene-file> [--seconds S] [--check-frames N] [--warmup N] [--batch-roots] [--world key=value ...]');
     process.exit(2);
   }
   let scene;
   if (existsSync(target)) scene = (await import('./scene-file.mjs')).readScene(readFileSync(target, 'utf8'));
   else scene = (await import('./scenes.mjs')).buildScene(target);
+  scene.world = { ...scene.world, ...world };
   console.log(JSON.stringify(await runWasm(scene, opts)));
 }

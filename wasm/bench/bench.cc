@@ -174,7 +174,7 @@ class Bench {
       const PokeRef& p = pokes_[poke_schedule_.items[i]];
       Poke(cloths_[p.cloth], s_.cloths[p.cloth].pokes[p.poke], 0.0);
     }
-    Check(pdl_World_Step(world_, s_.dt), "pdl_World_Step", "frame", long(f));  // 4.
+    Check(pdl_World_Step(world_, s_.dt < s_.max_delta ? s_.dt : s_.max_delta), "pdl_World_Step", "frame", long(f));  // 4. (as world.step clamps)
     for (size_t k = 0; k < cloths_.size(); ++k) Check(pdl_Cloth_Update(cloths_[k].id), "pdl_Cloth_Update", "cloth", long(k));  // 5.
   }
 

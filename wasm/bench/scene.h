@@ -67,6 +67,7 @@ struct Scene {
   double dt = 0;
   int32_t frames = 0;  // F
   pdl_WorldDef world;
+  double max_delta = 0.1;  // s: the longest step (WorldOptions.maxDelta, which TypeScript's world.step applies)
   int32_t world_line = 0;
   std::vector<Clip> clips;
   std::vector<SceneTree> trees;
@@ -188,8 +189,8 @@ inline bool Bool(const Reader& r, const char* key, const char* value) {
 }
 
 // WorldOptions (packages/core/src/pendula.ts createWorld).
-inline void ParseWorld(Reader& r, pdl_WorldDef* w) {
-  r.KeyValues(1, "world", "integrator, settling, tolerance, maxStep, maxSubsteps, iterations, aggregate, sleep, coupling",
+inline void ParseWorld(Reader& r, pdl_WorldDef* w, double* max_delta) {
+  r.KeyValues(1, "world", "integrator, settling, tolerance, maxStep, maxSubsteps, iterations, aggregate, sleep, coupling, fineSteps, maxDelta",
               [&](const char* k, char* v) {
     if (!std::strcmp(k, "integrator")) w->integrator = r.Enum(k, v, {"exact", "verlet"});
     else if (!std::strcmp(k, "settling")) w->settling = r.Enum(k, v, {"exact", "paper"});
@@ -200,6 +201,8 @@ inline void ParseWorld(Reader& r, pdl_WorldDef* w) {
     else if (!std::strcmp(k, "aggregate")) w->aggregate = r.Enum(k, v, {"sum", "average", "mass", "weight"});
     else if (!std::strcmp(k, "sleep")) w->sleep = Bool(r, k, v) ? 1 : 0;
     else if (!std::strcmp(k, "coupling")) w->coupling = r.Enum(k, v, {"tree", "joint"});
+    else if (!std::strcmp(k, "fineSteps")) w->whole_substeps = Bool(r, k, v) ? 0 : 1;
+    else if (!std::strcmp(k, "maxDelta")) *max_delta = r.Num(v, k);
     else return false;
     return true;
   });
@@ -215,7 +218,7 @@ inline void ParseJoint(Reader& r, pdl_JointDef* j) {
   for (int c = 0; c < 3; ++c) j->tail[c] = r.Num(5 + c, "tail");
   pdl_JointParams& p = j->params;
   r.KeyValues(8, "joint", "settlingTime, dampingRatio, inertia, mass, weight, maxAngle, wind, targetSpace, kinematic, "
-              "collisionRadius, collisionMask, limitSwing, limitRest, twistSettlingTime, twistDampingRatio, limitTwist",
+              "collisionRadius, collisionMask, limitSwing, limitRest, twistSettlingTime, twistDampingRatio, limitTwist, gravity",
               [&](const char* k, char* v) {
     if (!std::strcmp(k, "settlingTime")) p.settling_time = r.Num(v, k);
     else if (!std::strcmp(k, "dampingRatio")) p.damping_ratio = r.Num(v, k);
@@ -233,6 +236,7 @@ inline void ParseJoint(Reader& r, pdl_JointDef* j) {
     else if (!std::strcmp(k, "twistSettlingTime")) p.twist_settling_time = r.Num(v, k);
     else if (!std::strcmp(k, "twistDampingRatio")) p.twist_damping_ratio = r.Num(v, k);
     else if (!std::strcmp(k, "limitTwist")) r.Numbers(k, v, p.limit_twist, 2);
+    else if (!std::strcmp(k, "gravity")) r.Numbers(k, v, p.gravity, 3);
     else return false;
     return true;
   });
@@ -314,7 +318,7 @@ inline Scene LoadScene(const char* path) {
   r.Expect("world", 0);
   s.world_line = r.line();
   pdl_DefaultWorldDef(&s.world);
-  ParseWorld(r, &s.world);
+  ParseWorld(r, &s.world, &s.max_delta);
 
   r.Expect("clips", 2);
   s.clips.resize(r.Int(1, "clips", 0, 1 << 16));
