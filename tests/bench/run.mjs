@@ -6,6 +6,7 @@
 //
 //   npm run bench                        (builds the packages first)
 //   node tests/bench/run.mjs [--seconds S] [--repeat N] [--only name,name] [--no-scaling] [--baseline]
+//   npm run bench -- --side-by-side [--only name,name] [--seconds S]   (WASM and the peer in one process, taking turns)
 //   BENCH_SECONDS=3 npm run bench        (longer rows: steadier medians on a noisy machine)
 //
 // --baseline also copies the results to tests/bench/baseline-<machine>.json.
@@ -29,6 +30,13 @@ const only = option('--only')?.split(',');
 // shared machine noise only ever adds time, so the least disturbed run is the best estimate.
 const REPEAT = Math.max(1, Number(option('--repeat') ?? 1));
 const fastest = (runs) => runs.filter(Boolean).reduce((best, r) => (!best || r.median_us < best.median_us ? r : best), null);
+
+// --side-by-side: Pendula's WASM core and the peer in one process, taking turns batch by batch
+// (tests/bench/side-by-side.mjs), instead of a process per engine and scene.
+if (flag('--side-by-side')) {
+  const r = spawnSync(process.execPath, [`${here}side-by-side.mjs`, ...(only ?? []), '--seconds', String(Math.max(SECONDS, 0.1))], { cwd: root, stdio: 'inherit' });
+  process.exit(r.status ?? 1);
+}
 
 const MAIN = ['octopus-145', 'octopus-reacting-145', 'character-92', 'bcn-54', 'cloth-1520', 'crowd-1000x100', 'scale-reacting-1000', 'scale-reacting-10000'];
 const SCALING = flag('--no-scaling') ? [] : SCALING_SIZES.map((n) => `scale-${n}`);
