@@ -340,14 +340,19 @@ describe.skipIf(!haveChromium)('the demo in Chromium', () => {
     const order = ['ninja.head', 'bcn.head', 'ninja.arm', 'bcn.chest', 'ninja.chest', 'bcn.thigh', 'ninja.thigh', 'ninja.shin'];
     const turned: Record<string, number> = {};
     for (const name of order) {
-      const who = name.split('.')[0]!;
-      // Both at rest: a character still swinging from its last hit can cover the other's part on screen.
-      await until(page, `${name} on screen and both at rest`, (s) => !!s.targets[name] && s.deviation!.ninja! < 0.01 && s.deviation!.bcn! < 0.01 && s.parts![name]!.turn < 1e-3, 20);
-      await track(page, { turn: `s.parts[${JSON.stringify(name)}].turn` });
-      const hit = await clickTarget(page, name);
-      if (name === 'ninja.head') await frames(page, 3).then(() => page.screenshot({ path: join(shots, 'characters-ninja-head.png') }));
-      await until(page, `1 s after the click on ${name}`, (s) => s.simTime >= hit.lastHitSimTime! + 1, 1.5);
-      turned[name] = (await peaks(page)).turn!;
+      // Up to 3 clicks: on a loaded machine the page runs frames between reading a part's place on
+      // screen and the click landing, and the animated body can move another part under it.
+      for (let attempt = 1; attempt <= 3; attempt++) {
+        // Both at rest: a character still swinging from its last hit can cover the other's part on screen.
+        await until(page, `${name} on screen and both at rest`, (s) => !!s.targets[name] && s.deviation!.ninja! < 0.01 && s.deviation!.bcn! < 0.01 && s.parts![name]!.turn < 1e-3, 20);
+        await track(page, { turn: `s.parts[${JSON.stringify(name)}].turn` });
+        const hit = await clickTarget(page, name);
+        if (name === 'ninja.head' && attempt === 1) await frames(page, 3).then(() => page.screenshot({ path: join(shots, 'characters-ninja-head.png') }));
+        await until(page, `1 s after the click on ${name}`, (s) => s.simTime >= hit.lastHitSimTime! + 1, 1.5);
+        turned[name] = (await peaks(page)).turn!;
+        if (turned[name]! > 0.03) break;
+        console.log(`e2e: click ${attempt} on ${name} turned it ${turned[name]!.toFixed(4)} rad: it landed elsewhere; again`);
+      }
     }
     console.log(`e2e body parts, largest turn within 1 s of a click on each (rad): ${JSON.stringify(turned, (_, v: unknown) => (typeof v === 'number' ? +v.toFixed(3) : v))}`);
     for (const name of order) expect(turned[name], name).toBeGreaterThan(0.03);
