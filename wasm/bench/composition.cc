@@ -1,7 +1,7 @@
 // composition.cc: measures how whole trees settle, amplify and converge (README, "Trees that settle
 // on time"). Every figure of that section comes from this program:
 //   cmake -S wasm -B build/native && cmake --build build/native --target pendula_composition
-//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S] [--whole-substeps]
+//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops] [--spread-pushes] [--max-step S] [--whole-substeps]
 // For each scene it prints, under coupling 'tree' (the default) and 'joint' (ABI 7's): the
 // requested deadline T (the largest settling time), the whole-tree settle time after the push
 // (the last frame where some joint is outside tolerance x the tree's peak error since the push
@@ -129,6 +129,29 @@ void print_row(Scene s, int coupling) {
 
 double g_max_step = 0;  // --max-step (0: the default)
 
+// --spread-pushes (alone): a push spread over time lands as a jump at each substep's start; how the
+// 10-joint rope (zeta 0.3, Ts 0.5 s) pushed 5 cm at its top over D converges (whole substeps: the
+// scheme's order).
+void print_spread_pushes() {
+  std::printf("\n| rope 10, top pushed 5 cm over | 30 Hz (mm) | 60 Hz (mm) | 120 Hz (mm) | order 30/60 | order 60/120 |\n|---|---|---|---|---|---|\n");
+  const bool fine_steps = pdl::g_fine_steps;
+  pdl::g_fine_steps = false;
+  for (double d : {0.05, 0.1, 0.2}) {
+    Scene s;
+    s.trees.push_back(pdltest::rope(10, 0.1, 0.3, 0.5));
+    s.pushes.push_back(push(0, 0, 0.05, 0, 0, d));
+    s.seconds = 2;
+    s.max_step = g_max_step;
+    const Result fine = measure(s, PDL_COUPLING_TREE, kFine, true);
+    const double d30 = pdltest::distance(measure(s, PDL_COUPLING_TREE, 30, true), fine);
+    const double d60 = pdltest::distance(measure(s, PDL_COUPLING_TREE, 60, true), fine);
+    const double d120 = pdltest::distance(measure(s, PDL_COUPLING_TREE, 120, true), fine);
+    std::printf("| %.2f s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", d, d30 * 1e3, d60 * 1e3, d120 * 1e3, std::log2(d30 / d60), std::log2(d60 / d120));
+  }
+  pdl::g_fine_steps = fine_steps;
+  std::fflush(stdout);
+}
+
 void print_pops() {
   std::printf("\n| scene (frames over 1.5 s) | coupling | worst excess at 30 Hz (rad) | at 60 Hz (rad) | worst at 60 Hz: joint, frame change / fine change (rad) | largest error jump in a frame, 30 / 60 Hz (rad) |\n");
   std::printf("|---|---|---|---|---|---|\n");
@@ -148,11 +171,12 @@ void print_pops() {
 
 int main(int argc, char** argv) {
   const char* plot = nullptr;
-  bool joint = true, pops = false;
+  bool joint = true, pops = false, spread = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--plot") && i + 1 < argc) plot = argv[++i];
     else if (!std::strcmp(argv[i], "--tree-only")) joint = false;
     else if (!std::strcmp(argv[i], "--pops")) pops = true;
+    else if (!std::strcmp(argv[i], "--spread-pushes")) spread = true;
     else if (!std::strcmp(argv[i], "--whole-substeps")) pdl::g_fine_steps = false;
     else if (!std::strcmp(argv[i], "--max-step") && i + 1 < argc) {
       const char* v = argv[++i];
@@ -160,9 +184,13 @@ int main(int argc, char** argv) {
       g_max_step = slash ? std::atof(v) / std::atof(slash + 1) : std::atof(v);
       if (!(g_max_step > 0 && g_max_step <= 1)) { std::fprintf(stderr, "--max-step: a time in (0, 1] s, got '%s'\n", v); return 2; }
     } else {
-      std::fprintf(stderr, "unknown argument '%s'\nusage: pendula_composition [--plot DIR] [--tree-only] [--pops] [--max-step S] [--whole-substeps]\n", argv[i]);
+      std::fprintf(stderr, "unknown argument '%s'\nusage: pendula_composition [--plot DIR] [--tree-only] [--pops] [--spread-pushes] [--max-step S] [--whole-substeps]\n", argv[i]);
       return 2;
     }
+  }
+  if (spread) {  // (alone: the other tables take minutes)
+    print_spread_pushes();
+    return 0;
   }
   std::printf("| scene | coupling | T (s) | settled after (s, / T) | error gain | distance gain | 30 Hz (mm) | 60 Hz (mm) | 120 Hz (mm) | order 30/60 | order 60/120 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
