@@ -129,9 +129,9 @@ void print_row(Scene s, int coupling) {
 
 double g_max_step = 0;  // --max-step (0: the default)
 
-// --spread-pushes (alone): a push spread over time lands as a jump at each substep's start; how the
-// 10-joint rope (zeta 0.3, Ts 0.5 s) pushed 5 cm at its top over D converges (whole substeps: the
-// scheme's order).
+// --spread-pushes (alone): a push spread over time lands in shares, each a drift over its substep;
+// how the 10-joint rope (zeta 0.3, Ts 0.5 s) pushed 5 cm at its top over D converges (whole
+// substeps: the scheme's order).
 void print_spread_pushes() {
   std::printf("\n| rope 10, top pushed 5 cm over | 30 Hz (mm) | 60 Hz (mm) | 120 Hz (mm) | order 30/60 | order 60/120 |\n|---|---|---|---|---|---|\n");
   const bool fine_steps = pdl::g_fine_steps;

@@ -179,12 +179,13 @@ inline void integrate(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float
 // (the joint's settling time and damping, the wind); the driven part takes the drift (ra, rb)
 // through a critically damped follower of frequency wf (its impulse response is positive, so a
 // chain of them passes a motion on without gain), then the fade of the tree's deadline.
+// (pa, pb): a drift of the own part (a push spread over time, see forward_pass), rad/s.
 inline void integrate_driven(Tree* t, const pdl_WorldDef& wd, int32_t i, float h, float fa, float fb,
-                             float ra, float rb, const float* fade, float* a, float* b, float* va, float* vb,
-                             float* d, float* dv) {
+                             float pa, float pb, float ra, float rb, const float* fade, float* a, float* b,
+                             float* va, float* vb, float* d, float* dv) {
   float oa = *a - d[0], ob = *b - d[1], ova = *va - dv[0], ovb = *vb - dv[1];
-  if (oa != 0.f || ob != 0.f || ova != 0.f || ovb != 0.f || fa != 0.f || fb != 0.f)
-    integrate(t, wd, i, h, fa, fb, 0.f, 0.f, &oa, &ob, &ova, &ovb);
+  if (oa != 0.f || ob != 0.f || ova != 0.f || ovb != 0.f || fa != 0.f || fb != 0.f || pa != 0.f || pb != 0.f)
+    integrate(t, wd, i, h, fa, fb, pa, pb, &oa, &ob, &ova, &ovb);
   // The fade in two halves about the integration (Strang splitting: second order in h). The
   // drift the parent's motion feeds is taken at the fade's level at mid-step, fade[2]: what the
   // driven part no longer takes, the bar follows its anchor with (as it does from the deadline on),
@@ -428,7 +429,9 @@ void reuse_pose(Tree* t) {
 }
 
 // This substep's share of each joint's push, spread over its duration; whether there is any.
-bool take_pushes(Tree* t, float h) {
+// *spread: every push of this substep is a share of one spread over time (none lands at once).
+bool take_pushes(Tree* t, float h, bool* spread) {
+  *spread = true;
   if (!t->pushing) return false;  // (the hits are read only when this returns true)
   bool any = false, left_over = false, twisted = false;
   for (int32_t i = 0; i < t->count; ++i) {
@@ -438,6 +441,7 @@ bool take_pushes(Tree* t, float h) {
     float& thit = t->twist_hit[i];
     if (is_zero3(left) && tleft == 0.f) { hit[0] = hit[1] = hit[2] = 0.f; thit = 0.f; continue; }
     float& time = t->push_time[i];
+    if (!(time > 0.f) && !t->hot[i].kinematic && !is_zero3(left)) *spread = false;
     if (time > h) {
       const float k = h / time;
       for (int c = 0; c < 3; ++c) { hit[c] = left[c] * k; left[c] -= hit[c]; }
@@ -579,7 +583,8 @@ __attribute__((noinline)) float step_twist(Tree* t, int32_t i, float h, bool adv
 // they nor an ancestor moved (a contact pass: only what the contacts moved).
 template <bool kExtras>
 void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
-                       const float* input, const float* fade, const uint8_t* only, int32_t first, int32_t end) {
+                       const float* input, const float* fade, const uint8_t* only, int32_t first, int32_t end,
+                       bool push_drift) {
   const bool windy = wind.x != 0.f || wind.y != 0.f || wind.z != 0.f;
   const bool coupled = wd.coupling == PDL_COUPLING_TREE;
   const int32_t n = t->count;
@@ -625,14 +630,17 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
       a = b = va = vb = 0.f;
     } else {
       float ra = 0.f, rb = 0.f;  // father pursuit as a drift over the step
+      // A push spread over time (push_drift): its share pulled this joint (son pursuit), and the
+      // pull is a drift over the substep too, into its own part, as the push is.
+      const bool pull_drift = push_drift && t->pulled[i] == 1;
       if (moved) {
         // The mass is held; the bar from the new anchor to it gives the error.
-        const bool spread = t->pulled[i] != 1 && drift;
+        const bool spread = (t->pulled[i] != 1 || pull_drift) && drift;
         float ma = a, mb = b;  // the error the drift starts from
         V3 dg;                 // from the new anchor toward the mass, in G (the bar at rest is +Y)
         const V3 a1 = vload(t->pre_pos + 3 * i);
         const V3 move_w = sub(anchor, a1);  // the anchor's move past the held mass, world
-        if (spread && coupled && (prm.holds || dot(move_w, move_w) > 1e-6f * len * len)) {
+        if (spread && coupled && !pull_drift && (prm.holds || dot(move_w, move_w) > 1e-6f * len * len)) {
           // Coupling 'tree': the anchor moved during the step while the bar swung. The mass is
           // dragged behind the anchor (the limit of holding it over many small steps: a tractrix,
           // not one projection, which is first order in h), from where the bar's swing puts it
@@ -716,7 +724,9 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
       if (advance && (a != 0.f || b != 0.f || va != 0.f || vb != 0.f || fa != 0.f || fb != 0.f || ra != 0.f || rb != 0.f ||
                       drv[0] != 0.f || drv[1] != 0.f || drv_rate[0] != 0.f || drv_rate[1] != 0.f)) {
         if (driven) {
-          integrate_driven(t, wd, i, h, fa, fb, ra, rb, fade, &a, &b, &va, &vb, drv, drv_rate);
+          // (A pulled joint's drift is its own; father pursuit's drives the driven part.)
+          const float pa = pull_drift ? ra : 0.f, pb = pull_drift ? rb : 0.f;
+          integrate_driven(t, wd, i, h, fa, fb, pa, pb, ra - pa, rb - pb, fade, &a, &b, &va, &vb, drv, drv_rate);
           clamp_swing(prm.max_angle, &a, &b, &va, &vb, drv, drv_rate);
         } else {
           integrate(t, wd, i, h, fa, fb, ra, rb, &a, &b, &va, &vb);
@@ -791,11 +801,13 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
 }
 
 // only: the joints it takes (null: all), all of them in [first, end) (end -1: the count).
+// push_drift: this substep's pushes are shares of pushes spread over time, and the joints son
+// pursuit pulled take the pull as a drift (tree_step).
 void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool outputs, V3 wind,
                   const float* input, const float* fade, const uint8_t* only = nullptr, int32_t first = 0,
-                  int32_t end = -1) {
-  if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade, only, first, end);
-  else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade, only, first, end);
+                  int32_t end = -1, bool push_drift = false) {
+  if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade, only, first, end, push_drift);
+  else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade, only, first, end, push_drift);
 }
 
 // The positions that pushes aim at (iterations > 1): the mass point plus the push.
@@ -1150,12 +1162,13 @@ int32_t fine_steps(Tree* t, float h, FineRoots* fr) {
 // the tree whole, then the subtrees of each count together. faded_from: the quiet time the
 // substep's fade starts from (-1: `fade` is not a fade). (Out of line: most passes have none.)
 __attribute__((noinline)) void fine_pass(Tree* t, const pdl_WorldDef& wd, float h, bool last, V3 air,
-                                         const float* input, const float* fade, double faded_from, const FineRoots& fr) {
+                                         const float* input, const float* fade, double faded_from, const FineRoots& fr,
+                                         bool push_drift) {
   const int32_t n = t->count;
   const uint8_t* group = t->fine_group;
   uint8_t* part = t->reach;  // the joints of a pass (the contact passes' scratch)
   for (int32_t i = 0; i < n; ++i) part[i] = group[i] == 0 ? 1 : 0;
-  forward_pass(t, wd, h, true, last, air, input, fade, part);
+  forward_pass(t, wd, h, true, last, air, input, fade, part, 0, -1, push_drift);  // (a fine subtree's pulls: jumps)
   uint8_t done[kMaxFineRoots] = {};
   for (;;) {
     int32_t fine = 0;  // the largest count left
@@ -1336,14 +1349,20 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     } else {
       pre_pose(t, true, input);
     }
-    const bool pushed = take_pushes(t, h);
+    bool spread_pushes;
+    const bool pushed = take_pushes(t, h, &spread_pushes);
+    // Shares of pushes spread over time (and one son-pursuit pass, no twist) are drifts over the
+    // substep: the pulled joints integrate toward where the share puts them, the rest feel their
+    // motion as father pursuit does, all centred on the push (second order in h). A push that lands
+    // at once is a jump, which the tree takes before it integrates (below).
+    const bool push_drift = pushed && coupled && spread_pushes && iterations == 1 && !t->twist_pushed;
     // The deadline's clock: it starts again at every input; the driven parts fade out after. An
-    // input that lasts the substep (motion felt through inertia, wind) starts it at its end; a push
-    // is applied at the start of its substep, so the deadline counts from there, the same instant
-    // at any frame rate.
+    // input that lasts the substep (motion felt through inertia, wind, a share of a push spread
+    // over time) starts it at its end; a push that lands at once is applied at the start of its
+    // substep, so the deadline counts from there, the same instant at any frame rate.
     float fade[3] = {1.f, 1.f, 1.f};  // the two halves' ratios, and the level at mid-step
     double faded_from = -1.0;         // the quiet time the fade starts from (-1: no fade)
-    if (felt || wind.strength > 0.0 || t->heavy || (!pushed && !coupled)) {
+    if (felt || wind.strength > 0.0 || t->heavy || (!pushed && !coupled) || push_drift) {
       t->quiet = 0.f;
     } else if (pushed) {
       t->quiet = h < t->deadline ? h : t->deadline;
@@ -1368,7 +1387,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     }
     if (pushed) {
       backward_pass(t, wd, t->hit);
-      if (coupled) {
+      if (coupled && !push_drift) {
         // A push is a jump: the tree takes it (and father pursuit passes it down) before it
         // integrates, so that the children feel the jump when it happens and not as a drift
         // over the substep (which would make every response to a push late by h / 2).
@@ -1380,8 +1399,8 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     float* start = t->pull;  // the mass points at the substep's start (son pursuit's scratch)
     if (contacts) memcpy(start, t->memory, sizeof(float) * 3 * size_t(t->count));
     FineRoots fr;
-    if (coupled && g_fine_steps && !wd.whole_substeps && fine_steps(t, h, &fr) > 1) fine_pass(t, wd, h, last, air, input, fade, faded_from, fr);
-    else forward_pass(t, wd, h, true, last, air, input, fade);
+    if (coupled && g_fine_steps && !wd.whole_substeps && fine_steps(t, h, &fr) > 1) fine_pass(t, wd, h, last, air, input, fade, faded_from, fr, push_drift);
+    else forward_pass(t, wd, h, true, last, air, input, fade, nullptr, 0, -1, push_drift);
     if (contacts) {
       // Several joints pushed at once do not all land exactly (son pursuit sums their pulls,
       // father pursuit holds the children of what moved): a few passes settle them.

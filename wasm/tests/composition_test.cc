@@ -540,6 +540,25 @@ TEST(Composition, SkeletonHandHitConverges) {
   EXPECT_LE(r.d60, r.w60) << "the fine steps moved 60 Hz away from the fine run";
 }
 
+// 10b. A push spread over time lands as shares that are drifts over their substeps (the pulled
+// joints integrate toward where the share puts them): the response is centred on the push. As
+// jumps at each substep's start (before) it led the push by h / 2: the 10-joint rope pushed 5 cm at
+// its top over 0.05, 0.1 and 0.2 s was 5.77, 4.78 and 2.83 mm from the fine motion at 60 Hz, orders
+// 0.81-1.01; now 3.35, 2.20 and 0.74 mm, orders 1.69-1.93 (whole substeps, printed).
+TEST(Composition, SpreadPushesConverge) {
+  for (double d : {0.05, 0.1, 0.2}) {
+    Scene s;
+    s.name = "rope 10, top pushed 5 cm over " + std::to_string(d).substr(0, 4) + " s";
+    s.trees.push_back(pdltest::rope(10, 0.1, 0.3, 0.5));
+    s.pushes.push_back(push(0, 0, 0.05, 0, 0, d));
+    s.seconds = 2;
+    const Rates r = rates(s, "spread");
+    EXPECT_LE(r.w60, 0.7 * (d < 0.075 ? 5.77e-3 : d < 0.15 ? 4.78e-3 : 2.83e-3)) << s.name << ": whole substeps at 60 Hz";
+    EXPECT_GE(r.order, 1.6) << s.name << ": whole substeps";
+    EXPECT_LE(r.d60, r.w60) << s.name << ": the fine steps moved 60 Hz away from the fine run";
+  }
+}
+
 // 11. Frame times that vary (uniform in 8-50 ms: a mean of 29 ms, and frames over maxStep take two
 // substeps) stay within 1.5x of the 60 Hz bounds (2 mm for the rope, 5 mm for the hand hit, 10 mm
 // under a moving root). Against the measured 60 Hz distances they are 1.5-2.4x (printed): about
