@@ -20,7 +20,7 @@ import { loadPendula } from '../../packages/core/dist/index.js';
 import { sceneByName } from './engine.mjs';
 import { buildPeerRig } from './peer.mjs';
 import { medianP95 } from './stats.mjs';
-import { createReplay } from './wasm.mjs';
+import { createReplay, replayCheckFrames } from './wasm.mjs';
 
 const argv = process.argv.slice(2);
 let seconds = 2;
@@ -46,14 +46,8 @@ for (const name of names) {
   }
   const checkFrames = 2 * scene.frames;
   const replay = createReplay(pendula, scene);
-  const stats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0, contacts: 0 };
-  let integrated = 0, slots = 0, fw = 0;
-  for (; fw < checkFrames; fw++) {
-    replay.frame(fw);
-    replay.world.stats(stats);
-    integrated += stats.integratedJoints;
-    slots += stats.substeps * replay.joints;
-  }
+  const reacting = replayCheckFrames(replay, checkFrames);
+  let fw = checkFrames;
   const peer = buildPeerRig(scene);
   peer.addSprings();
   let fp = 0;
@@ -90,7 +84,7 @@ for (const name of names) {
     spentTheirs += t1 - t0;
   }
   const a = medianP95(ours), b = medianP95(theirs), c = medianP95(theirFrames);
-  const react = slots > 0 ? `${f((100 * integrated) / slots)}%` : '-';
+  const react = `${f(100 * reacting)}%`;
   console.log(`${name.padEnd(22)} ${String(replay.joints).padStart(6)} ${react.padStart(6)} | ${f(a.median, 2).padStart(10)} ${f(a.p95).padStart(7)} | ${f(b.median, 2).padStart(15)} ${f(b.p95).padStart(7)} ${f(c.median, 1).padStart(10)} | ${`${f(b.median / a.median, 2)}x`.padStart(17)}`);
   replay.dispose();
 }

@@ -205,6 +205,23 @@ export function createReplay(pendula, scene, { batchRoots = false } = {}) {
   return { world, trees, cloths, joints, frame, hash, dispose: () => world.dispose() };
 }
 
+/**
+ * Runs a replay's frames 0 .. n - 1 (the check frames) and returns the share of the work that
+ * reacts: joint-steps integrated over joints x substeps (a joint at rest on its animation, or
+ * asleep, integrates nothing; each finer step counts).
+ */
+export function replayCheckFrames(replay, n) {
+  const stats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0, contacts: 0 };
+  let integrated = 0, slots = 0;
+  for (let f = 0; f < n; f++) {
+    replay.frame(f);
+    replay.world.stats(stats);
+    integrated += stats.integratedJoints;
+    slots += stats.substeps * replay.joints;
+  }
+  return slots > 0 ? integrated / slots : 0;
+}
+
 let shared = null;
 
 /**
@@ -221,18 +238,9 @@ export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendu
   checkFrames ??= 2 * scene.frames;
   const replay = createReplay(pendula, scene, { batchRoots });
   try {
-    const { frame, world } = replay;
-    // The share of the work that reacts: joint-steps integrated over joints x substeps, over the
-    // check frames (a joint at rest on its animation, or asleep, integrates nothing; each finer step counts).
-    const stats = { integratedJoints: 0, awakeTrees: 0, sleepingTrees: 0, substeps: 0, requestedSubsteps: 0, contacts: 0 };
-    let integrated = 0, slots = 0;
-    let f = 0;
-    for (; f < checkFrames; f++) {
-      frame(f);
-      world.stats(stats);
-      integrated += stats.integratedJoints;
-      slots += stats.substeps * replay.joints;
-    }
+    const { frame } = replay;
+    let f = checkFrames;
+    const reacting = replayCheckFrames(replay, checkFrames);
     const hash = replay.hash();
 
     const w0 = performance.now();
@@ -255,7 +263,7 @@ export async function runWasm(scene, { seconds, checkFrames, warmup = 300, pendu
       frames_timed: samples.length * B,
       median_us: median,
       p95_us: p95,
-      reacting: slots > 0 ? integrated / slots : 0,
+      reacting,
       hash,
     };
   } finally {

@@ -346,8 +346,8 @@ inline Q4 joint_local(const float* axes, float a, float b, float tw) {
   return tw == 0.f ? s : qmul(s, twist_of(axes, tw));
 }
 
-__attribute__((always_inline)) inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b, float tw, Q4* dev, V3* tip,
-                    Q4* local) {
+__attribute__((always_inline)) inline void deviate(const Tree* t, int32_t i, Q4 f, V3 anchor, float a, float b,
+                                                   float tw, Q4* dev, V3* tip, Q4* local) {
   const float* axes = t->axes + 9 * i;
   if (a == 0.f && b == 0.f) {
     *tip = add(anchor, mul(qrot(f, vload(axes + 3)), t->tail_length[i]));
@@ -1168,7 +1168,7 @@ __attribute__((noinline)) void fine_pass(Tree* t, const pdl_WorldDef& wd, float 
   const uint8_t* group = t->fine_group;
   uint8_t* part = t->reach;  // the joints of a pass (the contact passes' scratch)
   for (int32_t i = 0; i < n; ++i) part[i] = group[i] == 0 ? 1 : 0;
-  forward_pass(t, wd, h, true, last, air, input, fade, part, 0, -1, push_drift);  // (a fine subtree's pulls: jumps)
+  forward_pass(t, wd, h, true, last, air, input, fade, part, 0, -1, push_drift);
   uint8_t done[kMaxFineRoots] = {};
   for (;;) {
     int32_t fine = 0;  // the largest count left
@@ -1231,6 +1231,7 @@ __attribute__((noinline)) void fine_pass(Tree* t, const pdl_WorldDef& wd, float 
         t->changed[p] = 1;
       }
       if (faded_from >= 0.0) fade_over(faded_from + double(k - 1) * double(hf), double(hf), t->deadline, fade_k);
+      // (A joint of a fine subtree that son pursuit pulled takes the pull as a jump, at its first step.)
       forward_pass(t, wd, hf, true, last && k == fine, air, input, fade_k, part, first, end);
       if (k == fine) break;
       for (int32_t i = first; i < end; ++i) {  // this step's pose is the next one's pre-pose
@@ -1353,8 +1354,9 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     const bool pushed = take_pushes(t, h, &spread_pushes);
     // Shares of pushes spread over time (and one son-pursuit pass, no twist) are drifts over the
     // substep: the pulled joints integrate toward where the share puts them, the rest feel their
-    // motion as father pursuit does, all centred on the push (second order in h). A push that lands
-    // at once is a jump, which the tree takes before it integrates (below).
+    // motion as father pursuit does, all centred on the push (orders 1.69-1.93 where the jumps gave
+    // 0.8-1.0: pendula_composition --spread-pushes). A push that lands at once is a jump, which the
+    // tree takes before it integrates (below).
     const bool push_drift = pushed && coupled && spread_pushes && iterations == 1 && !t->twist_pushed;
     // The deadline's clock: it starts again at every input; the driven parts fade out after. An
     // input that lasts the substep (motion felt through inertia, wind, a share of a push spread

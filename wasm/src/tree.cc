@@ -123,6 +123,10 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     const double len = sqrt_d(d.tail[0] * d.tail[0] + d.tail[1] * d.tail[1] + d.tail[2] * d.tail[2]);
     t->tail_length[j] = float(len);
     t->inv_length2[j] = 1.f / (t->tail_length[j] * t->tail_length[j]);
+    const float* o = t->offset + 3 * j;
+    t->lever[j] = sqrt_f((o[0] * o[0] + o[1] * o[1] + o[2] * o[2]) * t->inv_length2[j]);
+    t->child_lever[j] = 0.f;  // (parents come first: the children below raise it)
+    if (d.parent >= 0 && t->lever[j] > t->child_lever[d.parent]) t->child_lever[d.parent] = t->lever[j];
     const V3 u{float(d.tail[0] / len), float(d.tail[1] / len), float(d.tail[2] / len)};
     const Q4 rest = rotation_from_y(u);
     qstore(t->rest + 4 * j, rest);
@@ -133,15 +137,6 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     qstore(t->local_out + 4 * j, qidentity());
     qstore(t->last_input + 4 * j, qidentity());
     tree_set_params(t, world_def, j, d.params);
-  }
-  for (int32_t j = 0; j < count; ++j) {
-    const float* o = t->offset + 3 * j;
-    t->lever[j] = sqrt_f((o[0] * o[0] + o[1] * o[1] + o[2] * o[2]) * t->inv_length2[j]);
-    t->child_lever[j] = 0.f;
-  }
-  for (int32_t j = count - 1; j > 0; --j) {
-    const int32_t p = t->parent[j];
-    if (p >= 0 && t->lever[j] > t->child_lever[p]) t->child_lever[p] = t->lever[j];
   }
   tree_update_flags(t, world_def);
   t->prev_root_rotation = qidentity();
