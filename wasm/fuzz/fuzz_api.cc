@@ -181,6 +181,9 @@ void run(Input& in) {
         float* q = pdl_Tree_GetView(t, PDL_VIEW_LOCAL_ROTATIONS);
         const int32_t n = pdl_Tree_JointCount(t);
         if (q && n > 0) for (int k = 0; k < 4; ++k) q[4 * in.small(n) + k] = float(in.number());
+        // and, on odd bytes, animated offsets: anything too
+        float* o = pdl_Tree_GetView(t, PDL_VIEW_LOCAL_OFFSETS);
+        if (o && n > 0 && (in.byte() & 1)) for (int k = 0; k < 3; ++k) o[3 * in.small(n) + k] = float(in.number());
         break;
       }
       case 9:

@@ -102,6 +102,8 @@ struct Tree {
   int32_t pose_valid;         // the last forward pass left dev_rot, dev_pos and memory consistent
                               // with err: with the same animation and root, they are the pre-pose
   int32_t fresh;              // never stepped: the first step takes its pose as the previous one
+  int32_t offsets_moved;      // offset_in differs from last_offset (take_offsets, at each step)
+  int32_t lerp_offsets;       // the pose reads lerp_offset (a substep between two frames' offsets)
   float quiet;                // s since the tree last had an input (a push, root or animation
                               //     motion felt through inertia, wind): the clock of the deadline
   float deadline;             // s, the largest settling time of a free joint: by quiet = deadline
@@ -118,7 +120,7 @@ struct Tree {
 
   // structure (fixed at creation)
   int32_t* parent;          // n, -1 for a root
-  float* offset;            // 3n, m, in the parent's frame
+  float* offset;            // 3n, m, in the parent's frame, as defined (offset_in animates it)
   float* tail;              // 3n, m, in the joint's frame
   float* tail_length;       // n, m
   float* inv_length2;       // n, 1 / tail_length^2, 1/m^2
@@ -160,9 +162,12 @@ struct Tree {
   float* memory;            // 3n, mass point at the end of the last step (inertia), m
   float* last_input;        // 4n, local rotations of the last step (a sleeping tree with inertia
                             //     wakes when they change)
+  float* last_offset;       // 3n, offsets of the last step
 
   // per-frame input and output (the views)
   float* local_in;          // 4n, animated local rotations
+  float* offset_in;         // 3n, m, animated offsets (a bone's animated translation: a hips'
+                            //     bob), the defined ones at creation
   float* local_out;         // 4n, deviated local rotations
   float* tail_pos;          // 3n, m, world
   float* joint_pos;         // 3n, m, world
@@ -173,6 +178,7 @@ struct Tree {
   // scratch of the step
   float* lerp_in;           // 4n, animated local rotations between the last frame's and this one's
                             //     (substeps of a frame whose input moves, with inertia)
+  float* lerp_offset;       // 3n, the same for the offsets
   float* anim_rot;          // 4n, animated world rotation W_i
   float* pre_rot;           // 4n, deviated rotation D_i of the pre-pose (last errors, this frame)
   float* pre_pos;           // 3n, anchor A1 of the pre-pose

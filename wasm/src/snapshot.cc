@@ -17,8 +17,9 @@
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
 //   per tree: 192 bytes of scalars (root and previous root transforms, iterations, aggregate,
 //     awake, integrated, peak, quiet, fresh, the inertial frame and its previous), then per joint, array by array: params (184), w0 (8)
-//     and 50 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
-//     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1, contact 3).
+//     and 56 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
+//     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1, contact 3,
+//     offset_in 3, last_offset 3).
 //   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
 //     f64 radius, half length, position[3], rotation[4] (as last set), the world position at the
 //     end of the last step[3]; f32 that rotation[4]; i32 fresh; u32 0.
@@ -63,7 +64,7 @@ constexpr FloatArray kArrays[] = {
     {&Tree::local_in, 4, kAny},      {&Tree::local_out, 4, kFinite},  {&Tree::tail_pos, 3, kValue},
     {&Tree::joint_pos, 3, kValue},   {&Tree::target_pos, 3, kValue},  {&Tree::anim_rot, 4, kRotation},
     {&Tree::dev_rot, 4, kRotation},  {&Tree::twist, 2, kValue},      {&Tree::twist_left, 1, kValue},
-    {&Tree::contact, 3, kValue},
+    {&Tree::contact, 3, kValue},     {&Tree::offset_in, 3, kAny},     {&Tree::last_offset, 3, kValue},
 };
 constexpr size_t floats_per_joint() {
   size_t n = 0;
@@ -71,7 +72,7 @@ constexpr size_t floats_per_joint() {
   return n;
 }
 constexpr size_t kFloatsPerJoint = floats_per_joint();
-static_assert(kFloatsPerJoint == 50, "the layout in the comment above");
+static_assert(kFloatsPerJoint == 56, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
 static_assert(sizeof(pdl_JointParams) == 184, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");

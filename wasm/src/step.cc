@@ -116,6 +116,25 @@ inline float flush(float x) { return (x < kFlush && x > -kFlush) ? 0.f : x; }
 // The shortest substep over which father pursuit is spread as a drift, s.
 constexpr float kMinDriftStep = 1e-9f;
 
+// The offsets the pose reads: this frame's, or a substep's between the last frame's and these.
+inline const float* pose_offsets(const Tree* t) { return t->lerp_offsets ? t->lerp_offset : t->offset_in; }
+
+// Takes the animated offsets as written (a value that is not finite or beyond kOffsetLimit is
+// the defined offset: no pose is made of it), and notes whether they moved since the last step.
+constexpr float kOffsetLimit = 1e6f;  // m, as a defined offset's
+void take_offsets(Tree* t) {
+  float* in = t->offset_in;
+  const float* last = t->last_offset;
+  bool moved = false;
+  for (int32_t i = 0; i < 3 * t->count; ++i) {
+    if (in[i] == last[i]) continue;
+    if (!(abs_f(in[i]) <= kOffsetLimit)) in[i] = t->offset[i];  // (NaN fails the test)
+    moved = moved || in[i] != last[i];
+  }
+  t->offsets_moved = moved ? 1 : 0;
+  t->lerp_offsets = 0;
+}
+
 // Joint i's exact transition over h, own (its w0 and zeta) and of its driven part (wf, critical),
 // from the caches, rebuilt when h changed.
 inline const Transition& own_transition(Tree* t, int32_t i, float h) {
@@ -383,6 +402,7 @@ inline bool is_rotation_input(const float* in) {
 // false (posing, not stepping), inertia holds nothing.
 void pre_pose(Tree* t, bool hold, const float* input) {
   const int32_t n = t->count;
+  const float* offsets = pose_offsets(t);
   for (int32_t i = 0; i < n; ++i) {
     const int32_t p = t->parent[i];
     const JointHot& prm = t->hot[i];
@@ -395,7 +415,7 @@ void pre_pose(Tree* t, bool hold, const float* input) {
       ap = vload(t->pre_pos + 3 * p);
     }
     const Q4 w = qmul(wp, q);
-    const V3 anchor = add(ap, qrot(dp, vload(t->offset + 3 * i)));
+    const V3 anchor = add(ap, qrot(dp, vload(offsets + 3 * i)));
     const Q4 f = prm.parent_space ? qmul(dp, q) : w;
     Q4 dev, local;
     V3 b1;
@@ -595,6 +615,7 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
   const float inv_h = drift ? 1.f / h : 0.f;
   const bool twisting = kExtras && (t->twisting || t->twist_pushed);
   bool any_twist = only != nullptr;  // (a part of the tree: the others may twist)
+  const float* offsets = pose_offsets(t);
   if (end < 0) end = n;
   for (int32_t i = first; i < end; ++i) {
     if (only && !only[i]) continue;
@@ -611,7 +632,7 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
     }
     // With the parent's frame unchanged, the anchor and the target frame are the pre-pose's
     // (computed there by the same arithmetic from the same inputs).
-    const V3 anchor = parent_changed ? add(vload(t->dev_pos + 3 * p), qrot(dp, vload(t->offset + 3 * i)))
+    const V3 anchor = parent_changed ? add(vload(t->dev_pos + 3 * p), qrot(dp, vload(offsets + 3 * i)))
                                      : vload(t->pre_pos + 3 * i);
     const bool parent_space = prm.parent_space != 0;
     const Q4 q = parent_space ? qnormalize(qload(in)) : Q4{};
@@ -833,6 +854,7 @@ void adopt_pose(Tree* t) {
 }
 
 bool root_or_animation_moved(const Tree* t) {
+  if (t->offsets_moved) return true;
   for (int c = 0; c < 3; ++c)
     if (t->root_position[c] != t->prev_root_position[c]) return true;
   const Q4& r = t->root_rotation;
@@ -879,6 +901,10 @@ void remember_input(Tree* t) {
   for (int c = 0; c < 3; ++c) t->prev_root_position[c] = t->root_position[c];
   t->prev_root_rotation = t->root_rotation;
   memcpy(t->last_input, t->local_in, sizeof(float) * 4 * size_t(t->count));
+  if (t->offsets_moved) {
+    memcpy(t->last_offset, t->offset_in, sizeof(float) * 3 * size_t(t->count));
+    t->offsets_moved = 0;
+  }
 }
 
 // Whether the inertial frame moved since the last step.
@@ -938,7 +964,7 @@ void pose_at_rest(Tree* t) {
       ap = vload(t->pre_pos + 3 * p);
     }
     const Q4 w = qmul(wp, q);
-    const V3 anchor = add(ap, qrot(wp, vload(t->offset + 3 * i)));
+    const V3 anchor = add(ap, qrot(wp, vload(t->offset_in + 3 * i)));
     const V3 tip = add(anchor, mul(qrot(w, vload(t->axes + 9 * i + 3)), t->tail_length[i]));
     qstore(t->anim_rot + 4 * i, w);
     qstore(t->pre_rot + 4 * i, w);
@@ -989,6 +1015,7 @@ void tree_targets(Tree* t) {
 }
 
 void tree_pose(Tree* t) {
+  take_offsets(t);
   pre_pose(t, false, t->local_in);
   memset(t->changed, 0, size_t(uint32_t(t->count)));
   forward_pass(t, pdl_WorldDef{}, 0.f, false, true, V3{0.f, 0.f, 0.f}, t->local_in, kNoFade);
@@ -1276,6 +1303,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
   }
   t->contacts = 0;
   if (t->count <= 0) return;  // (never: trees have at least one joint)
+  take_offsets(t);
   if (t->fresh) {
     // The first step takes its own pose (this animation, this root) as the previous one, so that
     // inertia reacts to motion, not to the pose the tree was created in.
@@ -1325,6 +1353,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     const float* input = t->local_in;
     if (lerp) {
       if (last) {
+        t->lerp_offsets = 0;
         move_root(t, to_position, to_rotation);
         if (frame_move) carry_memory(t, frame_at, frame_rot, t->frame_position, t->frame_rotation);
       } else {
@@ -1343,6 +1372,11 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
         for (int32_t i = 0; i < t->count; ++i)
           qstore(t->lerp_in + 4 * i, qblend(qload(t->last_input + 4 * i), qload(t->local_in + 4 * i), k));
         input = t->lerp_in;
+        if (t->offsets_moved) {
+          for (int32_t i = 0; i < 3 * t->count; ++i)
+            t->lerp_offset[i] = t->last_offset[i] + (t->offset_in[i] - t->last_offset[i]) * k;
+          t->lerp_offsets = 1;
+        }
       }
       pre_pose(t, true, input);
     } else if (same_input || s > 0) {

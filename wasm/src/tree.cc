@@ -55,13 +55,16 @@ void carve(Tree* t, Carver& c) {
   c.take(t->push_time, n);
   c.take(t->memory, 3 * n);
   c.take(t->last_input, 4 * n);
+  c.take(t->last_offset, 3 * n);
   c.take(t->local_in, 4 * n);
+  c.take(t->offset_in, 3 * n);
   c.take(t->local_out, 4 * n);
   c.take(t->tail_pos, 3 * n);
   c.take(t->joint_pos, 3 * n);
   c.take(t->target_pos, 3 * n);
   c.take(t->contact, 3 * n);
   c.take(t->lerp_in, 4 * n);
+  c.take(t->lerp_offset, 3 * n);
   c.take(t->anim_rot, 4 * n);
   c.take(t->pre_rot, 4 * n);
   c.take(t->pre_pos, 3 * n);
@@ -117,7 +120,7 @@ Tree* tree_create(const pdl_WorldDef& world_def, const pdl_JointDef* joints, int
     const pdl_JointDef& d = joints[j];
     t->parent[j] = d.parent;
     for (int c = 0; c < 3; ++c) {
-      t->offset[3 * j + c] = float(d.offset[c]);
+      t->offset[3 * j + c] = t->offset_in[3 * j + c] = t->last_offset[3 * j + c] = float(d.offset[c]);
       t->tail[3 * j + c] = float(d.tail[c]);
     }
     const double len = sqrt_d(d.tail[0] * d.tail[0] + d.tail[1] * d.tail[1] + d.tail[2] * d.tail[2]);
@@ -240,6 +243,7 @@ void tree_update_flags(Tree* t, const pdl_WorldDef& wd) {
 float* tree_view(Tree* t, int32_t view) {
   switch (view) {
     case PDL_VIEW_LOCAL_ROTATIONS: return t->local_in;
+    case PDL_VIEW_LOCAL_OFFSETS: return t->offset_in;
     case PDL_VIEW_OUTPUT_ROTATIONS: return t->local_out;
     case PDL_VIEW_TAIL_POSITIONS: return t->tail_pos;
     case PDL_VIEW_JOINT_POSITIONS: return t->joint_pos;

@@ -158,6 +158,49 @@ TEST(Api, FailedCallsLeaveTheWorldIntact) {
 
 // pdl_World_SetRootTransforms: one call sets what pdl_Tree_SetRootTransform sets tree by tree (the
 // same steps, bit for bit), and a bad entry, a tree of another world or a bad count sets none.
+// An animated offset (a hips' bob below the root): the anchor it moves moves as one moved by the
+// root, felt through inertia the same way, with substeps too; bad values are the defined offset.
+TEST(Api, AnimatedOffsets) {
+  for (const double max_step : {1.0 / 30, 1.0 / 240}) {
+    pdl_WorldDef wd;
+    pdl_DefaultWorldDef(&wd);
+    wd.max_step = max_step;
+    pendula::World w(wd);
+    pdl_JointDef rope[4];
+    for (int k = 0; k < 4; ++k) {
+      rope[k] = pdltest::pendulum(0.5, 0.3, 0.2);
+      rope[k].parent = k - 1;
+      if (k > 1) rope[k].offset[1] = -0.2;
+      rope[k].tail[1] = -0.2;
+      rope[k].params.inertia = 0.8;
+    }
+    rope[0].params.kinematic = 1;
+    pendula::Tree by_offset = w.add_tree(rope, 4), by_root = w.add_tree(rope, 4);
+    ASSERT_EQ(by_offset.local_offsets().size, 12);
+    EXPECT_EQ(by_offset.local_offsets().data[7], -0.2f);  // the defined offsets at creation
+    float most = 0.f, swing = 0.f;
+    for (int f = 1; f <= 60; ++f) {
+      const double t = f / 30.0, pos[3] = {0.06 * std::sin(8.2 * t), 0.02 * std::sin(16.3 * t), 0}, rot[4] = {0, 0, 0, 1};
+      for (int c = 0; c < 3; ++c) by_offset.local_offsets().data[3 + c] = float(pos[c]);
+      ASSERT_EQ(by_root.set_root_transform(pos, rot), PDL_OK);
+      w.step(1.0 / 30);
+      for (int i = 0; i < 8; ++i) {
+        most = std::max(most, std::fabs(by_offset.errors().data[i] - by_root.errors().data[i]));
+        swing = std::max(swing, std::fabs(by_offset.errors().data[i]));
+      }
+    }
+    EXPECT_GT(swing, 0.05f) << max_step;   // the bob is felt
+    EXPECT_LT(most, 1e-5f) << max_step;    // as the root's motion is
+    // Not finite, or beyond 1e6 m: the defined offset.
+    by_offset.local_offsets().data[4] = NAN;
+    by_offset.local_offsets().data[7] = 3e6f;
+    w.step(1.0 / 30);
+    EXPECT_EQ(by_offset.local_offsets().data[4], 0.f);
+    EXPECT_EQ(by_offset.local_offsets().data[7], -0.2f);
+    for (int i = 0; i < 12; ++i) EXPECT_TRUE(std::isfinite(by_offset.joint_positions().data[i]));
+  }
+}
+
 TEST(Api, RootTransformsInOneCall) {
   pendula::World each, batch, other;
   pdl_JointDef rope[3];

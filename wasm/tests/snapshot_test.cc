@@ -91,7 +91,7 @@ struct Scene {
   void hash(uint32_t& h) const {
     std::vector<pdl_TreeId> all = {body, rope};
     all.insert(all.end(), chains.begin(), chains.end());
-    const int per[] = {4, 4, 3, 3, 2, 2, 3, 2, 3};
+    const int per[] = {4, 4, 3, 3, 2, 2, 3, 2, 3, 3};
     static_assert(sizeof(per) / sizeof(per[0]) == PDL_VIEW_COUNT_, "a size for every view");
     for (pdl_TreeId t : all) {
       const int32_t n = pdl_Tree_JointCount(t);
@@ -246,12 +246,12 @@ TEST(Snapshot, SizesAndHeader) {
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 192 + 54 * 392);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 192 + 54 * 416);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 192) + 1520 * 392);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 192) + 1520 * 416);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);

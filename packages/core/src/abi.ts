@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 14;
+export const ABI_VERSION = 15;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {
@@ -45,6 +45,7 @@ export enum View {
   TargetPositions = 6,
   Twists = 7,
   Contacts = 8,
+  LocalOffsets = 9,
 }
 
 /** Byte layouts, checked against `pdl_SizeOf` at load. */

@@ -481,7 +481,7 @@ export class Tree {
     const buffer = heap.memoryBuffer;
     if (buffer !== this.buffer) {
       const n = this.jointCount;
-      const per = [4, 4, 3, 3, 2, 2, 3, 2, 3];  // floats per joint, by View
+      const per = [4, 4, 3, 3, 2, 2, 3, 2, 3, 3];  // floats per joint, by View
       this.views = per.map((k, v) => new Float32Array(buffer, heap.exports.pdl_Tree_GetView(id, v), k * n));
       this.buffer = buffer;
     }
@@ -490,6 +490,15 @@ export class Tree {
 
   /** In: the animated local rotation of each joint, 4 floats (x, y, z, w) per joint. Identity at creation. */
   get localRotations(): Float32Array { return this.view(View.LocalRotations); }
+  /**
+   * In: the animated offset of each joint, m, 3 per joint: its anchor in its parent's frame (the
+   * root's, from the root position in the root's frame), the joint def's `offset` at creation.
+   * Write it for a bone whose translation is animated (a hips' bob under a skeleton's root): the
+   * anchor moves as `localRotations` turn it, felt through inertia and spread over a frame's
+   * substeps as they are; the bars keep their defined length. A value that is not finite or is
+   * beyond 1e6 m is taken as the defined offset.
+   */
+  get localOffsets(): Float32Array { return this.view(View.LocalOffsets); }
   /**
    * Out: the deviated local rotation of each joint, ready for the bones: 4 per joint. Equal to
    * `localRotations`, bit for bit, for a joint with no error.

@@ -279,6 +279,7 @@ export class PendulumRig {
   private written: Float32Array = new Float32Array(0);
   // Per joint: the uniform scale that carries the bone's units into world units.
   private boneScale: Float64Array;
+  private readonly parentJoint: Int32Array;  // per joint: its parent's index in `bones`, -1 for a root
   /** The colliders added with `addCollider`, in order. */
   readonly colliders: RigCollider[] = [];
 
@@ -479,6 +480,7 @@ export class PendulumRig {
     this.skinWeight = new Float32Array(Math.max(skinBones.length, ...this.meshes.map((m) => m.skeleton.bones.length)));
     this.written = new Float32Array(4 * ordered.length).fill(Number.NaN);
     this.boneScale = Float64Array.from(ordered, (b) => scaleOf.get(b) ?? 1);
+    this.parentJoint = Int32Array.from(ordered, (b) => (b.parent && inRig.has(b.parent) ? this.jointOfBone.get(b.parent)! : -1));
     this.treeOfJoint = new Int32Array(ordered.length);
     for (let t = 0; t < trees.length; t++) this.treeOfJoint.fill(t, first[t]!, t + 1 < first.length ? first[t + 1]! : ordered.length);
     this.movable = new Int32Array(ordered.length);
@@ -591,24 +593,35 @@ export class PendulumRig {
     for (const tree of this.trees) tree.setInertialFrame(_framePosition, _frameRotation, teleport);
   }
 
-  /** Copies the animated local rotations, each root's transform and the inertial frame into the world. */
+  /**
+   * Copies the animated local rotations and translations (a hips' bob below the skeleton's root),
+   * each root's transform and the inertial frame into the world.
+   */
   capture(): void {
     const bones = this.bones;
+    const parentJoint = this.parentJoint, scale = this.boneScale;
     this.placeFrame(false);
     for (let t = 0; t < this.trees.length; t++) {
       const tree = this.trees[t]!;
       this.rootTransform(t);
       tree.setRootTransform(_position, _rotation);
-      const local = tree.localRotations;
+      const local = tree.localRotations, offsets = tree.localOffsets;
       const from = this.firstJoint[t]!;
       const n = tree.jointCount;
       const w = this.written;
       for (let j = 0; j < n; j++) {
-        const q = bones[from + j]!.quaternion;
+        const bone = bones[from + j]!;
+        const q = bone.quaternion;
         const k = 4 * (from + j);
-        if (q.x === w[k] && q.y === w[k + 1] && q.z === w[k + 2] && q.w === w[k + 3]) continue;
-        local[4 * j] = q.x; local[4 * j + 1] = q.y; local[4 * j + 2] = q.z; local[4 * j + 3] = q.w;
-        w[k] = Number.NaN;  // the bone holds the animation's rotation now
+        if (q.x !== w[k] || q.y !== w[k + 1] || q.z !== w[k + 2] || q.w !== w[k + 3]) {
+          local[4 * j] = q.x; local[4 * j + 1] = q.y; local[4 * j + 2] = q.z; local[4 * j + 3] = q.w;
+          w[k] = Number.NaN;  // the bone holds the animation's rotation now
+        }
+        const p = parentJoint[from + j]!;
+        if (p < 0) continue;  // (a root's position is in its transform)
+        // The offset as the tree was made with it (the bone's position in its parent's world units).
+        const s = scale[p]!, o = 3 * j, x = bone.position;
+        offsets[o] = x.x * s; offsets[o + 1] = x.y * s; offsets[o + 2] = x.z * s;
       }
     }
   }

@@ -22,7 +22,7 @@ extern "C" {
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
  * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 14
+#define PDL_ABI_VERSION 15
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
@@ -447,6 +447,12 @@ typedef enum pdl_View {
   PDL_VIEW_CONTACTS = 8,         /* out, 3 per joint: how far the colliders pushed its mass point or bar
                                     out during the last step (summed over its substeps), m, world;
                                     zero where it touched none (a restored tree: until it steps) */
+  PDL_VIEW_LOCAL_OFFSETS = 9,    /* in,  3 per joint: the animated offset, m, in the parent's frame
+                                    (the root's: in the root frame), the defined offset at creation;
+                                    write it for an animated translation (a hips' bob): it moves the
+                                    joint's anchor as local rotations turn it, felt through inertia
+                                    and spread over the substeps as they are. A non-finite value or
+                                    one beyond 1e6 m is taken as the defined offset. */
   PDL_VIEW_COUNT_
 } pdl_View;
 float* pdl_Tree_GetView(pdl_TreeId tree, int32_t view); /* null for an invalid id or view */

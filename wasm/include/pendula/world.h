@@ -34,6 +34,7 @@ class Tree {
     return FloatSpan{pdl_Tree_GetView(id_, v), per_joint * joint_count()};
   }
   FloatSpan local_rotations() const { return view(PDL_VIEW_LOCAL_ROTATIONS, 4); }
+  FloatSpan local_offsets() const { return view(PDL_VIEW_LOCAL_OFFSETS, 3); }
   FloatSpan output_rotations() const { return view(PDL_VIEW_OUTPUT_ROTATIONS, 4); }
   FloatSpan tail_positions() const { return view(PDL_VIEW_TAIL_POSITIONS, 3); }
   FloatSpan joint_positions() const { return view(PDL_VIEW_JOINT_POSITIONS, 3); }
