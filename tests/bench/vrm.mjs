@@ -119,12 +119,18 @@ export async function runVRM({ seconds = SECONDS, avatars = AVATARS, rateSeconds
   const pf = await avatar();
   for (const j of pf.vrm.springBoneManager.joints) j.colliderGroups = [];
   const free = new PendulaVRM(worldFree, pf.vrm);
+  // body: 'none': the springs alone in the trees, as three-vrm simulates them.
+  const worldNone = pendula.createWorld({ coupling: 'joint' });
+  const pn = await avatar();
+  const none = new PendulaVRM(worldNone, pn.vrm, { body: 'none' });
   const joints = springs.rig.trees.reduce((n, t) => n + t.jointCount, 0);
+  const noneJoints = none.rig.trees.reduce((n, t) => n + t.jointCount, 0);
   const springJoints = springs.joints.length;
   const one = interleaved([
     { name: 'pendula', parts: ['frame'], frame(acc) { move(p); const t0 = performance.now(); springs.update(DT); acc.frame += performance.now() - t0; } },
     { name: 'three-vrm', parts: ['frame'], frame(acc) { move(v); const t0 = performance.now(); manager.update(DT); acc.frame += performance.now() - t0; } },
     { name: 'pendula-no-colliders', parts: ['frame'], frame(acc) { move(pf); const t0 = performance.now(); free.update(DT); acc.frame += performance.now() - t0; } },
+    { name: 'pendula-none', parts: ['frame'], frame(acc) { move(pn); const t0 = performance.now(); none.update(DT); acc.frame += performance.now() - t0; } },
     {
       name: 'pendula-parts', parts: ['frame', 'capture', 'step', 'apply'],
       frame(acc) {
@@ -147,21 +153,26 @@ export async function runVRM({ seconds = SECONDS, avatars = AVATARS, rateSeconds
     ratio: one['three-vrm'].frame / one.pendula.frame,
     capture_us: one['pendula-parts'].capture, step_us: one['pendula-parts'].step, apply_us: one['pendula-parts'].apply,
     parts_frame_us: one['pendula-parts'].frame, no_colliders_us: one['pendula-no-colliders'].frame, batches: one.pendula.batches,
+    none_joints: noneJoints, none_us: one['pendula-none'].frame, none_p95_us: one['pendula-none'].frame_p95,
+    none_ratio: one['three-vrm'].frame / one['pendula-none'].frame,
   };
-  springs.dispose(); split.dispose(); free.dispose(); world.dispose(); worldSplit.dispose(); worldFree.dispose();
+  springs.dispose(); split.dispose(); free.dispose(); none.dispose(); world.dispose(); worldSplit.dispose(); worldFree.dispose(); worldNone.dispose();
   const f = (x, d = 1) => x.toFixed(d);
   log(`Godette (VRM 0.x, ${springJoints} spring joints and ${single.colliders} colliders; Pendula's rig ${joints} joints with the body; three-vrm ${single.three_vrm_joints} joints), per frame at 60 Hz, medians of ${single.batches} batches of 20 frames:`);
   log(`  Pendula  springs.update(dt) ${f(single.pendula_us, 2)} us (p95 ${f(single.pendula_p95_us, 2)}): capture ${f(single.capture_us, 2)}, step ${f(single.step_us, 2)}, apply ${f(single.apply_us, 2)}; with no colliders ${f(single.no_colliders_us, 2)} us`);
-  log(`  three-vrm springBoneManager.update(dt) ${f(single.three_vrm_us, 2)} us (p95 ${f(single.three_vrm_p95_us, 2)}): three-vrm / Pendula ${f(single.ratio, 2)}x`);
+  log(`  Pendula  body 'none' (${noneJoints} joints: the springs and the bones they hang from) ${f(single.none_us, 2)} us (p95 ${f(single.none_p95_us, 2)})`);
+  log(`  three-vrm springBoneManager.update(dt) ${f(single.three_vrm_us, 2)} us (p95 ${f(single.three_vrm_p95_us, 2)}): three-vrm / Pendula ${f(single.ratio, 2)}x, with body 'none' ${f(single.none_ratio, 2)}x`);
 
   // 2. N avatars.
-  const worldN = pendula.createWorld({ coupling: 'joint' });
-  const ours = [], theirs = [];
+  const worldN = pendula.createWorld({ coupling: 'joint' }), worldNN = pendula.createWorld({ coupling: 'joint' });
+  const ours = [], theirs = [], oursNone = [];
   for (let i = 0; i < avatars; i++) {
     const a = await avatar(i);
     ours.push({ a, springs: new PendulaVRM(worldN, a.vrm) });
     const b = await avatar(i);
     theirs.push({ a: b, manager: threeVRM(b) });
+    const c = await avatar(i);
+    oursNone.push({ a: c, springs: new PendulaVRM(worldNN, c.vrm, { body: 'none' }) });
   }
   const many = interleaved([
     {
@@ -172,6 +183,17 @@ export async function runVRM({ seconds = SECONDS, avatars = AVATARS, rateSeconds
         for (const o of ours) o.springs.rig.capture();
         worldN.step(DT);
         for (const o of ours) o.springs.rig.apply();
+        acc.frame += performance.now() - t0;
+      },
+    },
+    {
+      name: 'pendula-none', parts: ['frame'],
+      frame(acc) {
+        for (const o of oursNone) move(o.a);
+        const t0 = performance.now();
+        for (const o of oursNone) o.springs.rig.capture();
+        worldNN.step(DT);
+        for (const o of oursNone) o.springs.rig.apply();
         acc.frame += performance.now() - t0;
       },
     },
@@ -190,12 +212,16 @@ export async function runVRM({ seconds = SECONDS, avatars = AVATARS, rateSeconds
     pendula_ms: many.pendula.frame / 1000, pendula_p95_ms: many.pendula.frame_p95 / 1000,
     three_vrm_ms: many['three-vrm'].frame / 1000, three_vrm_p95_ms: many['three-vrm'].frame_p95 / 1000,
     ratio: many['three-vrm'].frame / many.pendula.frame, batches: many.pendula.batches,
+    none_ms: many['pendula-none'].frame / 1000, none_p95_ms: many['pendula-none'].frame_p95 / 1000,
+    none_ratio: many['three-vrm'].frame / many['pendula-none'].frame,
   };
   for (const o of ours) o.springs.dispose();
-  worldN.dispose();
+  for (const o of oursNone) o.springs.dispose();
+  worldN.dispose(); worldNN.dispose();
   const share = (ms) => `${f((100 * ms) / (1000 / 60), 1)}% of a 16.7 ms frame`;
   log(`${avatars} Godettes, per frame, medians of ${crowd.batches} batches of 5 frames:`);
   log(`  Pendula (one world: capture all, one step, apply all) ${f(crowd.pendula_ms, 3)} ms (${share(crowd.pendula_ms)}); three-vrm (${avatars} managers) ${f(crowd.three_vrm_ms, 3)} ms (${share(crowd.three_vrm_ms)}): ${f(crowd.ratio, 2)}x`);
+  log(`  Pendula with body 'none' ${f(crowd.none_ms, 3)} ms (${share(crowd.none_ms)}): ${f(crowd.none_ratio, 2)}x`);
 
   // 3. Frame rates (tests/vrm/run.ts).
   const J = { coupling: 'joint' };

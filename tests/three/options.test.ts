@@ -77,7 +77,7 @@ describe('adapter options', () => {
     const w = (await pendula()).createWorld();
     const { mesh } = skinnedColumn(3, 0.5);
     expect(refusal(() => new PendulumRig(w, mesh, { pinShorterthan: 0.1 } as never)).message)
-      .toBe("PendulumRig: options has an unknown field 'pinShorterthan' (known: defaults, bones, primaryChild, leafTail, rootKinematic, pinShorterThan, iterations, aggregate, updateMatrices, tail, include, inertialFrame)");
+      .toBe("PendulumRig: options has an unknown field 'pinShorterthan' (known: defaults, bones, primaryChild, leafTail, rootKinematic, pinShorterThan, iterations, aggregate, updateMatrices, tail, include, only, inertialFrame)");
     expect(refusal(() => new PendulumRig(w, mesh, null as never)).message).toBe('PendulumRig: options must be an object of options, got null');
     expect(refusal(() => createRope(null as never)).message).toBe('createRope: options must be an object of options, got null');
     expect(refusal(() => createRope({ segments: 3 } as never)).message).toBe('createRope: world must be a World (pendula.createWorld()), got undefined');

@@ -191,7 +191,7 @@ describe('PendulaVRM', () => {
     ]);
     expect(() => new PendulaVRM(world, g, { strict: true })).toThrow(PendulaError);
     expect(() => new PendulaVRM(world, {} as never)).toThrow(/avatar must be a three-vrm VRM or a GLTFLoader result/);
-    expect(() => new PendulaVRM(world, g, { body: 'soft' as never })).toThrow(/body must be 'react' or 'pinned'/);
+    expect(() => new PendulaVRM(world, g, { body: 'soft' as never })).toThrow(/body must be 'react', 'pinned' or 'none', got soft/);
     for (let k = 0; k < 10; k++) s.update(1 / 60);
     expect(Number.isFinite(s.rig.trees[0]!.tailPositions[0]!)).toBe(true);
   });

@@ -44,6 +44,15 @@ export interface PendulumRigOptions {
    * nodes between them and the skeleton are included too, as for the skeleton's own bones.
    */
   include?: readonly Object3D[];
+  /**
+   * Make pendulums of these objects only (with the plain nodes between them), instead of every
+   * bone of the target; `include` adds to them. The target still gives the meshes that raycasts
+   * and hits use: a hit where the skin follows only bones outside the rig pushes nothing. For a
+   * few swinging chains on a large skeleton (a VRM's spring bones, as three-vrm simulates them),
+   * whose other bones play the animation: the rig then costs what the chains do.
+   * @default every bone of the target
+   */
+  only?: readonly Object3D[];
   /** The root bone is pinned to the animation (root motion plays as authored). @default true */
   rootKinematic?: boolean;
   /**
@@ -148,7 +157,7 @@ function rigError(message: string, field?: string, value?: unknown): PendulaErro
 
 const RIG_KEYS = [
   'defaults', 'bones', 'primaryChild', 'leafTail', 'rootKinematic', 'pinShorterThan', 'iterations', 'aggregate', 'updateMatrices',
-  'tail', 'include', 'inertialFrame',
+  'tail', 'include', 'only', 'inertialFrame',
 ] as const;
 
 /** The rig's options, checked before anything is built (the joint parameters: by the core). */
@@ -170,6 +179,9 @@ function checkRigOptions(world: World, options: PendulumRigOptions): void {
   if (o.tail !== undefined && typeof o.tail !== 'function') throw optionError(P, 'tail', 'a function', o.tail);
   if (o.include !== undefined && (!Array.isArray(o.include) || o.include.some((b) => b === null || typeof b !== 'object' || !(b as Object3D).isObject3D))) {
     throw optionError(P, 'include', 'an array of Object3D', o.include);
+  }
+  if (o.only !== undefined && (!Array.isArray(o.only) || o.only.length === 0 || o.only.some((b) => b === null || typeof b !== 'object' || !(b as Object3D).isObject3D))) {
+    throw optionError(P, 'only', 'a non-empty array of Object3D', o.only);
   }
   booleanOption(o.rootKinematic, true, P, 'rootKinematic');
   numberOption(o.pinShorterThan, 0.03, P, 'pinShorterThan', { min: 0, max: 1 });
@@ -321,6 +333,7 @@ export class PendulumRig {
     } else {
       throw rigError('PendulumRig target must be a SkinnedMesh, a Skeleton or a Bone', 'target', target);
     }
+    if (options.only) bones = withLinks([...new Set(options.only)]);
     if (options.include?.length) {
       const have = new Set(bones);
       for (const b of options.include) if (!have.has(b)) { have.add(b); bones.push(b); }

@@ -49,9 +49,13 @@ export interface PendulaVRMOptions extends MappingOptions {
   /**
    * The avatar's other bones (the humanoid): `'react'` makes them pendulums that play the
    * animation exactly until a hit (`bodyParams`); `'pinned'` keeps them on the animation (hits
-   * then move only the spring bones). @default 'react'
+   * then move only the spring bones); `'none'` leaves them out of Pendula, as three-vrm does:
+   * the trees hold only the spring bones and the bones they hang from or that carry colliders
+   * (those pinned), so a frame costs what the springs do (about half of `'react'`'s on Godette),
+   * and hits move only the spring bones. The springs move the same under `'pinned'` and
+   * `'none'`. @default 'react'
    */
-  body?: 'react' | 'pinned';
+  body?: 'react' | 'pinned' | 'none';
   /** Parameters of the body's pendulums with `body: 'react'`. @default { settlingTime: 0.5, dampingRatio: 0.5 } */
   bodyParams?: JointParams;
   /** Per-joint overrides over the mapped parameters (`settings`: the VRM joint's). */
@@ -156,7 +160,7 @@ export class PendulaVRM {
     if (options === null || typeof options !== 'object') throw vrmError('options must be an object', 'options', options);
     this.world = world;
     const body = options.body ?? 'react';
-    if (body !== 'react' && body !== 'pinned') throw vrmError(`body must be 'react' or 'pinned', got ${String(body)}`, 'body', body);
+    if (body !== 'react' && body !== 'pinned' && body !== 'none') throw vrmError(`body must be 'react', 'pinned' or 'none', got ${String(body)}`, 'body', body);
     const warnings: string[] = [];
     let joints: JointSpec[];
     let colliders: ColliderSpec[];
@@ -209,6 +213,14 @@ export class PendulaVRM {
     for (const e of ends) include.add(e);
     for (const c of colliders) include.add(c.node);
     const target: SkinnedMesh | Skeleton = meshes[0] ?? new Skeleton([...include] as never[]);
+    // Without the body: the spring bones, their tails and the collider nodes (with the plain
+    // nodes between them), the meshes still there for raycasts and hits.
+    const springsOnly: Object3D[] = [];
+    if (body === 'none') {
+      for (const j of joints) springsOnly.push(j.bone);
+      for (const e of ends) springsOnly.push(e);
+      for (const c of colliders) springsOnly.push(c.node);
+    }
 
     const jointOf = new Map<Object3D, JointSpec>();
     for (const j of joints) {
@@ -222,7 +234,7 @@ export class PendulaVRM {
       return false;
     };
     const mapped: PendulaVRMJoint[] = [];
-    const bodyParams: JointParams = body === 'pinned'
+    const bodyParams: JointParams = body !== 'react'
       ? { kinematic: true, targetSpace: 'parent', collisionMask: 0 }
       : { settlingTime: 0.5, dampingRatio: 0.5, ...options.bodyParams, collisionMask: 0 };
     const mapping: MappingOptions = {
@@ -231,7 +243,7 @@ export class PendulaVRM {
       tolerance: options.tolerance ?? world.options.tolerance,
     };
     this.rig = new PendulumRig(world, target, {
-      include: [...include],
+      ...(body === 'none' ? { only: springsOnly } : { include: [...include] }),
       inertialFrame: center,
       tail: (b) => {
         const j = jointOf.get(b);
