@@ -76,6 +76,8 @@ describe('colliders', () => {
       [{ joint: 1 }, 'INVALID_ARGUMENT', 'joint', /^joint must be given only with a tree/],
       [{ radious: 1 }, 'INVALID_ARGUMENT', 'collider.radious', /unknown field 'radious'/],
       [null, 'INVALID_ARGUMENT', 'collider', /^collider must be an object of collider options, got null$/],
+      [{ scope: 'tree' }, 'INVALID_ARGUMENT', 'scope', /^scope must be 'tree' only for a collider riding on a tree \(give tree and joint\), got 'tree'$/],
+      [{ tree, joint: 0, scope: 'avatar' }, 'INVALID_ARGUMENT', 'scope', /^scope must be 'world' or 'tree', got 'avatar'$/],
     ];
     for (const [options, code, field, message] of cases) {
       const e = thrown(() => world.addCollider(options as never));
@@ -117,5 +119,36 @@ describe('colliders', () => {
     expect(hair.jointCount).toBe(4);
     world.dispose();
     expect(free.disposed).toBe(true);
+  });
+
+  it("of scope 'tree' meet only the tree they ride on: another tree moves as if they were not there", async () => {
+    const p = await pendula();
+    // Two ropes side by side, each with a sphere riding on its root that reaches into the other.
+    const run = (scope: 'world' | 'tree', withB: boolean, aSphere: boolean): number[] => {
+      const world = p.createWorld();
+      const joints = rope(6, 0.01).joints.map((j) => ({ ...j, inertia: 1 }));
+      const a = world.addTree({ joints });
+      const b = withB ? world.addTree({ joints }) : null;
+      b?.setRootTransform([0.05, 0, 0], [0, 0, 0, 1]);  // (before its first step: no motion felt)
+      if (aSphere) world.addCollider({ tree: a, joint: 0, position: [0.05, -0.3, 0], radius: 0.06, scope });
+      if (b) world.addCollider({ tree: b, joint: 0, position: [-0.05, -0.3, 0], radius: 0.06, scope });
+      const out: number[] = [];
+      for (let f = 0; f < 120; f++) {
+        a.setRootTransform([-0.05 + 0.1 * Math.sin(0.05 * f), 0, 0], [0, 0, 0, 1]);
+        world.step(1 / 60);
+        out.push(...a.tailPositions);
+      }
+      world.dispose();
+      return out;
+    };
+    const both = run('tree', true, true);
+    expect(both).toEqual(run('tree', false, true));             // b's sphere changes nothing for a
+    expect(run('world', true, true)).not.toEqual(both);         // with scope 'world' it pushes a
+    expect(run('tree', false, false)).not.toEqual(both);        // and a meets its own
+    const world = p.createWorld();
+    const tree = world.addTree(rope(3, 0.01));
+    expect(world.addCollider({ tree, joint: 0, scope: 'tree' }).scope).toBe('tree');
+    expect(world.addCollider({ radius: 0.2 }).scope).toBe('world');
+    world.dispose();
   });
 });

@@ -9,7 +9,7 @@ import { loadPendula, PendulaError } from '@pendula/core';
 import type { Pendula } from '@pendula/core';
 import { PendulumRig } from '@pendula/three';
 import { PendulaVRM } from '@pendula/vrm';
-import { GODETTE, fileBytes, loadGLTF } from './avatar.js';
+import { GODETTE, fileBytes, loadGLTF, pose } from './avatar.js';
 import { compare, run } from './run.js';
 
 let pendula: Pendula;
@@ -77,6 +77,28 @@ describe("PendulaVRM body: 'none'", () => {
     console.log(`body 'none': a 5 cm hit on FrontHair_L moved its tip up to ${(most * 1000).toFixed(1)} mm`);
     expect(most).toBeGreaterThan(0.005);
   });
+});
+
+describe('avatars in one world', () => {
+  for (const body of ['react', 'none'] as const) {
+    test(`meet only their own colliders (body '${body}'): two Godettes standing in each other move as each alone`, async () => {
+      const alone = pendula.createWorld(), shared = pendula.createWorld();
+      const a = (await loadGLTF(bytes, true)).userData.vrm as VRM, b = (await loadGLTF(bytes, true)).userData.vrm as VRM;
+      const c = (await loadGLTF(bytes, true)).userData.vrm as VRM;
+      const solo = new PendulaVRM(alone, a, { body });
+      const one = new PendulaVRM(shared, b, { body }), two = new PendulaVRM(shared, c, { body });
+      expect(one.colliders.every((x) => x.collider.scope === 'tree')).toBe(true);
+      c.scene.position.set(0.03, 0, 0.02);  // her head spheres overlap the other's hair
+      c.scene.updateMatrixWorld(true);
+      two.teleport();
+      for (let k = 1; k <= 90; k++) {
+        for (const v of [a, b, c]) { pose(v, k / 60); v.update(1 / 60); }
+        solo.rig.capture(); alone.step(1 / 60); solo.rig.apply();
+        one.rig.capture(); two.rig.capture(); shared.step(1 / 60); one.rig.apply(); two.rig.apply();
+        expect(Array.from(one.rig.trees[0]!.tailPositions)).toEqual(Array.from(solo.rig.trees[0]!.tailPositions));
+      }
+    });
+  }
 });
 
 describe('PendulumRig only', () => {

@@ -251,6 +251,7 @@ void run(Input& in) {
         d.shape = in.small(6);  // 5: refused
         d.group = in.small(34) - 1;
         if (in.byte() & 1) { d.tree = trees[in.small(kTrees)]; d.joint = in.small(26) - 1; }
+        d.scope = in.small(4) - 1;  // -1 and 2: refused; tree scope without a tree: refused
         const pdl_WorldId w = worlds[in.small(kWorlds)];
         colliders[in.small(kColliders)] = pdl_World_AddCollider(w, &d);
         break;

@@ -14,6 +14,7 @@ void world_remove_tree(World* w, uint32_t tree_id) {
     if (w->trees[k] != tree_id) continue;
     memmove(w->trees + k, w->trees + k + 1, sizeof(uint32_t) * size_t(w->tree_count - k - 1));
     --w->tree_count;
+    w->order_stale = 1;
     return;
   }
 }
@@ -177,6 +178,9 @@ PDL_EXPORT(pdl_World_Destroy) pdl_Status pdl_World_Destroy(pdl_WorldId id) {
   cloth_destroy_world(id);
   colliders_destroy_world(w);
   mem_free(w->trees);
+  mem_free(w->own_begin);
+  mem_free(w->own_count);
+  mem_free(w->carries);
   mem_free(w);
   g_worlds.release(id);
   return ok();
@@ -247,8 +251,8 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   int32_t integrated = 0, awake = 0, contacts = 0;
   auto step_tree = [&](int32_t k) {
     Tree* t = static_cast<Tree*>(g_trees.find(w->trees[k]));
-    if (w->collider_count > 0 && t->collide_mask) {
-      const Contacts env{w->colliders, w->collider_count, w->trees[k]};
+    const Contacts env = w->collider_count > 0 ? tree_contacts(w, k) : Contacts{nullptr, 0, 0};
+    if (env.total() > 0 && t->collide_mask) {
       // A collider moving fast relative to this tree: more substeps for it alone.
       const int32_t m = contact_substeps(t, env, n, w->def.max_substeps);
       tree_step(t, w->def, m == n ? h : float(dt / double(m)), m, w->wind, w->time, &env);
@@ -262,13 +266,14 @@ PDL_EXPORT(pdl_World_Step) pdl_Status pdl_World_Step(pdl_WorldId id, double dt) 
   if (w->collider_count == 0) {
     for (int32_t k = 0; k < w->tree_count; ++k) step_tree(k);
   } else {
+    colliders_order(w);
     // The trees that carry colliders step first; then the colliders riding on them are where
     // their joints are now, for the other trees (trees are independent: the order changes
     // nothing else). A carrier meets another carrier's riders where they were one step ago.
     colliders_begin_step(w);
-    for (int32_t k = 0; k < w->tree_count; ++k) if (carries_colliders(w, w->trees[k])) step_tree(k);
+    for (int32_t k = 0; k < w->tree_count; ++k) if (w->carries[k]) step_tree(k);
     colliders_follow_carriers(w);
-    for (int32_t k = 0; k < w->tree_count; ++k) if (!carries_colliders(w, w->trees[k])) step_tree(k);
+    for (int32_t k = 0; k < w->tree_count; ++k) if (!w->carries[k]) step_tree(k);
     colliders_end_step(w);
   }
   w->stats[0] = integrated;
@@ -293,11 +298,23 @@ pdl_TreeId pdl_World_AddTree(pdl_WorldId id, const pdl_JointDef* joints, int32_t
   if (w->tree_count == w->tree_capacity) {
     const int32_t cap = w->tree_capacity ? w->tree_capacity * 2 : 8;
     uint32_t* grown = static_cast<uint32_t*>(mem_alloc(sizeof(uint32_t) * size_t(cap)));
-    if (!grown) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_TREE); return 0; }
+    // (and the colliders' order by tree: rebuilt at the next step, so nothing to copy)
+    int32_t* begin = static_cast<int32_t*>(mem_alloc(sizeof(int32_t) * size_t(cap)));
+    int32_t* own = static_cast<int32_t*>(mem_alloc(sizeof(int32_t) * size_t(cap)));
+    uint8_t* carries = static_cast<uint8_t*>(mem_alloc(size_t(cap)));
+    if (!grown || !begin || !own || !carries) {
+      mem_free(grown); mem_free(begin); mem_free(own); mem_free(carries);
+      fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_TREE);
+      return 0;
+    }
     if (w->trees) memcpy(grown, w->trees, sizeof(uint32_t) * size_t(w->tree_count));
-    mem_free(w->trees);
+    mem_free(w->trees); mem_free(w->own_begin); mem_free(w->own_count); mem_free(w->carries);
     w->trees = grown;
+    w->own_begin = begin;
+    w->own_count = own;
+    w->carries = carries;
     w->tree_capacity = cap;
+    w->order_stale = 1;
   }
   if (g_trees.full()) { fail(PDL_ERR_LIMIT_REACHED, PDL_FIELD_TREE, -1, -1, SlotTable::kLimit); return 0; }
   Tree* t = tree_create(w->def, joints, count);
@@ -311,6 +328,7 @@ pdl_TreeId pdl_World_AddTree(pdl_WorldId id, const pdl_JointDef* joints, int32_t
   t->prev_root_rotation = t->root_rotation;
   tree_pose(t);  // outputs of the initial pose
   w->trees[w->tree_count++] = tid;
+  w->order_stale = 1;
   ok();
   return tid;
 }
@@ -463,8 +481,12 @@ PDL_EXPORT(pdl_Tree_SettleTime) double pdl_Tree_SettleTime(pdl_TreeId id, int32_
   }
   World* w = static_cast<World*>(g_worlds.find(t->world));
   ok();
-  const Contacts env{w->colliders, w->collider_count, id};
-  return tree_settle_time(t, w->def, joint, w->collider_count > 0 ? &env : nullptr);
+  if (w->collider_count == 0) return tree_settle_time(t, w->def, joint, nullptr);
+  colliders_order(w);
+  int32_t k = 0;
+  while (w->trees[k] != id) ++k;
+  const Contacts env = tree_contacts(w, k);
+  return tree_settle_time(t, w->def, joint, env.total() > 0 ? &env : nullptr);
 }
 
 PDL_EXPORT(pdl_Tree_IsSleeping) int32_t pdl_Tree_IsSleeping(pdl_TreeId id) {

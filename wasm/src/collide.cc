@@ -230,8 +230,8 @@ int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const f
   }
   // (A NaN or an infinity anywhere: no broad phase, the joints' own tests decide as before.)
   const bool boxed = g_broad_phase && count > 0 && check == 0.f;
-  for (int32_t k = 0; k < cs.count; ++k) {
-    const Collider& c = *cs.colliders[k];
+  for (int32_t k = 0; k < cs.total(); ++k) {
+    const Collider& c = cs.at(k);
     if (!collides(t, c)) continue;
     const bool own = c.def.tree == cs.tree;
     const bool all = start || (own && t->changed[c.def.joint]);  // (its collider moved too)
@@ -304,8 +304,8 @@ int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const f
 
 int32_t contact_substeps(const Tree* t, const Contacts& cs, int32_t n, int32_t max_substeps) {
   int32_t need = n;
-  for (int32_t k = 0; k < cs.count; ++k) {
-    const Collider& c = *cs.colliders[k];
+  for (int32_t k = 0; k < cs.total(); ++k) {
+    const Collider& c = cs.at(k);
     if (c.def.tree == cs.tree || !collides(t, c)) continue;
     const float reach = float(c.def.radius) + t->min_radius;
     if (c.def.shape != PDL_SHAPE_SPHERE && c.def.shape != PDL_SHAPE_CAPSULE) continue;  // cannot be crossed
@@ -339,10 +339,34 @@ void colliders_begin_step(World* w) {
   }
 }
 
-bool carries_colliders(const World* w, pdl_TreeId tree) {
-  for (int32_t k = 0; k < w->collider_count; ++k)
-    if (w->colliders[k]->def.tree == tree) return true;
-  return false;
+void colliders_order(World* w) {
+  if (!w->order_stale) return;
+  const int32_t trees = w->tree_count;
+  for (int32_t k = 0; k < trees; ++k) { w->own_count[k] = 0; w->carries[k] = 0; }
+  // The index of each collider's tree (-1: none), counted per tree; the shared ones first.
+  int32_t shared = 0;
+  for (int32_t c = 0; c < w->collider_count; ++c) {
+    const pdl_ColliderDef& d = w->colliders[c]->def;
+    int32_t k = -1;
+    if (d.tree != 0)
+      for (int32_t j = 0; j < trees; ++j) if (w->trees[j] == d.tree) { k = j; break; }
+    if (d.scope == PDL_SCOPE_TREE && k >= 0) {
+      ++w->own_count[k];
+    } else {
+      w->order[shared++] = w->colliders[c];
+      if (k >= 0) w->carries[k] = 1;
+    }
+  }
+  int32_t at = shared;
+  for (int32_t k = 0; k < trees; ++k) { w->own_begin[k] = at; at += w->own_count[k]; w->own_count[k] = 0; }
+  for (int32_t c = 0; c < w->collider_count; ++c) {
+    const pdl_ColliderDef& d = w->colliders[c]->def;
+    if (d.scope != PDL_SCOPE_TREE || d.tree == 0) continue;
+    for (int32_t k = 0; k < trees; ++k)
+      if (w->trees[k] == d.tree) { w->order[w->own_begin[k] + w->own_count[k]++] = w->colliders[c]; break; }
+  }
+  w->shared_count = shared;
+  w->order_stale = 0;
 }
 
 void colliders_follow_carriers(World* w) {
@@ -368,6 +392,7 @@ void remove_collider(World* w, int32_t k) {
   mem_free(c);
   memmove(w->colliders + k, w->colliders + k + 1, sizeof(Collider*) * size_t(w->collider_count - k - 1));
   --w->collider_count;
+  w->order_stale = 1;
 }
 
 }  // namespace
@@ -375,7 +400,8 @@ void remove_collider(World* w, int32_t k) {
 void colliders_destroy_world(World* w) {
   while (w->collider_count > 0) remove_collider(w, w->collider_count - 1);
   mem_free(w->colliders);
-  w->colliders = nullptr;
+  mem_free(w->order);
+  w->colliders = w->order = nullptr;
   w->collider_capacity = 0;
 }
 
@@ -399,6 +425,8 @@ PDL_EXPORT(pdl_DefaultColliderDef) void pdl_DefaultColliderDef(pdl_ColliderDef* 
   d->group = 0;
   d->tree = 0;
   d->joint = -1;
+  d->scope = PDL_SCOPE_WORLD;
+  d->reserved = 0;
 }
 
 PDL_EXPORT(pdl_World_AddCollider) pdl_ColliderId pdl_World_AddCollider(pdl_WorldId id, const pdl_ColliderDef* def) {
@@ -413,6 +441,8 @@ PDL_EXPORT(pdl_World_AddCollider) pdl_ColliderId pdl_World_AddCollider(pdl_World
   if (d.group < 0 || d.group > 31) { fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_GROUP, -1, -1, d.group, 0, 31); return 0; }
   if (check_vector(d.position, 3, PDL_FIELD_POSITION, -1, kLengthLimit)) return 0;
   if (check_rotation(d.rotation, PDL_FIELD_ROTATION, -1)) return 0;
+  if (d.scope != PDL_SCOPE_WORLD && d.scope != PDL_SCOPE_TREE) { fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_SCOPE, -1, -1, d.scope, 0, 1); return 0; }
+  if (d.scope == PDL_SCOPE_TREE && d.tree == 0) { fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SCOPE, -1, -1, d.scope); return 0; }
   if (d.tree != 0) {
     const Tree* t = get_tree(d.tree);
     if (!t || t->world != id) { fail(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, -1, -1, double(d.tree)); return 0; }
@@ -424,10 +454,13 @@ PDL_EXPORT(pdl_World_AddCollider) pdl_ColliderId pdl_World_AddCollider(pdl_World
   if (w->collider_count == w->collider_capacity) {
     const int32_t cap = w->collider_capacity ? w->collider_capacity * 2 : 8;
     Collider** grown = static_cast<Collider**>(mem_alloc(sizeof(Collider*) * size_t(cap)));
-    if (!grown) { fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_COLLIDER); return 0; }
+    Collider** order = static_cast<Collider**>(mem_alloc(sizeof(Collider*) * size_t(cap)));
+    if (!grown || !order) { mem_free(grown); mem_free(order); fail(PDL_ERR_OUT_OF_MEMORY, PDL_FIELD_COLLIDER); return 0; }
     if (w->colliders) memcpy(grown, w->colliders, sizeof(Collider*) * size_t(w->collider_count));
     mem_free(w->colliders);
+    mem_free(w->order);
     w->colliders = grown;
+    w->order = order;
     w->collider_capacity = cap;
   }
   if (g_colliders.full()) { fail(PDL_ERR_LIMIT_REACHED, PDL_FIELD_COLLIDER, -1, -1, SlotTable::kLimit); return 0; }
@@ -441,6 +474,7 @@ PDL_EXPORT(pdl_World_AddCollider) pdl_ColliderId pdl_World_AddCollider(pdl_World
   c->fresh = 1;  // (the transforms are set by its first step; until then they are the origin)
   c->last_rot = c->from_rot = c->to_rot = qidentity();
   w->colliders[w->collider_count++] = c;
+  w->order_stale = 1;
   ok();
   return cid;
 }

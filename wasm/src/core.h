@@ -223,11 +223,16 @@ struct Collider {
   int32_t fresh;            // never stepped: it starts where it is
 };
 
-// What a tree collides with during a step: the world's colliders (null, 0: nothing).
+// What a tree collides with during a step: the world's colliders that every tree meets (null,
+// 0: none), and the tree's own (scope tree).
 struct Contacts {
   Collider* const* colliders;
   int32_t count;
   pdl_TreeId tree;          // the tree being stepped (its riding colliders use its own pose)
+  Collider* const* own = nullptr;
+  int32_t own_count = 0;
+  int32_t total() const { return count + own_count; }
+  const Collider& at(int32_t k) const { return k < count ? *colliders[k] : *own[k - count]; }
 };
 
 struct World {
@@ -241,6 +246,14 @@ struct World {
   Collider** colliders;     // in creation order
   int32_t collider_count;
   int32_t collider_capacity;
+  // The colliders as the trees meet them (colliders_order, rebuilt after a change): those of scope
+  // world first (shared_count), then each tree's own (scope tree), by tree index.
+  Collider** order;         // collider_capacity
+  int32_t shared_count;
+  int32_t* own_begin;       // tree_capacity: where tree k's own colliders start in order
+  int32_t* own_count;       // tree_capacity
+  uint8_t* carries;         // tree_capacity: tree k carries a collider of scope world (it steps first)
+  int32_t order_stale;      // colliders or trees changed since order was built
 };
 
 // Destroys the cloths of a world that is being destroyed (cloth.cc).
@@ -293,7 +306,16 @@ constexpr float kMaxTurn = 0.25f;  // rad
 constexpr int32_t kMaxFineSteps = 16, kMaxFineRoots = 16;
 void colliders_begin_step(World* world);  // this step's transforms: from the last step's end to now
 void colliders_end_step(World* world);
-bool carries_colliders(const World* world, pdl_TreeId tree);  // some collider rides on it
+// Builds world->order, shared_count, own_* and carries when stale (no allocation: the arrays
+// grow with the colliders and the trees).
+void colliders_order(World* world);
+// What tree index k meets (colliders_order first).
+inline Contacts tree_contacts(const World* w, int32_t k) {
+  Contacts c{w->order, w->shared_count, w->trees[k]};
+  c.own = w->order + w->own_begin[k];
+  c.own_count = w->own_count[k];
+  return c;
+}
 void colliders_follow_carriers(World* world);  // riders to their joints' pose now (after the carriers stepped)
 void colliders_destroy_world(World* world);
 void colliders_destroy_tree(World* world, pdl_TreeId tree);  // the colliders riding on it go too

@@ -94,8 +94,8 @@ bool finite_state(const Tree* t) {
 bool rests_off_target(const Tree* t, const Contacts* cs) {
   if (t->heavy) return true;
   if (!cs) return false;
-  for (int32_t k = 0; k < cs->count; ++k)
-    if ((t->collide_mask >> cs->colliders[k]->def.group) & 1u) return true;
+  for (int32_t k = 0; k < cs->total(); ++k)
+    if ((t->collide_mask >> cs->at(k).def.group) & 1u) return true;
   return false;
 }
 
@@ -151,17 +151,18 @@ double rest_settle_time(const Tree* t, const pdl_WorldDef& wd, int32_t joint, co
   Collider* frozen = nullptr;
   Collider** list = nullptr;
   Contacts still{nullptr, 0, cs ? cs->tree : 0};
-  if (cs && cs->count > 0) {
-    frozen = static_cast<Collider*>(mem_alloc(sizeof(Collider) * size_t(cs->count)));
-    list = static_cast<Collider**>(mem_alloc(sizeof(Collider*) * size_t(cs->count)));
+  if (cs && cs->total() > 0) {
+    const int32_t count = cs->total();
+    frozen = static_cast<Collider*>(mem_alloc(sizeof(Collider) * size_t(count)));
+    list = static_cast<Collider**>(mem_alloc(sizeof(Collider*) * size_t(count)));
     if (!frozen || !list) { mem_free(frozen); mem_free(list); return kInf; }
-    for (int32_t k = 0; k < cs->count; ++k) {
-      frozen[k] = *cs->colliders[k];
+    for (int32_t k = 0; k < count; ++k) {
+      frozen[k] = cs->at(k);
       for (int a = 0; a < 3; ++a) frozen[k].from_pos[a] = frozen[k].last_pos[a] = frozen[k].to_pos[a];
       frozen[k].from_rot = frozen[k].last_rot = frozen[k].to_rot;
       list[k] = frozen + k;
     }
-    still = Contacts{list, cs->count, cs->tree};
+    still = Contacts{list, count, cs->tree};
   }
   const Contacts* env = still.count > 0 ? &still : nullptr;
   const size_t n = size_t(t->count);

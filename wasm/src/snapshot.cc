@@ -22,7 +22,7 @@
 //     offset_in 3, last_offset 3).
 //   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
 //     f64 radius, half length, position[3], rotation[4] (as last set), the world position at the
-//     end of the last step[3]; f32 that rotation[4]; i32 fresh; u32 0.
+//     end of the last step[3]; f32 that rotation[4]; i32 fresh; u32 scope.
 // The outputs are included because a sleeping tree whose animation does not move keeps them as
 // they are; anim_rot and dev_rot because changing a joint's target space or kinematic flag
 // re-expresses its error from them (tree_reexpress). The rest of the step's scratch is written
@@ -353,12 +353,12 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
     for (double& v : last) v = r.get<double>();
     const Q4 last_rot = r.get<Q4>();
     const int32_t fresh = r.get<int32_t>();
-    const uint32_t zero = r.get<uint32_t>();
-    if (shape != c.def.shape || group != c.def.group || tree != tree_index(w, c) || joint != c.def.joint ||
+    const uint32_t scope = r.get<uint32_t>();
+    if (shape != c.def.shape || group != c.def.group || tree != tree_index(w, c) || joint != c.def.joint || scope != uint32_t(c.def.scope) ||
         bits_of(radius) != bits_of(c.def.radius) || bits_of(half) != bits_of(c.def.half_length))
       return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_COLLIDERS, -1, k);
     if (!values_ok(position, 3, kLengthLimit) || check_rotation(rotation, PDL_FIELD_ROTATION, -1) != PDL_OK ||
-        !values_ok(last, 3, kValueLimit) || !rotation_ok(last_rot) || (fresh != 0 && fresh != 1) || zero != 0)
+        !values_ok(last, 3, kValueLimit) || !rotation_ok(last_rot) || (fresh != 0 && fresh != 1))
       return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_SNAPSHOT_STATE, -1, -1);
   }
   return PDL_OK;
@@ -450,7 +450,7 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
     for (double v : c.last_pos) o.put(v);
     o.put(c.last_rot);
     o.put(c.fresh);
-    o.put(uint32_t(0));
+    o.put(uint32_t(c.def.scope));
   }
   const uint64_t sum = checksum(base, total);
   memcpy(base + 16, &sum, 8);

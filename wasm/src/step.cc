@@ -1055,8 +1055,8 @@ constexpr float kPassDepth = 2e-3f;  // share of the reach: 0.3 mm for a 15 cm s
 
 // Whether a collider the tree could touch moved this step (then a sleeping tree wakes).
 bool colliders_moved(const Tree* t, const Contacts& cs) {
-  for (int32_t k = 0; k < cs.count; ++k) {
-    const Collider& c = *cs.colliders[k];
+  for (int32_t k = 0; k < cs.total(); ++k) {
+    const Collider& c = cs.at(k);
     if (!((t->collide_mask >> c.def.group) & 1u)) continue;
     if (c.def.tree != 0) return true;  // riding on a tree: assume it moves
     for (int a = 0; a < 3; ++a) if (c.from_pos[a] != c.to_pos[a]) return true;

@@ -34,7 +34,7 @@ TEST(Api, AbiVersionAndSizes) {
   EXPECT_EQ(pdl_SizeOf(2), int32_t(sizeof(pdl_JointDef)));
   EXPECT_EQ(sizeof(pdl_JointDef), 240u);  // the TypeScript layer writes this layout
   EXPECT_EQ(sizeof(pdl_JointParams), 184u);
-  EXPECT_EQ(sizeof(pdl_ColliderDef), 88u);
+  EXPECT_EQ(sizeof(pdl_ColliderDef), 96u);
   EXPECT_EQ(pdl_SizeOf(6), int32_t(sizeof(pdl_ColliderDef)));
   EXPECT_EQ(sizeof(pdl_WorldDef), 48u);
   EXPECT_EQ(sizeof(pdl_ErrorInfo), 40u);

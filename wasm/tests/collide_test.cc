@@ -297,6 +297,76 @@ TEST(Collide, AColliderRidingOnAJointMovesWithItsOutputAndSparesItsOwnChain) {
   EXPECT_LE(held, 1e-3);
 }
 
+// Scope tree: a collider meets only the tree it rides on. Two ropes side by side, each with a
+// sphere riding on its root that reaches into the other rope: with scope world rope a is pushed by
+// b's sphere, with scope tree it moves as if b were not there, and it still meets its own sphere.
+// Refusals name the field.
+TEST(Collide, AColliderOfScopeTreeMeetsOnlyItsOwnTree) {
+  auto run = [](int scope, bool with_b, bool a_sphere) {
+    pendula::World world;
+    std::vector<pdl_JointDef> j = rope(6, 0.1, 0.01);
+    for (auto& d : j) d.params.inertia = 1.0;
+    const double left[3] = {-0.05, 0, 0}, right[3] = {0.05, 0, 0}, id[4] = {0, 0, 0, 1};
+    const pdl_TreeId a = pdl_World_AddTree(world.id(), j.data(), 6, left, id);
+    const pdl_TreeId b = with_b ? pdl_World_AddTree(world.id(), j.data(), 6, right, id) : 0;
+    // Each rope's sphere rides on its root, 0.3 m down, 0.05 m toward the other rope, radius 0.06:
+    // it reaches into both ropes.
+    for (const pdl_TreeId t : {a, b}) {
+      if (!t || (t == a && !a_sphere)) continue;
+      pdl_ColliderDef s = sphere(t == a ? 0.05 : -0.05, -0.3, 0.0, 0.06);
+      s.tree = t;
+      s.joint = 0;
+      s.scope = scope;
+      EXPECT_NE(pdl_World_AddCollider(world.id(), &s), 0u);
+    }
+    std::vector<float> out;
+    for (int f = 0; f < 120; ++f) {
+      const double x[3] = {-0.05 + 0.1 * std::sin(f * 0.05), 0, 0};
+      EXPECT_EQ(pdl_Tree_SetRootTransform(a, x, id), PDL_OK);  // rope a swings
+      EXPECT_EQ(pdl_World_Step(world.id(), 1.0 / 60), PDL_OK);
+      const float* tails = pdl_Tree_GetView(a, PDL_VIEW_TAIL_POSITIONS);
+      out.insert(out.end(), tails, tails + 18);
+    }
+    return out;
+  };
+  const std::vector<float> tree_both = run(PDL_SCOPE_TREE, true, true);
+  EXPECT_EQ(tree_both, run(PDL_SCOPE_TREE, false, true));   // b's sphere changes nothing for a
+  EXPECT_NE(run(PDL_SCOPE_WORLD, true, true), tree_both);   // where with scope world it pushes a
+  EXPECT_NE(run(PDL_SCOPE_TREE, false, false), tree_both);  // and a meets its own sphere
+  EXPECT_NE(run(PDL_SCOPE_WORLD, true, false), run(PDL_SCOPE_TREE, true, false));
+
+  pendula::World w;
+  std::vector<pdl_JointDef> j = rope(3, 0.1, 0.01);
+  pendula::Tree t = w.add_tree(j.data(), 3);
+  pdl_ColliderDef s = sphere(0, -0.2, 0, 0.05);
+  s.scope = PDL_SCOPE_TREE;  // with no tree to ride on
+  EXPECT_EQ(pdl_World_AddCollider(w.id(), &s), 0u);
+  EXPECT_EQ(pdl_LastError()->status, PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_SCOPE);
+  s.scope = 2;
+  s.tree = t.id();
+  s.joint = 0;
+  EXPECT_EQ(pdl_World_AddCollider(w.id(), &s), 0u);
+  EXPECT_EQ(pdl_LastError()->status, PDL_ERR_OUT_OF_RANGE);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_SCOPE);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), pdl_World_SnapshotSize(pendula::World().id()) + 16 + 192 + 3 * 416);  // no collider was added
+
+  // Snapshots hold the scope: one restores into its own world, not into a world whose collider
+  // has the other scope.
+  pendula::World other;
+  pendula::Tree u = other.add_tree(j.data(), 3);
+  s.scope = PDL_SCOPE_TREE;
+  ASSERT_NE(pdl_World_AddCollider(w.id(), &s), 0u);
+  s.tree = u.id();
+  s.scope = PDL_SCOPE_WORLD;
+  ASSERT_NE(pdl_World_AddCollider(other.id(), &s), 0u);
+  std::vector<unsigned char> bytes(size_t(pdl_World_SnapshotSize(w.id())));
+  ASSERT_EQ(pdl_World_Snapshot(w.id(), bytes.data(), int32_t(bytes.size())), PDL_OK);
+  EXPECT_EQ(pdl_World_Restore(w.id(), bytes.data(), int32_t(bytes.size())), PDL_OK);
+  EXPECT_EQ(pdl_World_Restore(other.id(), bytes.data(), int32_t(bytes.size())), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_SNAPSHOT_COLLIDERS);
+}
+
 TEST(Collide, ASleepingTreeWakesWhenAColliderComes) {
   pendula::World world;
   const int n = 6;

@@ -31,7 +31,7 @@ export const FIELD_NAMES = [
   'snapshot.jointCount', 'snapshot.structure', 'snapshot.world', 'snapshot.state', 'coupling',
   'maxSubsteps', 'collisionRadius', 'collisionMask', 'collider', 'shape', 'radius', 'halfLength', 'group',
   'snapshot.colliders', 'limitSwing', 'limitRest', 'twistSettlingTime', 'twistDampingRatio', 'limitTwist', 'twist',
-  'gravity', 'fineSteps', 'trees',
+  'gravity', 'fineSteps', 'trees', 'scope',
 ] as const;
 
 /** Views (`pdl_View`). */
@@ -60,7 +60,7 @@ export const JOINT_PARAMS = {
 } as const;
 export const JOINT_DEF = { size: 240, offset: 0, tail: 24, params: 48, parent: 232 } as const;
 export const COLLIDER_DEF = {
-  size: 88, position: 0, rotation: 24, radius: 56, halfLength: 64, shape: 72, group: 76, tree: 80, joint: 84,
+  size: 96, position: 0, rotation: 24, radius: 56, halfLength: 64, shape: 72, group: 76, tree: 80, joint: 84, scope: 88,
 } as const;
 export const CLOTH_DEF = {
   size: 152, position: 0, rotation: 24, width: 56, height: 64, settlingTime: 72, dampingRatio: 88, blend: 104,

@@ -1,10 +1,10 @@
 import { COLLIDER_DEF } from './abi.js';
 import { invalidArgument, PendulaError } from './errors.js';
-import type { ColliderOptions, ColliderShape, Quat, Vec3 } from './types.js';
+import type { ColliderOptions, ColliderScope, ColliderShape, Quat, Vec3 } from './types.js';
 import { checkOptions, checkVector, component, integerInRange } from './validate.js';
 import type { Tree, World } from './world.js';
 
-const COLLIDER_KEYS = ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group', 'tree', 'joint'] as const;
+const COLLIDER_KEYS = ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group', 'tree', 'joint', 'scope'] as const;
 const SHAPES: readonly ColliderShape[] = ['sphere', 'capsule', 'plane', 'insideSphere', 'insideCapsule'];
 
 /**
@@ -19,14 +19,17 @@ export class Collider {
   readonly shape: ColliderShape;
   /** The tree it rides on, if any. */
   readonly tree: Tree | null;
+  /** Which trees it meets: every tree of the world (`'world'`) or only its own (`'tree'`). */
+  readonly scope: ColliderScope;
   private id: number;
 
   /** @internal Use `world.addCollider()`. */
-  constructor(world: World, id: number, shape: ColliderShape, tree: Tree | null) {
+  constructor(world: World, id: number, shape: ColliderShape, tree: Tree | null, scope: ColliderScope = 'world') {
     this.world = world;
     this.id = id;
     this.shape = shape;
     this.tree = tree;
+    this.scope = scope;
   }
 
   /** True after `dispose()`, or once its world or the tree it rides on was disposed. */
@@ -97,6 +100,11 @@ export function writeColliderDef(f64: Float64Array, i32: Int32Array, def: number
   if (o.group !== undefined) i32[(def + COLLIDER_DEF.group) >> 2] = integerInRange(o.group, 'group', 0, 31);
   i32[(def + COLLIDER_DEF.tree) >> 2] = treeId;
   if (treeId !== 0) i32[(def + COLLIDER_DEF.joint) >> 2] = o.joint as number;  // checked by the caller
+  if (o.scope !== undefined) {
+    if (o.scope !== 'world' && o.scope !== 'tree') throw invalidArgument('scope', "'world' or 'tree'", o.scope);
+    if (o.scope === 'tree' && treeId === 0) throw invalidArgument('scope', "'tree' only for a collider riding on a tree (give tree and joint)", o.scope);
+    i32[(def + COLLIDER_DEF.scope) >> 2] = o.scope === 'tree' ? 1 : 0;
+  }
   return shape;
 }
 

@@ -198,7 +198,17 @@ export interface ColliderOptions {
   tree?: Tree;
   /** With `tree`: the joint it rides on. */
   joint?: number;
+  /**
+   * Which trees it meets: `'world'`, every tree of the world whose `collisionMask` holds its
+   * group; `'tree'` (with `tree`), only the tree it rides on: an avatar's colliders for its own
+   * hair and skirt, so that avatars in one world do not meet each other's colliders, and a tree's
+   * step looks only at its own instead of at every collider of the world. @default 'world'
+   */
+  scope?: ColliderScope;
 }
+
+/** Which trees a collider meets (`ColliderOptions.scope`). */
+export type ColliderScope = 'world' | 'tree';
 
 /** Parameters of one joint; every field may change at run time with `tree.setJointParams`. */
 export interface JointParams {

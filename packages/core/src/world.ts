@@ -307,7 +307,7 @@ export class World {
     const shape = writeColliderDef(heap.f64, heap.i32, def, options, treeId);
     const cid = heap.exports.pdl_World_AddCollider(id, def);
     if (!cid) throw heap.lastError();
-    const collider = new Collider(this, cid, shape, options.tree ?? null);
+    const collider = new Collider(this, cid, shape, options.tree ?? null, options.scope ?? 'world');
     this.colliders.add(collider);
     return collider;
   }

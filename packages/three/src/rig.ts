@@ -3,7 +3,7 @@ import type { Bone } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
 import { booleanOption, checkNumbers, checkOptionsObject, checkWorld, describe, numberOption, optionError, readVector } from './validate.js';
-import type { Aggregate, Collider, ColliderShape, JointDef, JointParams, TreeDef, PerturbOptions, Quat, ResolvedJointParams, Tree, Vec3, World } from '@pendula/core';
+import type { Aggregate, Collider, ColliderScope, ColliderShape, JointDef, JointParams, TreeDef, PerturbOptions, Quat, ResolvedJointParams, Tree, Vec3, World } from '@pendula/core';
 
 /**
  * Per-bone parameters: a map from bone name, or a function of the bone and its depth (root 0).
@@ -103,6 +103,12 @@ export interface BoneColliderOptions {
   rotation?: Quat;
   /** Its group, in [0, 31]: joints collide with the groups in their `collisionMask`. @default 0 */
   group?: number;
+  /**
+   * `'tree'`: it meets only the tree of its bone (a character's colliders for its own hair and
+   * skirt: characters in one world do not meet each other's, and each tree's step looks only at its
+   * own); `'world'`: every tree of the world whose mask holds its group. @default 'world'
+   */
+  scope?: ColliderScope;
 }
 
 /** A collider riding on a rig's bone, as the helper draws it. */
@@ -865,7 +871,7 @@ export class PendulumRig {
     if (bone === null || typeof bone !== 'object') throw rigError(`${P}bone must be a bone of this rig, got ${describe(bone)}`, 'bone', bone);
     const j = this.jointOfBone.get(bone);
     if (j === undefined) throw rigError(`${P}bone '${bone.name}' is not part of this rig`, 'bone', bone.name);
-    checkOptionsObject(options, ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group'], P);
+    checkOptionsObject(options, ['shape', 'radius', 'halfLength', 'position', 'rotation', 'group', 'scope'], P);
     const radius = numberOption(options.radius, 0.1, P, 'radius');
     const halfLength = numberOption(options.halfLength, 0, P, 'halfLength');
     const position = readVector(options.position ?? [0, 0, 0], 3, [0, 0, 0], P, 'position');
@@ -886,6 +892,7 @@ export class PendulumRig {
     return this.world.addCollider({
       ...(options.shape !== undefined ? { shape: options.shape } : {}),
       ...(options.group !== undefined ? { group: options.group } : {}),
+      ...(options.scope !== undefined ? { scope: options.scope } : {}),
       radius: radius * scale,
       halfLength: halfLength * scale,
       position: [position[0]! * scale, position[1]! * scale, position[2]! * scale],

@@ -2,7 +2,7 @@ import { Quaternion, Skeleton, Vector3 } from 'three';
 import type { SkinnedMesh } from 'three';
 import type { Intersection, Object3D, Raycaster } from 'three';
 import { PendulaError } from '@pendula/core';
-import type { JointParams, PerturbOptions, World } from '@pendula/core';
+import type { ColliderScope, JointParams, PerturbOptions, Tree, World } from '@pendula/core';
 import { PendulumRig } from '@pendula/three';
 import type { RigCollider } from '@pendula/three';
 import { readVRMSpringBones } from './schema.js';
@@ -213,13 +213,16 @@ export class PendulaVRM {
     for (const e of ends) include.add(e);
     for (const c of colliders) include.add(c.node);
     const target: SkinnedMesh | Skeleton = meshes[0] ?? new Skeleton([...include] as never[]);
-    // Without the body: the spring bones, their tails and the collider nodes (with the plain
-    // nodes between them), the meshes still there for raycasts and hits.
+    // Without the body: the spring bones, their tails and the collider nodes, and the nodes from
+    // them up to their nearest common ancestor (so that they make one tree, which its colliders
+    // meet alone), the meshes still there for raycasts and hits.
     const springsOnly: Object3D[] = [];
     if (body === 'none') {
       for (const j of joints) springsOnly.push(j.bone);
       for (const e of ends) springsOnly.push(e);
       for (const c of colliders) springsOnly.push(c.node);
+      const common = commonAncestor(springsOnly);
+      if (common && !springsOnly.includes(common)) springsOnly.push(common);
     }
 
     const jointOf = new Map<Object3D, JointSpec>();
@@ -270,12 +273,22 @@ export class PendulaVRM {
       },
     });
     this.joints = mapped;
-    // Colliders: one per (collider, group holding it), riding on its node.
+    // Colliders: one per (collider, group holding it), riding on its node. A VRM's colliders are
+    // its own springs': one whose springs are all in its node's tree meets that tree alone (scope
+    // 'tree'), so that avatars do not meet each other's and a crowd's step looks at each avatar's
+    // own; one that springs of another tree of the avatar meet, every tree of the world.
+    const treeOf = (o: Object3D): Tree | undefined => this.rig.treeJointOf(o)?.tree;
+    const scopeOf = (node: Object3D, group: number): ColliderScope => {
+      const own = treeOf(node);
+      for (const j of joints) if (j.groups.includes(group) && treeOf(j.bone) !== own) return 'world';
+      return 'tree';
+    };
     const made: PendulaVRMCollider[] = [];
     groups.forEach((list, g) => {
       for (const k of list) {
         const c = colliders[k]!;
-        made.push(addCollider(this.rig, c, g % 32));
+        const scope = scopeOf(c.node, g);
+        made.push(addCollider(this.rig, c, g % 32, scope));
         this.colliderIndex.push(this.rig.colliders.length - 1);
       }
     });
@@ -346,7 +359,22 @@ export class PendulaVRM {
   }
 }
 
-function addCollider(rig: PendulumRig, c: ColliderSpec, group: number): PendulaVRMCollider {
+/** The nearest node that is or holds every one of `nodes` (null: none, they are in different scenes). */
+function commonAncestor(nodes: readonly Object3D[]): Object3D | null {
+  if (nodes.length === 0) return null;
+  const path: Object3D[] = [];
+  for (let p: Object3D | null = nodes[0]!; p; p = p.parent) path.push(p);
+  let best = 0;  // index in path of the deepest node holding all so far
+  for (const n of nodes) {
+    let k = -1;
+    for (let p: Object3D | null = n; p && k < 0; p = p.parent) k = path.indexOf(p);
+    if (k < 0) return null;
+    if (k > best) best = k;
+  }
+  return path[best]!;
+}
+
+function addCollider(rig: PendulumRig, c: ColliderSpec, group: number, scope: ColliderScope): PendulaVRMCollider {
   const { node } = c;
   let shape: VRMColliderShape = c.shape;
   const position = c.offset.clone();
@@ -363,7 +391,7 @@ function addCollider(rig: PendulumRig, c: ColliderSpec, group: number): PendulaV
     rotation.setFromUnitVectors(UP, _v.copy(c.normal).normalize());
   }
   rig.addCollider(node, {
-    shape, radius: shape === 'plane' ? 0 : c.radius, halfLength, group,
+    shape, radius: shape === 'plane' ? 0 : c.radius, halfLength, group, scope,
     position: [position.x, position.y, position.z], rotation: [rotation.x, rotation.y, rotation.z, rotation.w],
   });
   return { ...rig.colliders[rig.colliders.length - 1]!, group };

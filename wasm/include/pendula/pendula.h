@@ -124,6 +124,7 @@ typedef enum pdl_Field {
   PDL_FIELD_GRAVITY = 72,
   PDL_FIELD_FINE_STEPS = 73,
   PDL_FIELD_TREES = 74,          /* pdl_World_SetRootTransforms's tree array as a whole (count) */
+  PDL_FIELD_SCOPE = 75,          /* pdl_ColliderDef.scope */
   PDL_FIELD_COUNT_
 } pdl_Field;
 
@@ -355,7 +356,14 @@ typedef enum pdl_Shape {
   PDL_SHAPE_INSIDE_SPHERE = 3,  /* the joints stay inside the sphere */
   PDL_SHAPE_INSIDE_CAPSULE = 4  /* the joints' mass points stay inside the capsule */
 } pdl_Shape;
-/* A collider. Fill with pdl_DefaultColliderDef(). 88 bytes. */
+/* Which trees a collider meets (pdl_ColliderDef.scope). */
+typedef enum pdl_Scope {
+  PDL_SCOPE_WORLD = 0,  /* every tree of its world whose collision mask holds its group */
+  PDL_SCOPE_TREE = 1    /* only the tree it rides on (an avatar's colliders, for its own hair and
+                           skirt: avatars in one world do not meet each other's, and a tree's step
+                           looks at its own colliders only, not at every collider of the world) */
+} pdl_Scope;
+/* A collider. Fill with pdl_DefaultColliderDef(). 96 bytes. */
 typedef struct pdl_ColliderDef {
   double position[3];  /* m: in the world, or (tree != 0) in the joint's output frame at its anchor. Default 0. */
   double rotation[4];  /* unit quaternion, the shape's frame in the same. Default identity. */
@@ -369,6 +377,8 @@ typedef struct pdl_ColliderDef {
                           carry colliders step first, so other trees meet a rider where its joint is
                           after the step; a carrier meets another carrier's riders one step late. */
   int32_t joint;       /* with tree: the joint. Default -1. */
+  int32_t scope;       /* pdl_Scope; PDL_SCOPE_TREE needs a tree. Default PDL_SCOPE_WORLD. */
+  int32_t reserved;    /* 0 */
 } pdl_ColliderDef;
 void pdl_DefaultColliderDef(pdl_ColliderDef* def);
 /* Returns 0 on failure. A collider goes with its world, and with the tree it rides on. */
