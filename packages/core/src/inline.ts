@@ -34,6 +34,7 @@ export {
   DEFAULT_WORLD_OPTIONS,
   type Aggregate,
   type ColliderOptions,
+  type ColliderScope,
   type ColliderShape,
   type PerturbOptions,
   type StepStats,
