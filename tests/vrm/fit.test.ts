@@ -127,14 +127,18 @@ describe('Godette (VRM 0.x), the procedural motion of avatar.ts, 3 s', () => {
     console.log(['| chain | RMS deg | largest deg | coupling tree: RMS deg | rigid RMS deg | Pendula 30 / 144 Hz vs 60, largest deg | three-vrm 30 / 144 Hz vs 60, largest deg |', '|---|---|---|---|---|---|---|', ...rows].join('\n'));
     for (let i = 0; i < fit.length; i++) {
       const name = fit[i]!.name;
-      expect(fit[i]!.rms, name).toBeLessThan(10);
+      // Every chain follows three-vrm's motion, not just the rigid pose: within 0.8-3.2 deg RMS,
+      // about a quarter of the rigid pose's distance (0.16-0.28 of it; the front hair and the
+      // ribbon rest on the head and chest spheres). Before capture() read the hips' bob (an animated
+      // translation under Godette's armature root), the chains on colliders were no closer than
+      // rigid.
+      expect(fit[i]!.rms, name).toBeLessThan(4);
+      expect(fit[i]!.rms, name).toBeLessThan(0.35 * none[i]!.rms);
       // The three HairBall chains meet no collider: there Pendula keeps its motion at 30 and 144 Hz
-      // (within 1.5 deg) and three-vrm does not (3 to 8 deg), and Pendula is closer to three-vrm
-      // than the rigid pose. The front hair and ribbon rest against the head and chest spheres:
-      // with contacts neither holds yet (printed above; listed as missing).
+      // (within 1 deg) and three-vrm does not (3 to 8 deg). With contacts Pendula's 30 Hz motion is
+      // up to 6.6 deg from its 60 Hz one (printed above; listed as missing).
       if (name.startsWith('HairBall')) {
         expect(Math.max(gp[i]!.d30, gp[i]!.d144), name).toBeLessThan(0.5 * Math.max(gv[i]!.d30, gv[i]!.d144));
-        expect(fit[i]!.rms, name).toBeLessThan(0.7 * none[i]!.rms);
       }
     }
   });
