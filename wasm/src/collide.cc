@@ -213,9 +213,11 @@ int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const f
   // whole: the same contacts, without a pass over the joints per collider (100 avatars in a world
   // would otherwise test every avatar against every avatar's colliders). `slack` keeps the skip
   // on the safe side of the joints' own float tests.
+  // (Over the joints that collide with something: only they are tested below.)
   float lo[3] = {3e38f, 3e38f, 3e38f}, hi[3] = {-3e38f, -3e38f, -3e38f};
   float extra = 0.f, check = 0.f;
   for (int32_t i = 0; i < count; ++i) {
+    if (!t->collide[i].mask) continue;
     const float* m = t->memory + 3 * i;
     const float* a = t->dev_pos + 3 * i;
     for (int c = 0; c < 3; ++c) {
@@ -260,8 +262,9 @@ int32_t find_contacts(Tree* t, const Contacts& cs, int32_t s, int32_t n, const f
     }
     V3 c0, c1;
     Q4 q0, q1;
-    frame_at(t, c, own, k0, &c0, &q0);
     frame_at(t, c, own, k1, &c1, &q1);
+    if (own) { c0 = c1; q0 = q1; }  // (riding on this tree: its joint's frame now, whatever k)
+    else frame_at(t, c, own, k0, &c0, &q0);
     const Q4 i0 = qconj(q0), i1 = qconj(q1);
     const uint32_t bit = 1u << c.def.group;
     const V3 sweep = sub(c1, c0);
