@@ -42,7 +42,7 @@ const RATE_SECONDS = QUICK ? 1 : 3;
 const DT = 1 / 60;
 
 /** tests/vrm/run.ts and avatar.ts in one bundle, build/bench/vrm-helpers.mjs (same depth as tests/vrm: their asset URL holds). */
-async function loadHelpers() {
+export async function loadHelpers() {
   mkdirSync(`${root}build/bench`, { recursive: true });
   const outfile = `${root}build/bench/vrm-helpers.mjs`;
   await build({
