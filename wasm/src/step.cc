@@ -125,6 +125,14 @@ constexpr float kOffsetLimit = 1e6f;  // m, as a defined offset's
 void take_offsets(Tree* t) {
   float* in = t->offset_in;
   const float* last = t->last_offset;
+  t->lerp_offsets = 0;
+  // Most steps write nothing here: a branch-free pass over the bits first.
+  typedef uint32_t __attribute__((may_alias)) Word;
+  const Word* x = reinterpret_cast<const Word*>(in);
+  const Word* y = reinterpret_cast<const Word*>(last);
+  Word differ = 0;
+  for (int32_t i = 0; i < 3 * t->count; ++i) differ |= x[i] ^ y[i];
+  if (!differ) { t->offsets_moved = 0; return; }
   bool moved = false;
   for (int32_t i = 0; i < 3 * t->count; ++i) {
     if (in[i] == last[i]) continue;
@@ -132,7 +140,6 @@ void take_offsets(Tree* t) {
     moved = moved || in[i] != last[i];
   }
   t->offsets_moved = moved ? 1 : 0;
-  t->lerp_offsets = 0;
 }
 
 // Joint i's exact transition over h, own (its w0 and zeta) and of its driven part (wf, critical),
