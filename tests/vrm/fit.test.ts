@@ -141,5 +141,19 @@ describe('Godette (VRM 0.x), the procedural motion of avatar.ts, 3 s', () => {
         expect(Math.max(gp[i]!.d30, gp[i]!.d144), name).toBeLessThan(0.5 * Math.max(gv[i]!.d30, gv[i]!.d144));
       }
     }
+    // With substeps of 1/120 s the contacts are resolved alike at every frame rate: every chain
+    // within 1 deg of its own 60 Hz motion at 30 and 144 Hz, under half of three-vrm's change,
+    // and still within 0.4 of the rigid pose's distance from three-vrm at 60 Hz.
+    const F = { coupling: 'joint', maxStep: 1 / 120 } as const;
+    const pf = await run('pendula', 60, 3, {}, F);
+    const fitF = compare(ref, pf, 30);
+    const a30 = rateDifference(await run('pendula', 30, 3, {}, F), pf), a144 = rateDifference(await run('pendula', 144, 3, {}, F), pf);
+    console.log(`maxStep 1/120: RMS vs three-vrm ${fitF.map((f) => f.rms.toFixed(2)).join(', ')} deg; 30 / 144 Hz vs 60 Hz, largest ${a30.map((x, i) => `${x.max.toFixed(2)} / ${a144[i]!.max.toFixed(2)}`).join(', ')} deg`);
+    for (let i = 0; i < fitF.length; i++) {
+      const name = fitF[i]!.name, most = Math.max(a30[i]!.max, a144[i]!.max);
+      expect(most, name).toBeLessThan(1);
+      expect(most, name).toBeLessThan(0.5 * Math.max(gv[i]!.d30, gv[i]!.d144));
+      expect(fitF[i]!.rms, name).toBeLessThan(0.4 * none[i]!.rms);
+    }
   });
 });
