@@ -11,6 +11,7 @@ import { PendulumRig } from '@pendula/three';
 import { PendulaVRM } from '@pendula/vrm';
 import { GODETTE, fileBytes, loadGLTF, pose } from './avatar.js';
 import { compare, run } from './run.js';
+import { parseJSON, strandJSON } from './synthetic.js';
 
 let pendula: Pendula;
 const bytes = fileBytes(GODETTE);
@@ -76,6 +77,33 @@ describe("PendulaVRM body: 'none'", () => {
     }
     console.log(`body 'none': a 5 cm hit on FrontHair_L moved its tip up to ${(most * 1000).toFixed(1)} mm`);
     expect(most).toBeGreaterThan(0.005);
+  });
+});
+
+describe("body 'none' on a VRM 1.0 file read without three-vrm", () => {
+  test('makes one tree of the strand, its collider node and what joins them, and the strand swings as with the humanoid', async () => {
+    const tips: number[][] = [];
+    for (const body of ['pinned', 'none'] as const) {
+      const gltf = await parseJSON(strandJSON({ n: 3 }), false);
+      const root = gltf.scene.getObjectByName('root')!;
+      const springs = new PendulaVRM(pendula.createWorld({ coupling: 'joint' }), gltf as never, { body });
+      if (body === 'none') {
+        expect(springs.rig.trees.length).toBe(1);
+        expect(springs.colliders.every((c) => c.collider.scope === 'tree')).toBe(true);
+      }
+      const end = gltf.scene.getObjectByName('strand_end')!, at = new Vector3();
+      const out: number[] = [];
+      for (let k = 1; k <= 120; k++) {
+        root.position.set(0.3 * Math.sin(2 * Math.PI * 1.1 * k / 60), 1.5, 0);
+        root.updateMatrixWorld(true);
+        springs.update(1 / 60);
+        out.push(...end.getWorldPosition(at).toArray());
+      }
+      tips.push(out);
+    }
+    const most = Math.max(...tips[0]!.map((x, i) => Math.abs(x - tips[1]![i]!)));
+    console.log(`VRM 1.0 strand, 'none' vs 'pinned': largest tip difference ${(most * 1000).toExponential(2)} mm`);
+    expect(most).toBeLessThan(1e-5);
   });
 });
 
