@@ -174,29 +174,21 @@ export async function runVRM({ seconds = SECONDS, avatars = AVATARS, rateSeconds
     const c = await avatar(i);
     oursNone.push({ a: c, springs: new PendulaVRM(worldNN, c.vrm, { body: 'none' }) });
   }
+  /** One world of avatars as an engine: capture all, one step, apply all. */
+  const crowdOf = (name, w, list) => ({
+    name, parts: ['frame'],
+    frame(acc) {
+      for (const o of list) move(o.a);
+      const t0 = performance.now();
+      for (const o of list) o.springs.rig.capture();
+      w.step(DT);
+      for (const o of list) o.springs.rig.apply();
+      acc.frame += performance.now() - t0;
+    },
+  });
   const many = interleaved([
-    {
-      name: 'pendula', parts: ['frame'],
-      frame(acc) {
-        for (const o of ours) move(o.a);
-        const t0 = performance.now();
-        for (const o of ours) o.springs.rig.capture();
-        worldN.step(DT);
-        for (const o of ours) o.springs.rig.apply();
-        acc.frame += performance.now() - t0;
-      },
-    },
-    {
-      name: 'pendula-none', parts: ['frame'],
-      frame(acc) {
-        for (const o of oursNone) move(o.a);
-        const t0 = performance.now();
-        for (const o of oursNone) o.springs.rig.capture();
-        worldNN.step(DT);
-        for (const o of oursNone) o.springs.rig.apply();
-        acc.frame += performance.now() - t0;
-      },
-    },
+    crowdOf('pendula', worldN, ours),
+    crowdOf('pendula-none', worldNN, oursNone),
     {
       name: 'three-vrm', parts: ['frame'],
       frame(acc) {
