@@ -24,6 +24,8 @@ export interface SceneContext {
   readonly tuning: Readonly<TuningValues>;
   /** Call once per hit, pull or poke applied (clicks and programmatic): counts it and starts the plot's trace. */
   hit(): void;
+  /** Builds the scene again in a new world (for a scene control that changes what is built). */
+  rebuild(): void;
 }
 
 /** The objects of a scene in one world, from its builder. */
@@ -157,6 +159,7 @@ export async function run(def: SceneDef): Promise<void> {
       status.lastHitSimTime = simTime;
       plot.hit(simTime);
     },
+    rebuild() { rebuild(); },
   };
   const build = await def.setup(context);
 

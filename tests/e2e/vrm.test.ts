@@ -32,7 +32,7 @@ interface Status {
   scene: string; ready: boolean; frames: number; simTime: number; fixedStep: number | null; errors: string[];
   joints: number; activeJoints: number; maxDeviation: number; hits: number; lastHitSimTime: number | null; helpers: boolean;
   targets: Record<string, [number, number] | null>;
-  vrm?: { shown: 'both' | Engine; motion: 'idle' | 'still'; swing: Record<Engine, number>; springJoints: number; colliders: number };
+  vrm?: { shown: 'both' | Engine; motion: 'idle' | 'still'; body: 'react' | 'none'; joints: number; swing: Record<Engine, number>; springJoints: number; colliders: number };
 }
 
 const STEP = 0.05; // simulated s per frame (?fixedStep)
@@ -132,13 +132,13 @@ describe.skipIf(!haveChromium)('the vrm scene in Chromium', () => {
     expect(s.simTime).toBeCloseTo(s.frames * STEP, 6);
     expect(s.errors).toEqual([]);
     expect(logs).toEqual([]);
-    expect(s.vrm).toMatchObject({ shown: 'both', motion: 'idle', springJoints: 16, colliders: 4 });
+    expect(s.vrm).toMatchObject({ shown: 'both', motion: 'idle', body: 'react', joints: 68, springJoints: 16, colliders: 4 });
     expect(Object.keys(s.targets).sort()).toEqual(['vrm.body', 'vrm.bun', 'vrm.hair', 'vrm.ribbon', 'vrm.shorts']);
     for (const [name, at] of Object.entries(s.targets)) expect(at, name).not.toBeNull();
     const rows = await page.locator('#gui .lil-controller').evaluateAll(
       (els) => els.map((r) => ({ name: r.querySelector('.lil-name')?.textContent ?? '', title: r.getAttribute('title') ?? '' })),
     );
-    expect(rows.map((r) => r.name)).toEqual(expect.arrayContaining(['spring bones', 'motion', 'show pendulums', 'hit strength (m)']));
+    expect(rows.map((r) => r.name)).toEqual(expect.arrayContaining(['spring bones', 'motion', 'body', 'show pendulums', 'hit strength (m)']));
     for (const { name, title } of rows) {
       expect(title.length, `the tooltip of '${name}'`).toBeGreaterThan(25);
       expect(title, name).not.toContain('\n');
@@ -225,6 +225,21 @@ describe.skipIf(!haveChromium)('the vrm scene in Chromium', () => {
     const end = await status();
     expect(Math.abs(end.maxDeviation - base)).toBeLessThan(0.05 * (t.peak - t.base));
     expect(end.errors).toEqual([]);
+    expect(logs).toEqual([]);
+  }, LONG);
+
+  it("body 'none' rebuilds her with the springs alone (19 joints), and the idle still swings her hair", async () => {
+    await choose('motion', 'idle');
+    await choose('body', 'none');
+    const rebuilt = await until('the rebuild', (s) => s.vrm?.body === 'none', 1);
+    expect(rebuilt.vrm).toMatchObject({ body: 'none', joints: 19, springJoints: 16, colliders: 4 });
+    await seconds('the idle to come back', 0.8);
+    await track({ pendula: 's.vrm.swing.pendula' });
+    await seconds('1.5 s of the idle', 1.5);
+    const { max, min } = await tracked();
+    console.log(`e2e vrm body 'none': ${rebuilt.vrm!.joints} joints; over 1.5 simulated s of the idle her hair's swing ranged ${(max.pendula! - min.pendula!).toFixed(2)} deg`);
+    expect(max.pendula! - min.pendula!).toBeGreaterThan(2);
+    expect((await status()).errors).toEqual([]);
     expect(logs).toEqual([]);
   }, LONG);
 });

@@ -245,11 +245,12 @@ const vrmScene: SceneDef = {
     ));
     targets.splice(2, 0, ['vrm.ribbon', new FewVertexTarget(right.meshes, find(RIBBON), RIBBON_WEIGHT)]);
 
-    const choice: { shown: Shown; motion: 'idle' | 'still' } = { shown: 'both', motion: 'idle' };
+    const choice: { shown: Shown; motion: 'idle' | 'still'; body: 'react' | 'none' } = { shown: 'both', motion: 'idle', body: 'react' };
     let current: { layout(): void } | null = null;
     tip(ctx.gui.add(choice, 'shown', SHOWN).name('spring bones'), 'side by side: three-vrm (left) and Pendula (right) on the same motion; or one of them alone, in the middle (the other keeps running, hidden)')
       .onChange(() => current?.layout());
     tip(ctx.gui.add(choice, 'motion', ['idle', 'still']).name('motion'), `idle: she looks left and right every 1.5 s and sways (both avatars, the same motion); still: it fades out over ${FADE} s to the rest pose, so a hit shows alone`);
+    tip(ctx.gui.add(choice, 'body', ['react', 'none']).name('body').onChange(() => ctx.rebuild()), "PendulaVRM's body option, rebuilds the scene: react, her 52 humanoid bones are pendulums too (68 joints: a click on the body makes it react); none, only the spring bones and the bones they hang from, as three-vrm (19 joints, about half the frame time: a click on the body pushes nothing)");
 
     // Clicks and swipes (demo/src/hits.ts): springs.raycast and springs.hit are the rig's.
     let hittable: PendulumRig[] = [];
@@ -268,7 +269,7 @@ const vrmScene: SceneDef = {
         a.vrm.update(0);
         a.manager.reset();
       }
-      const springs = new PendulaVRM(world, right.vrm); // takes right.vrm.springBoneManager off
+      const springs = new PendulaVRM(world, right.vrm, { body: choice.body }); // takes right.vrm.springBoneManager off
       const helper = new PendulumRigHelper(springs.rig, { barColor: BAR_COLOR, targetColor: TARGET_COLOR, colliderColor: COLLIDER_COLOR, hitScale: HIT_SCALE });
       stage.scene.add(helper);
       let time = 0, amount = choice.motion === 'idle' ? 1 : 0;
@@ -315,7 +316,7 @@ const vrmScene: SceneDef = {
         updateStatus() {
           swings.pendula = swing(right.chains);
           swings['three-vrm'] = swing(left.chains);
-          status.vrm = { shown: choice.shown, motion: choice.motion, swing: swings, springJoints: springs.joints.length, colliders: springs.colliders.length };
+          status.vrm = { shown: choice.shown, motion: choice.motion, body: choice.body, joints: springs.rig.trees.reduce((n, t) => n + t.jointCount, 0), swing: swings, springJoints: springs.joints.length, colliders: springs.colliders.length };
         },
         setHelpers(visible) {
           helper.visible = visible && right.vrm.scene.visible;

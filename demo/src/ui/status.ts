@@ -70,6 +70,9 @@ export interface PendulaStatus {
   vrm?: {
     shown: 'both' | 'pendula' | 'three-vrm';
     motion: 'idle' | 'still';
+    /** PendulaVRM's `body` option, and the joints of its trees (68 and 19 for Godette). */
+    body: 'react' | 'none';
+    joints: number;
     swing: Record<'pendula' | 'three-vrm', number>;
     springJoints: number;
     colliders: number;
