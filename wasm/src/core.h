@@ -301,9 +301,11 @@ int32_t find_contacts(Tree* tree, const Contacts& contacts, int32_t s, int32_t n
 // substep relative to it (at least n).
 int32_t contact_substeps(const Tree* tree, const Contacts& contacts, int32_t n, int32_t max_substeps);
 // Coupling 'tree': a joint that would turn by more than kMaxTurn in a substep takes it, with its
-// descendants, in up to kMaxFineSteps finer steps (for up to kMaxFineRoots such subtrees).
+// descendants, in up to kMaxFineSteps finer steps (for up to kMaxFineRoots such subtrees). (16
+// steps bound a forearm push at 30 Hz, 0.002 rad over the pop bound; with 64 none of the pop scenes
+// or the benchmark scenes needs as many: their cost is the same.)
 constexpr float kMaxTurn = 0.25f;  // rad
-constexpr int32_t kMaxFineSteps = 16, kMaxFineRoots = 16;
+constexpr int32_t kMaxFineSteps = 64, kMaxFineRoots = 16;
 void colliders_begin_step(World* world);  // this step's transforms: from the last step's end to now
 void colliders_end_step(World* world);
 // Builds world->order, shared_count, own_* and carries when stale (no allocation: the arrays

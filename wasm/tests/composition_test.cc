@@ -735,10 +735,10 @@ TEST(Composition, NoSwingErrorCrossesTheAntipode) {
 
 // 15. No pops: short bars under fast parents (pop_scenes(): the skeleton's free fingers under a
 // hand or forearm push, the octopus's tapering tentacles, an underdamped rope pushed at its top, a
-// short bar folded back) turn no joint more in a 60 Hz frame than 1.25x the fine motion's turn over
-// it plus 0.05 rad; at 30 Hz, one scene is 0.002 rad over that (the forearm push), so 30 Hz is held
-// to 0.01 rad. The fine steps do it: with whole substeps (control) the fingers are 0.11-0.32 rad
-// over at 60 Hz and 0.69 at 30 Hz (2.3-2.4 rad under coupling 'joint').
+// short bar folded back) turn no joint more in a 30 or 60 Hz frame than 1.25x the fine motion's
+// turn over it plus 0.05 rad. The fine steps do it: with whole substeps (control) the fingers are
+// 0.11-0.32 rad over at 60 Hz and 0.69 at 30 Hz (2.3-2.4 rad under coupling 'joint'). (With at most
+// 16 fine steps a substep, the forearm push at 30 Hz was 0.002 rad over: the cap bound there.)
 TEST(Composition, ShortBarsDoNotPop) {
   double whole_worst = -1e9;
   for (const Scene& s : pdltest::pop_scenes()) {
@@ -749,9 +749,9 @@ TEST(Composition, ShortBarsDoNotPop) {
       const pdltest::Pop whole = pdltest::worst_pop(run(s, PDL_COUPLING_TREE, hz, true), run(s, PDL_COUPLING_TREE, kFine, true));
       pdl::g_fine_steps = true;
       whole_worst = std::max(whole_worst, whole.excess);
-      std::printf("[ pops     ] %s, %.0f Hz: worst excess %+.3f rad (joint %d at %.3f s: %.3f against %.3f); whole substeps %+.3f\n",
+      std::printf("[ pops     ] %s, %.0f Hz: worst excess %+.4f rad (joint %d at %.3f s: %.3f against %.3f); whole substeps %+.3f\n",
                   s.name.c_str(), hz, pop.excess, pop.joint, pop.time, pop.coarse, pop.fine, whole.excess);
-      EXPECT_LE(pop.excess, hz == 60.0 ? 0.0 : 0.01)
+      EXPECT_LE(pop.excess, 0.0)
           << s.name << " at " << hz << " Hz: joint " << pop.joint << " turned " << pop.coarse << " rad in a frame where the fine motion turned " << pop.fine;
     }
   }

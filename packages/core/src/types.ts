@@ -89,10 +89,10 @@ export interface WorldOptions {
   coupling?: Coupling;
   /**
    * Under `coupling: 'tree'`, a joint that would turn by more than 0.25 rad in a substep takes it
-   * in up to 16 finer steps, with its descendants, its parent's motion over the substep
+   * in up to 64 finer steps, with its descendants, its parent's motion over the substep
    * interpolated, so that short bars under fast parents (fingers under a hand hit hard, tentacle
-   * tips, an underdamped rope under its pushed top) do not pop: at 60 Hz no frame turns a joint
-   * more than 1.25x the 7,200 Hz motion's turn plus 0.05 rad. `false` takes every substep whole:
+   * tips, an underdamped rope under its pushed top) do not pop: at 30 and 60 Hz no frame turns a
+   * joint more than 1.25x the 7,200 Hz motion's turn plus 0.05 rad. `false` takes every substep whole:
    * cheaper where trees are hit hard (the fine steps cost the character benchmark about 1.2x its
    * instructions), with pops of up to 0.3 rad at 60 Hz and 0.7 at 30 Hz (see
    * https://github.com/pendula/pendula/blob/main/docs/model.md#trees-that-settle-on-time).

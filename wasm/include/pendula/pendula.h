@@ -186,7 +186,7 @@ typedef struct pdl_WorldDef {
                            substeps instead (less accurate, still stable) and reports it in the
                            stats. Default 64 (never reached with the default max_step). */
   int32_t whole_substeps; /* 0 or 1: 1 turns off the fine steps of PDL_COUPLING_TREE (a joint that
-                             would turn by more than 0.25 rad in a substep takes it in up to 16
+                             would turn by more than 0.25 rad in a substep takes it in up to 64
                              finer steps, with its descendants, so that short bars under fast
                              parents do not pop): cheaper, and the trajectories of before them.
                              Default 0. */
