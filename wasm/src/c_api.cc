@@ -483,9 +483,7 @@ PDL_EXPORT(pdl_Tree_SettleTime) double pdl_Tree_SettleTime(pdl_TreeId id, int32_
   ok();
   if (w->collider_count == 0) return tree_settle_time(t, w->def, joint, nullptr);
   colliders_order(w);
-  int32_t k = 0;
-  while (w->trees[k] != id) ++k;
-  const Contacts env = tree_contacts(w, k);
+  const Contacts env = tree_contacts(w, tree_index(w, id));  // (a tree is in its world's list)
   return tree_settle_time(t, w->def, joint, env.total() > 0 ? &env : nullptr);
 }
 

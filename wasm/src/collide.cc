@@ -350,9 +350,7 @@ void colliders_order(World* w) {
   int32_t shared = 0;
   for (int32_t c = 0; c < w->collider_count; ++c) {
     const pdl_ColliderDef& d = w->colliders[c]->def;
-    int32_t k = -1;
-    if (d.tree != 0)
-      for (int32_t j = 0; j < trees; ++j) if (w->trees[j] == d.tree) { k = j; break; }
+    const int32_t k = tree_index(w, d.tree);
     if (d.scope == PDL_SCOPE_TREE && k >= 0) {
       ++w->own_count[k];
     } else {
@@ -364,9 +362,8 @@ void colliders_order(World* w) {
   for (int32_t k = 0; k < trees; ++k) { w->own_begin[k] = at; at += w->own_count[k]; w->own_count[k] = 0; }
   for (int32_t c = 0; c < w->collider_count; ++c) {
     const pdl_ColliderDef& d = w->colliders[c]->def;
-    if (d.scope != PDL_SCOPE_TREE || d.tree == 0) continue;
-    for (int32_t k = 0; k < trees; ++k)
-      if (w->trees[k] == d.tree) { w->order[w->own_begin[k] + w->own_count[k]++] = w->colliders[c]; break; }
+    const int32_t k = d.scope == PDL_SCOPE_TREE ? tree_index(w, d.tree) : -1;
+    if (k >= 0) w->order[w->own_begin[k] + w->own_count[k]++] = w->colliders[c];
   }
   w->shared_count = shared;
   w->order_stale = 0;

@@ -256,6 +256,13 @@ struct World {
   int32_t order_stale;      // colliders or trees changed since order was built
 };
 
+// The index of a tree in its world's list (-1: none, or id 0).
+inline int32_t tree_index(const World* w, pdl_TreeId id) {
+  for (int32_t k = 0; k < w->tree_count; ++k)
+    if (w->trees[k] == id) return k;
+  return -1;
+}
+
 // Destroys the cloths of a world that is being destroyed (cloth.cc).
 void cloth_destroy_world(uint32_t world);
 

@@ -78,12 +78,7 @@ static_assert(sizeof(pdl_JointParams) == 184, "the snapshot stores pdl_JointPara
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
 
 // The index of a collider's tree in its world (-1: a world collider).
-int32_t tree_index(const World* w, const Collider& c) {
-  if (c.def.tree == 0) return -1;
-  for (int32_t k = 0; k < w->tree_count; ++k)
-    if (w->trees[k] == c.def.tree) return k;
-  return -1;  // (never: a riding collider goes with its tree)
-}
+int32_t tree_index(const World* w, const Collider& c) { return pdl::tree_index(w, c.def.tree); }
 
 size_t tree_bytes(int32_t joints) { return kTreeScalarBytes + size_t(joints) * kJointBytes; }
 

@@ -156,8 +156,20 @@ TEST(Api, FailedCallsLeaveTheWorldIntact) {
   EXPECT_EQ(snapshot(tree), snapshot(twin_tree));
 }
 
-// pdl_World_SetRootTransforms: one call sets what pdl_Tree_SetRootTransform sets tree by tree (the
-// same steps, bit for bit), and a bad entry, a tree of another world or a bad count sets none.
+// A rope of n 0.2 m pendulums (Ts 0.5 s, zeta 0.3) hanging from joint 0 with inertia: the root's
+// motion (or its anchor's) drags it. joint 0's anchor is at the root (offset 0).
+std::vector<pdl_JointDef> dragged_rope(int n, double inertia) {
+  std::vector<pdl_JointDef> rope(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    rope[size_t(k)] = pdltest::pendulum(0.5, 0.3, 0.2);
+    rope[size_t(k)].parent = k - 1;
+    if (k > 0) rope[size_t(k)].offset[1] = -0.2;
+    rope[size_t(k)].tail[1] = -0.2;
+    rope[size_t(k)].params.inertia = inertia;
+  }
+  return rope;
+}
+
 // An animated offset (a hips' bob below the root): the anchor it moves moves as one moved by the
 // root, felt through inertia the same way, with substeps too; bad values are the defined offset.
 TEST(Api, AnimatedOffsets) {
@@ -166,16 +178,11 @@ TEST(Api, AnimatedOffsets) {
     pdl_DefaultWorldDef(&wd);
     wd.max_step = max_step;
     pendula::World w(wd);
-    pdl_JointDef rope[4];
-    for (int k = 0; k < 4; ++k) {
-      rope[k] = pdltest::pendulum(0.5, 0.3, 0.2);
-      rope[k].parent = k - 1;
-      if (k > 1) rope[k].offset[1] = -0.2;
-      rope[k].tail[1] = -0.2;
-      rope[k].params.inertia = 0.8;
-    }
+    // A kinematic root joint, and the rope hanging from joint 1, whose offset is animated.
+    std::vector<pdl_JointDef> rope = dragged_rope(4, 0.8);
     rope[0].params.kinematic = 1;
-    pendula::Tree by_offset = w.add_tree(rope, 4), by_root = w.add_tree(rope, 4);
+    rope[1].offset[1] = 0.0;
+    pendula::Tree by_offset = w.add_tree(rope.data(), 4), by_root = w.add_tree(rope.data(), 4);
     ASSERT_EQ(by_offset.local_offsets().size, 12);
     EXPECT_EQ(by_offset.local_offsets().data[7], -0.2f);  // the defined offsets at creation
     float most = 0.f, swing = 0.f;
@@ -201,16 +208,12 @@ TEST(Api, AnimatedOffsets) {
   }
 }
 
+// pdl_World_SetRootTransforms: one call sets what pdl_Tree_SetRootTransform sets tree by tree (the
+// same steps, bit for bit), and a bad entry, a tree of another world or a bad count sets none.
 TEST(Api, RootTransformsInOneCall) {
   pendula::World each, batch, other;
-  pdl_JointDef rope[3];
-  for (int k = 0; k < 3; ++k) {
-    rope[k] = pdltest::pendulum(0.5, 0.3, 0.2);
-    rope[k].parent = k - 1;
-    if (k > 0) rope[k].offset[1] = -0.2;
-    rope[k].tail[1] = -0.2;
-    rope[k].params.inertia = 0.7;  // the root's motion drags the rope
-  }
+  const std::vector<pdl_JointDef> joints = dragged_rope(3, 0.7);
+  const pdl_JointDef* rope = joints.data();
   std::vector<pendula::Tree> a, b;
   for (int t = 0; t < 4; ++t) { a.push_back(each.add_tree(rope, 3)); b.push_back(batch.add_tree(rope, 3)); }
   pendula::Tree stranger = other.add_tree(rope, 3);
