@@ -1,7 +1,7 @@
 // composition.cc: measures how whole trees settle, amplify and converge (README, "Trees that settle
 // on time"). Every figure of that section comes from this program:
 //   cmake -S wasm -B build/native && cmake --build build/native --target pendula_composition
-//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops] [--spread-pushes] [--max-step S] [--whole-substeps]
+//   build/native/pendula_composition [--plot DIR] [--tree-only] [--pops] [--spread-pushes] [--orders] [--max-step S] [--whole-substeps]
 // For each scene it prints, under coupling 'tree' (the default) and 'joint' (ABI 7's): the
 // requested deadline T (the largest settling time), the whole-tree settle time after the push
 // (the last frame where some joint is outside tolerance x the tree's peak error since the push
@@ -152,6 +152,48 @@ void print_spread_pushes() {
   std::fflush(stdout);
 }
 
+// --orders (alone): how the whole substeps converge as the frame rate rises (60 to 480 Hz) for the
+// scenes whose order at 60/120 Hz is below 2: deep ropes, the 'parent' ropes and short spread
+// pushes. Their driven parts are fast against a 60 Hz frame, so the order there is not yet the
+// scheme's; above the driven parts' own rates it is.
+void print_orders() {
+  std::printf("\n| scene (whole substeps) | 60 Hz (mm) | 120 Hz (mm) | 240 Hz (mm) | 480 Hz (mm) | order 60/120 | order 120/240 | order 240/480 |\n|---|---|---|---|---|---|---|---|\n");
+  const bool fine_steps = pdl::g_fine_steps;
+  pdl::g_fine_steps = false;
+  std::vector<Scene> list;
+  for (Scene s : scenes())
+    if (s.name.rfind("rope", 0) == 0 && s.name.find("tip hit") == std::string::npos) list.push_back(s);
+  struct Spread { const char* name; int joint; double d; bool parent; double inertia; };
+  for (const Spread& c : {Spread{"top", 0, 0.05, false, 0}, Spread{"top", 0, 0.1, false, 0}, Spread{"middle", 5, 0.1, false, 0},
+                          Spread{"tip", 9, 0.1, false, 0}, Spread{"top", 0, 0.1, true, 0}, Spread{"middle", 5, 0.1, true, 0},
+                          Spread{"top", 0, 0.1, false, 0.5}, Spread{"middle", 5, 0.1, true, 1}}) {
+    Scene s;
+    s.name = std::string("rope 10") + (c.parent ? " in 'parent' space" : "") +
+             (c.inertia > 0 ? ", inertia " + std::to_string(c.inertia).substr(0, 3) : std::string()) + ", " + c.name +
+             " pushed 5 cm over " + std::to_string(c.d).substr(0, 4) + " s";
+    auto r = pdltest::rope(10, 0.1, 0.3, 0.5);
+    for (auto& j : r) {
+      if (c.parent) j.params.target_space = PDL_SPACE_PARENT;
+      j.params.inertia = c.inertia;
+    }
+    s.trees.push_back(r);
+    s.pushes.push_back(push(0, c.joint, 0.05, 0, 0, c.d));
+    s.seconds = 2;
+    list.push_back(s);
+  }
+  for (Scene s : list) {
+    s.max_step = g_max_step;
+    const Result fine = measure(s, PDL_COUPLING_TREE, kFine, true);
+    double d[4];
+    const int rates[4] = {60, 120, 240, 480};
+    for (int k = 0; k < 4; ++k) d[k] = pdltest::distance(measure(s, PDL_COUPLING_TREE, rates[k], true), fine);
+    std::printf("| %s | %.3f | %.3f | %.4f | %.4f | %.2f | %.2f | %.2f |\n", s.name.c_str(), d[0] * 1e3, d[1] * 1e3, d[2] * 1e3,
+                d[3] * 1e3, std::log2(d[0] / d[1]), std::log2(d[1] / d[2]), std::log2(d[2] / d[3]));
+    std::fflush(stdout);
+  }
+  pdl::g_fine_steps = fine_steps;
+}
+
 void print_pops() {
   std::printf("\n| scene (frames over 1.5 s) | coupling | worst excess at 30 Hz (rad) | at 60 Hz (rad) | worst at 60 Hz: joint, frame change / fine change (rad) | largest error jump in a frame, 30 / 60 Hz (rad) |\n");
   std::printf("|---|---|---|---|---|---|\n");
@@ -171,12 +213,13 @@ void print_pops() {
 
 int main(int argc, char** argv) {
   const char* plot = nullptr;
-  bool joint = true, pops = false, spread = false;
+  bool joint = true, pops = false, spread = false, orders = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--plot") && i + 1 < argc) plot = argv[++i];
     else if (!std::strcmp(argv[i], "--tree-only")) joint = false;
     else if (!std::strcmp(argv[i], "--pops")) pops = true;
     else if (!std::strcmp(argv[i], "--spread-pushes")) spread = true;
+    else if (!std::strcmp(argv[i], "--orders")) orders = true;
     else if (!std::strcmp(argv[i], "--whole-substeps")) pdl::g_fine_steps = false;
     else if (!std::strcmp(argv[i], "--max-step") && i + 1 < argc) {
       const char* v = argv[++i];
@@ -184,12 +227,13 @@ int main(int argc, char** argv) {
       g_max_step = slash ? std::atof(v) / std::atof(slash + 1) : std::atof(v);
       if (!(g_max_step > 0 && g_max_step <= 1)) { std::fprintf(stderr, "--max-step: a time in (0, 1] s, got '%s'\n", v); return 2; }
     } else {
-      std::fprintf(stderr, "unknown argument '%s'\nusage: pendula_composition [--plot DIR] [--tree-only] [--pops] [--spread-pushes] [--max-step S] [--whole-substeps]\n", argv[i]);
+      std::fprintf(stderr, "unknown argument '%s'\nusage: pendula_composition [--plot DIR] [--tree-only] [--pops] [--spread-pushes] [--orders] [--max-step S] [--whole-substeps]\n", argv[i]);
       return 2;
     }
   }
-  if (spread) {  // (alone: the other tables take minutes)
-    print_spread_pushes();
+  if (spread || orders) {  // (alone: the other tables take minutes)
+    if (spread) print_spread_pushes();
+    if (orders) print_orders();
     return 0;
   }
   std::printf("| scene | coupling | T (s) | settled after (s, / T) | error gain | distance gain | 30 Hz (mm) | 60 Hz (mm) | 120 Hz (mm) | order 30/60 | order 60/120 |\n");
