@@ -122,12 +122,12 @@ describe('snapshot and restore', () => {
     const body = world.addTree({ joints: skeleton() });
     expect(body.jointCount).toBe(54);
     const snap = world.snapshot();
-    expect(snap.byteLength).toBe(152 + 16 + 192 + 54 * 416);  // 22,824 bytes
+    expect(snap.byteLength).toBe(152 + 16 + 192 + 54 * 428);  // 23,472 bytes
     expect(snap.buffer).not.toBe(p.memory.buffer);
     expect(String.fromCharCode(...snap.subarray(0, 4))).toBe('PDLS');
     const cloth = p.createWorld();
     cloth.addCloth();
-    expect(cloth.snapshot().byteLength).toBe(152 + 16 * (16 + 192) + 1520 * 416);  // 635,800 bytes
+    expect(cloth.snapshot().byteLength).toBe(152 + 16 * (16 + 192) + 1520 * 428);  // 654,040 bytes
     snap.fill(0);  // changing the copy changes nothing
     world.step(1 / 60);
     world.dispose();

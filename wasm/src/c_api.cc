@@ -418,6 +418,7 @@ pdl_Status pdl_Tree_Perturb(pdl_TreeId id, int32_t joint, const double* displace
     left[c] = float(sum > kLengthLimit ? kLengthLimit : sum < -kLengthLimit ? -kLengthLimit : sum);
   }
   t->pushing = 1;
+  t->share_h = 0.f;  // the shares change: the next is taken as a first
   if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);
   t->awake = 1;
   return ok();
@@ -437,6 +438,7 @@ pdl_Status pdl_Tree_PerturbTwist(pdl_TreeId id, int32_t joint, double angle, dou
   const double sum = double(t->twist_left[joint]) + angle;  // under way: add up, saturating
   t->twist_left[joint] = float(sum > 2.0 * kPi ? 2.0 * kPi : sum < -2.0 * kPi ? -2.0 * kPi : sum);
   t->pushing = 1;
+  t->share_h = 0.f;  // the shares change: the next is taken as a first
   if (float(duration) > t->push_time[joint]) t->push_time[joint] = float(duration);
   t->awake = 1;
   return ok();

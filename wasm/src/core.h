@@ -104,6 +104,8 @@ struct Tree {
   int32_t fresh;              // never stepped: the first step takes its pose as the previous one
   int32_t offsets_moved;      // offset_in differs from last_offset (take_offsets, at each step)
   int32_t lerp_offsets;       // the pose reads lerp_offset (a substep between two frames' offsets)
+  float share_h;              // s: the last substep, when all its pushes were full shares of
+                              //     pushes spread over time (share_move holds their moves); else 0
   float quiet;                // s since the tree last had an input (a push, root or animation
                               //     motion felt through inertia, wind): the clock of the deadline
   float deadline;             // s, the largest settling time of a free joint: by quiet = deadline
@@ -189,7 +191,10 @@ struct Tree {
   float* pull;              // 3n, son pursuit: weighted sum of anchor displacements, m
   float* pull_weight;       // n, son pursuit: sum of the children's aggregate weights
   float* hit;               // 3n, this substep's own push, m
-  float* goal;              // 3n, where this substep's push puts the mass point (iterations > 1)
+  float* goal;              // 3n, where this substep's push puts the mass point (iterations > 1);
+                            //     where a spread push's substep found it (push_drift)
+  float* share_move;        // 3n, how the last substep's spread shares moved each pulled mass
+                            //     point (son pursuit, from that substep's pose; 0: not pulled), m
   uint8_t* pulled;          // n, this substep: 1 a push or a child's pull reached the joint (a
                             //     jump), 2 inertia holds its mass off the pre-pose (a drift)
   uint8_t* changed;         // n, the forward pass moved the joint's frame (D or A)

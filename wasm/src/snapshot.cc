@@ -16,10 +16,10 @@
 //     104 f64 wind strength, gustiness, gust frequency  128 i32 stats[6]
 //   directory, 16 bytes per tree: u32 id, i32 joint count, u64 structure hash
 //   per tree: 192 bytes of scalars (root and previous root transforms, iterations, aggregate,
-//     awake, integrated, peak, quiet, fresh, the inertial frame and its previous), then per joint, array by array: params (184), w0 (8)
-//     and 56 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
+//     awake, integrated, peak, quiet, fresh, share_h, the inertial frame and its previous), then per joint, array by array: params (184), w0 (8)
+//     and 59 floats (err 2, rate 2, drv 2, drv_rate 2, push_left 3, push_time 1, memory 3, last_input 4, local_in 4, local_out 4,
 //     tail_pos 3, joint_pos 3, target_pos 3, anim_rot 4, dev_rot 4, twist 2, twist_left 1, contact 3,
-//     offset_in 3, last_offset 3).
+//     offset_in 3, last_offset 3, share_move 3).
 //   per collider, 136 bytes: i32 shape, group, tree (its index in the world, -1: none), joint;
 //     f64 radius, half length, position[3], rotation[4] (as last set), the world position at the
 //     end of the last step[3]; f32 that rotation[4]; i32 fresh; u32 scope.
@@ -65,6 +65,7 @@ constexpr FloatArray kArrays[] = {
     {&Tree::joint_pos, 3, kValue},   {&Tree::target_pos, 3, kValue},  {&Tree::anim_rot, 4, kRotation},
     {&Tree::dev_rot, 4, kRotation},  {&Tree::twist, 2, kValue},      {&Tree::twist_left, 1, kValue},
     {&Tree::contact, 3, kValue},     {&Tree::offset_in, 3, kAny},     {&Tree::last_offset, 3, kValue},
+    {&Tree::share_move, 3, kValue},
 };
 constexpr size_t floats_per_joint() {
   size_t n = 0;
@@ -72,7 +73,7 @@ constexpr size_t floats_per_joint() {
   return n;
 }
 constexpr size_t kFloatsPerJoint = floats_per_joint();
-static_assert(kFloatsPerJoint == 56, "the layout in the comment above");
+static_assert(kFloatsPerJoint == 59, "the layout in the comment above");
 constexpr size_t kJointBytes = sizeof(pdl_JointParams) + sizeof(double) + kFloatsPerJoint * sizeof(float);
 static_assert(sizeof(pdl_JointParams) == 184, "the snapshot stores pdl_JointParams raw");
 static_assert(sizeof(pdl_WorldDef) == 48, "the snapshot stores pdl_WorldDef raw");
@@ -179,7 +180,7 @@ struct TreeScalars {
   int32_t iterations, aggregate, awake, integrated;
   float peak, quiet;
   int32_t fresh;
-  uint32_t reserved;
+  float share_h;
   double frame_position[3], prev_frame_position[3];
   Q4 frame_rotation, prev_frame_rotation;
 };
@@ -197,7 +198,7 @@ TreeScalars read_scalars(Reader& r) {
   s.peak = r.get<float>();
   s.quiet = r.get<float>();
   s.fresh = r.get<int32_t>();
-  s.reserved = r.get<uint32_t>();
+  s.share_h = r.get<float>();
   for (double& v : s.frame_position) v = r.get<double>();
   for (double& v : s.prev_frame_position) v = r.get<double>();
   s.frame_rotation = r.get<Q4>();
@@ -289,7 +290,7 @@ pdl_Status check_snapshot(pdl_WorldId id, const World* w, const unsigned char* i
     const int32_t n = get_tree(w->trees[k])->count;
     const TreeScalars s = read_scalars(r);
     if (!values_ok(s.root_position, 3, kLengthLimit) || !values_ok(s.prev_root_position, 3, kLengthLimit) ||
-        !rotation_ok(s.root_rotation) || s.reserved != 0 ||
+        !rotation_ok(s.root_rotation) || !(s.share_h >= 0.f && s.share_h <= 1.f) ||
         !rotation_ok(s.prev_root_rotation) || !(s.iterations == -1 || (s.iterations >= 1 && s.iterations <= 16)) ||
         s.aggregate < -1 || s.aggregate > PDL_AGGREGATE_WEIGHT || (s.awake != 0 && s.awake != 1) ||
         s.integrated < 0 || !(s.peak >= 0.f && s.peak <= 4.f) || !(s.quiet >= 0.f && s.quiet <= 1e3f) ||
@@ -423,7 +424,7 @@ PDL_EXPORT(pdl_World_Snapshot) pdl_Status pdl_World_Snapshot(pdl_WorldId id, voi
     o.put(t->peak);
     o.put(t->quiet);
     o.put(t->fresh);
-    o.put(uint32_t(0));
+    o.put(t->share_h);
     for (double v : t->frame_position) o.put(v);
     for (double v : t->prev_frame_position) o.put(v);
     o.put(t->frame_rotation);
@@ -485,6 +486,7 @@ PDL_EXPORT(pdl_World_Restore) pdl_Status pdl_World_Restore(pdl_WorldId id, const
     t->peak = s.peak;
     t->quiet = s.quiet;
     t->fresh = s.fresh;
+    t->share_h = s.share_h;
     for (int c = 0; c < 3; ++c) {
       t->frame_position[c] = s.frame_position[c];
       t->prev_frame_position[c] = s.prev_frame_position[c];

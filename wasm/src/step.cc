@@ -456,9 +456,10 @@ void reuse_pose(Tree* t) {
 }
 
 // This substep's share of each joint's push, spread over its duration; whether there is any.
-// *spread: every push of this substep is a share of one spread over time (none lands at once).
-bool take_pushes(Tree* t, float h, bool* spread) {
-  *spread = true;
+// *spread: every push of this substep is a share of one spread over time (none lands at once);
+// *full: and each is a whole substep's share (none is what was left of its push).
+bool take_pushes(Tree* t, float h, bool* spread, bool* full) {
+  *spread = *full = true;
   if (!t->pushing) return false;  // (the hits are read only when this returns true)
   bool any = false, left_over = false, twisted = false;
   for (int32_t i = 0; i < t->count; ++i) {
@@ -469,13 +470,17 @@ bool take_pushes(Tree* t, float h, bool* spread) {
     if (is_zero3(left) && tleft == 0.f) { hit[0] = hit[1] = hit[2] = 0.f; thit = 0.f; continue; }
     float& time = t->push_time[i];
     if (!(time > 0.f) && !t->hot[i].kinematic && !is_zero3(left)) *spread = false;
-    if (time > h) {
+    // (The last share takes what is left when under a thousandth of a substep would remain: time
+    // counts down in floats, and a rounding crumb would land one substep late and restart the
+    // deadline's clock there.)
+    if (time > h * 1.001f) {
       const float k = h / time;
       for (int c = 0; c < 3; ++c) { hit[c] = left[c] * k; left[c] -= hit[c]; }
       thit = tleft * k;
       tleft -= thit;
       time -= h;
     } else {
+      *full = false;
       for (int c = 0; c < 3; ++c) { hit[c] = left[c]; left[c] = 0.f; }
       thit = tleft;
       tleft = 0.f;
@@ -603,6 +608,41 @@ __attribute__((noinline)) float step_twist(Tree* t, int32_t i, float h, bool adv
   return tw;
 }
 
+// A share of a spread push, as a drift: its turn of a bar over the step (*ca, *cb), read at the
+// middle of the step (forward_pass). start: the mass's offset from its anchor at the step's start,
+// dg: after the share (both in G); (a, b): the error at the start, (ma, mb): where the bar's own
+// swing puts it halfway; f0: the pre-pose's target frame (F, in 'parent' space). (Out of line:
+// rare.)
+// swing_error out of line, for share_turn (swing_error is always inlined: five copies cost the
+// module 4 KB).
+__attribute__((noinline)) void swing_error_of(V3 d, float* a, float* b) { swing_error(d, a, b); }
+
+__attribute__((noinline)) void share_turn(Q4 f, Q4 f0, bool parent_space, const float* axes, float len, V3 start, V3 dg,
+                                          float a, float b, float ma, float mb, float* ca, float* cb) {
+  auto from_g0 = [&](V3 v) { return parent_space ? to_g(f, axes, qrot(f0, from_g(axes, v))) : v; };
+  const V3 half = mul(sub(dg, start), 0.5f);
+  const V3 held_off = sub(start, from_g0(mul(swing_bar_f(a, b), len)));  // inertia's lag (or 0)
+  auto turn = [&](float ea, float eb) {  // the share's turn about the bar at error (ea, eb)
+    const V3 m = add(from_g0(mul(swing_bar_f(ea, eb), len)), held_off);
+    float pa, pb, qa, qb;
+    swing_error_of(add(m, half), &pa, &pb);
+    swing_error_of(sub(m, half), &qa, &qb);
+    keep_side(ea, eb, &pa, &pb);
+    keep_side(ea, eb, &qa, &qb);
+    *ca = pa - qa;
+    *cb = pb - qb;
+  };
+  turn(ma, mb);                              // about the swing's midpoint, then
+  turn(ma + 0.5f * *ca, mb + 0.5f * *cb);   // about the motion's (the swing's and half the share's)
+  if (parent_space) {  // the target frame's turn: the start's offset read in this frame
+    float sa, sb;
+    swing_error_of(start, &sa, &sb);
+    keep_side(a, b, &sa, &sb);
+    *ca += sa - a;
+    *cb += sb - b;
+  }
+}
+
 // kExtras: the tree has swing limits or twists (compiled out of the common instantiation: even a
 // cold call in this loop cost 13% of the octopus's step).
 // only (or null: every joint): the joints to pass over; the others keep their frames, mass
@@ -668,7 +708,24 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
         V3 dg;                 // from the new anchor toward the mass, in G (the bar at rest is +Y)
         const V3 a1 = vload(t->pre_pos + 3 * i);
         const V3 move_w = sub(anchor, a1);  // the anchor's move past the held mass, world
-        if (spread && coupled && !pull_drift && (prm.holds || dot(move_w, move_w) > 1e-6f * len * len)) {
+        // Where the bar's own swing puts the error halfway through the step (the mean of its ends
+        // with no input), for a drift taken about the middle of the step (Strang splitting).
+        auto mid_swing = [&](float* ea, float* eb) {
+          if (wd.integrator != PDL_INTEGRATOR_EXACT || (va == 0.f && vb == 0.f && a == 0.f && b == 0.f)) return;
+          const float e0[2] = {a, b}, v0[2] = {va, vb};
+          float e1[2];
+          free_end(t, i, h, e0, v0, driven ? drv : nullptr, driven ? drv_rate : nullptr, e1);
+          *ea = 0.5f * (a + e1[0]);
+          *eb = 0.5f * (b + e1[1]);
+          // No farther than the step lets the error go (swing_bar_f is accurate up to pi; a
+          // restored driven part of 3,000 rad put this at 50 rad and the bar at 1e16 m: found
+          // by the fuzzer's resealed snapshots).
+          float dva = 0.f, dvb = 0.f;
+          clamp_swing(prm.max_angle, ea, eb, &dva, &dvb);
+        };
+        const bool dragged = spread && coupled && !pull_drift && (prm.holds || dot(move_w, move_w) > 1e-6f * len * len);
+        if (dragged || (pull_drift && coupled)) mid_swing(&ma, &mb);
+        if (dragged) {
           // Coupling 'tree': the anchor moved during the step while the bar swung. The mass is
           // dragged behind the anchor (the limit of holding it over many small steps: a tractrix,
           // not one projection, which is first order in h), from where the bar's swing puts it
@@ -676,18 +733,6 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
           // the anchor's move, half swing). Second order in h. Inertia's lag is kept. All in G.
           // (An anchor that moved under a thousandth of the bar is held as below: the two differ
           // by under a thousandth of the swing over the step.)
-          if (wd.integrator == PDL_INTEGRATOR_EXACT && (va != 0.f || vb != 0.f || a != 0.f || b != 0.f)) {
-            const float e0[2] = {a, b}, v0[2] = {va, vb};
-            float e1[2];
-            free_end(t, i, h, e0, v0, driven ? drv : nullptr, driven ? drv_rate : nullptr, e1);
-            ma = 0.5f * (a + e1[0]);
-            mb = 0.5f * (b + e1[1]);
-            // No farther than the step lets the error go (swing_bar_f is accurate up to pi; a
-            // restored driven part of 3,000 rad put this at 50 rad and the bar at 1e16 m: found
-            // by the fuzzer's resealed snapshots).
-            float dva = 0.f, dvb = 0.f;
-            clamp_swing(prm.max_angle, &ma, &mb, &dva, &dvb);
-          }
           // The held bar from the pre-pose's anchor, len long, from the pre-pose's G to this one's
           // (F turns with the parent's deviation in 'parent' space).
           const Q4 f0 = parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, q) : f;
@@ -709,10 +754,24 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
           if (parent_space && coupled && t->pulled[i] != 1) held = add(held, mul(move_w, 1.f - prm.inertia));
           dg = to_g(f, axes, sub(held, anchor));
         }
+        // A share of a spread push, as a drift (pull_drift): the rate at which the share turns
+        // the bar, read at the bar's direction halfway through the step (its own swing's and
+        // half the share's: the midpoint rule). The share moves the mass by x past its anchor (in
+        // G) over the step; its turn at a bar m is the central difference e(m + x / 2) -
+        // e(m - x / 2). A chord from the step's start, e(start + x) - e(start), reads the turn at
+        // the start's bar, and a straight move turns a bar that keeps its length by twice the
+        // x^2 term of one that turns as it goes: both first order in h (a lone pendulum pushed
+        // 5 cm over 0.1 s was 2.3e-3 rad off at 60 Hz, halving with the step). In 'parent' space
+        // the turn of the target frame with the parent's deviation is added as it is.
+        float ca = 0.f, cb = 0.f;  // that drift's angles over the step
+        const bool central = pull_drift && coupled && dot(dg, dg) > 1e-12f * len * len;
+        if (central)
+          share_turn(f, parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, q) : f, parent_space, axes, len, to_g(f, axes, sub(vload(t->goal + 3 * i), a1)), dg, a, b, ma, mb, &ca, &cb);
         if (dot(dg, dg) > 1e-12f * len * len) {
           float na, nb;
           swing_error(dg, &na, &nb);
           if (coupled) keep_side(spread ? ma : a, spread ? mb : b, &na, &nb);
+          if (central) { na = ma + ca; nb = mb + cb; }
           if (spread) {
             // Only the anchor (or the root, with inertia) moved: it moved during this step, so
             // its effect is spread over it as a constant drift rather than a jump at its start.
@@ -836,6 +895,69 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
                   int32_t end = -1, bool push_drift = false) {
   if (t->limited || t->twisting || t->twist_pushed) forward_pass_impl<true>(t, wd, h, advance, outputs, wind, input, fade, only, first, end, push_drift);
   else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade, only, first, end, push_drift);
+}
+
+// Son pursuit for shares of pushes spread over time (push_drift; t->goal holds the mass points
+// before it), in the substeps that extrapolate the last one's moves (extrapolate_shares). The pull
+// of a share on the joints it reaches is not linear in the share: a finite share turns and drags
+// them by its first-order part plus terms of its square, which over the push's many substeps add
+// up to a first-order error in h. Pulled by half the share and by minus half, from the same pose,
+// the difference has no even terms: the tangent, which the extrapolation carries to mid-step. (The
+// first substep of a push keeps the one pull of the whole share: once per push it costs only an
+// h^2, and its square terms carry part of the way to mid-step, which a tangent from the start does
+// not. The benchmark character, its forearm pushed 0.1 m over 0.05 s, was 5.7 mm from the fine
+// motion at 60 Hz with tangents there too, 1.65 mm with the chord.)
+void central_pull(Tree* t, const pdl_WorldDef& wd) {
+  const int32_t n3 = 3 * t->count;
+  // (t->memory is scratch here: the substep's forward pass writes it for every joint before
+  // anything reads it.)
+  float* plus = t->memory;
+  for (int32_t i = 0; i < n3; ++i) t->hit[i] *= 0.5f;
+  backward_pass(t, wd, t->hit);
+  memcpy(plus, t->mass, sizeof(float) * size_t(n3));
+  for (int32_t i = 0; i < n3; ++i) { t->mass[i] = t->goal[i]; t->hit[i] = -t->hit[i]; }
+  if (t->twist_pushed)
+    for (int32_t i = 0; i < t->count; ++i) t->twist_hit[i] = -t->twist_hit[i];
+  backward_pass(t, wd, t->hit);
+  if (t->twist_pushed)  // the twist's too: T(+) - T(-)
+    for (int32_t i = 0; i < t->count; ++i) t->twist_hit[i] = -t->twist_hit[i];
+  for (int32_t i = 0; i < n3; ++i) {
+    t->mass[i] = t->goal[i] + (plus[i] - t->mass[i]);
+    t->hit[i] *= -2.f;
+  }
+}
+
+// A push spread over time pulls joints up to the root (son pursuit) by moves that depend on the
+// pose: taken from the substep's start, they lag the motion by h / 2, a first-order error (the
+// 10-joint rope pushed 5 cm at its tip over 0.1 s: 0.56, 0.28, 0.14 and 0.07 mm from the fine motion
+// at 60, 120, 240 and 480 Hz). Each pulled mass point's move is taken instead as it is halfway
+// through the substep, extrapolated from the last substep's (Adams-Bashforth: the move changes with
+// the pose, smoothly, over a push). The first substep of a push, one that takes what is left of a
+// push and one over twice or under half the last keep the start's move (once per push, or where
+// the frame time jumps: second order still). t->goal holds where the
+// substep found the mass points; full: every share is a whole substep's.
+// Whether this substep's shares extrapolate the last substep's moves: all are whole substeps'
+// shares, and so were the last substep's, of about this one's length (within 2x: farther, the
+// extrapolation would reach past what the last substep tells).
+bool extrapolates(const Tree* t, float h, bool full) {
+  return full && t->share_h > 0.f && h <= 2.f * t->share_h && t->share_h <= 2.f * h;
+}
+void extrapolate_shares(Tree* t, float h, bool full) {
+  const bool have = extrapolates(t, h, full);
+  const float k = have ? 0.5f * h / t->share_h : 0.f, scale = have ? h / t->share_h : 0.f;
+  for (int32_t i = 0; i < t->count; ++i) {
+    float* m = t->mass + 3 * i;
+    float* s = t->share_move + 3 * i;
+    const float* g = t->goal + 3 * i;
+    if (t->pulled[i] != 1) { s[0] = s[1] = s[2] = 0.f; continue; }
+    const bool before = have && !is_zero3(s);
+    for (int c = 0; c < 3; ++c) {
+      const float d = m[c] - g[c];
+      if (before) m[c] = g[c] + (d + k * (d - scale * s[c]));
+      s[c] = d;
+    }
+  }
+  t->share_h = full ? h : 0.f;
 }
 
 // The positions that pushes aim at (iterations > 1): the mass point plus the push.
@@ -1391,8 +1513,8 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
     } else {
       pre_pose(t, true, input);
     }
-    bool spread_pushes;
-    const bool pushed = take_pushes(t, h, &spread_pushes);
+    bool spread_pushes, full_shares;
+    const bool pushed = take_pushes(t, h, &spread_pushes, &full_shares);
     // Shares of pushes spread over time (and one son-pursuit pass, no twist) are drifts over the
     // substep: the pulled joints integrate toward where the share puts them, the rest feel their
     // motion as father pursuit does, all centred on the push (orders 1.69-1.93 where the jumps gave
@@ -1429,7 +1551,16 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
       }
     }
     if (pushed) {
-      backward_pass(t, wd, t->hit);
+      // (A spread push's drift reads where the pulled mass points started: t->goal, free here as
+      // push_drift takes one son-pursuit pass.)
+      if (push_drift) {
+        memcpy(t->goal, t->mass, sizeof(float) * 3 * size_t(t->count));
+        if (extrapolates(t, h, full_shares)) central_pull(t, wd);
+        else backward_pass(t, wd, t->hit);
+        extrapolate_shares(t, h, full_shares);
+      } else {
+        backward_pass(t, wd, t->hit);
+      }
       if (coupled && !push_drift) {
         // A push is a jump: the tree takes it (and father pursuit passes it down) before it
         // integrates, so that the children feel the jump when it happens and not as a drift
@@ -1439,6 +1570,7 @@ void tree_step(Tree* t, const pdl_WorldDef& wd, float h, int32_t substeps, const
         memset(t->changed, 0, size_t(uint32_t(t->count)));
       }
     }
+    if (!push_drift) t->share_h = 0.f;
     float* start = t->pull;  // the mass points at the substep's start (son pursuit's scratch)
     if (contacts) memcpy(start, t->memory, sizeof(float) * 3 * size_t(t->count));
     FineRoots fr;

@@ -76,6 +76,7 @@ void carve(Tree* t, Carver& c) {
   c.take(t->pull_weight, n);
   c.take(t->hit, 3 * n);
   c.take(t->goal, 3 * n);
+  c.take(t->share_move, 3 * n);
   c.take(t->pulled, n);
   c.take(t->changed, n);
   c.take(t->deviated, n);

@@ -349,7 +349,7 @@ TEST(Collide, AColliderOfScopeTreeMeetsOnlyItsOwnTree) {
   EXPECT_EQ(pdl_World_AddCollider(w.id(), &s), 0u);
   EXPECT_EQ(pdl_LastError()->status, PDL_ERR_OUT_OF_RANGE);
   EXPECT_EQ(pdl_LastError()->field, PDL_FIELD_SCOPE);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), pdl_World_SnapshotSize(pendula::World().id()) + 16 + 192 + 3 * 416);  // no collider was added
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), pdl_World_SnapshotSize(pendula::World().id()) + 16 + 192 + 3 * 428);  // no collider was added
 
   // Snapshots hold the scope: one restores into its own world, not into a world whose collider
   // has the other scope.

@@ -542,20 +542,84 @@ TEST(Composition, SkeletonHandHitConverges) {
 
 // 10b. A push spread over time lands as shares that are drifts over their substeps (the pulled
 // joints integrate toward where the share puts them): the response is centred on the push. As
-// jumps at each substep's start (before) it led the push by h / 2: the 10-joint rope pushed 5 cm at
-// its top over 0.05, 0.1 and 0.2 s was 5.77, 4.78 and 2.83 mm from the fine motion at 60 Hz, orders
-// 0.81-1.01; now 3.35, 2.20 and 0.74 mm, orders 1.69-1.93 (whole substeps, printed).
+// jumps at each substep's start it led the push by h / 2: the 10-joint rope pushed 5 cm at its top
+// over 0.05, 0.1 and 0.2 s was 5.77, 4.78 and 2.83 mm from the fine motion at 60 Hz, orders
+// 0.81-1.01. As drifts read at the step's start it was 3.35, 2.20 and 0.74 mm, orders 1.69-1.93
+// at 60/120 Hz, falling to 0.87 at 240/480 Hz, and pushes below the top (which son pursuit passes
+// up the rope) converged at first order at every rate (the tip pushed 5 cm over 0.1 s: 0.56, 0.28,
+// 0.14 mm at 60, 120, 240 Hz). Now the share's turn is read at the middle of the step, and son
+// pursuit takes it by central differences, extrapolated to mid-step from the last substep: 2.93,
+// 1.95 and 0.71 mm for the top pushes, 1.14 mm (middle) and 0.26 mm (tip) at 60 Hz, second order
+// (printed).
 TEST(Composition, SpreadPushesConverge) {
-  for (double d : {0.05, 0.1, 0.2}) {
+  struct Case { int joint; double duration, w60_before, gain; };  // gain: at least that much closer now
+  for (const Case& c : {Case{0, 0.05, 5.77e-3, 0.7}, Case{0, 0.1, 4.78e-3, 0.7}, Case{0, 0.2, 2.83e-3, 0.7},
+                        Case{5, 0.1, 1.23e-3, 1.0}, Case{9, 0.1, 0.51e-3, 0.6}}) {
     Scene s;
-    s.name = "rope 10, top pushed 5 cm over " + std::to_string(d).substr(0, 4) + " s";
+    s.name = std::string("rope 10, ") + (c.joint == 0 ? "top" : c.joint == 5 ? "middle" : "tip") + " pushed 5 cm over " +
+             std::to_string(c.duration).substr(0, 4) + " s";
     s.trees.push_back(pdltest::rope(10, 0.1, 0.3, 0.5));
-    s.pushes.push_back(push(0, 0, 0.05, 0, 0, d));
+    s.pushes.push_back(push(0, c.joint, 0.05, 0, 0, c.duration));
     s.seconds = 2;
     const Rates r = rates(s, "spread");
-    EXPECT_LE(r.w60, 0.7 * (d < 0.075 ? 5.77e-3 : d < 0.15 ? 4.78e-3 : 2.83e-3)) << s.name << ": whole substeps at 60 Hz";
-    EXPECT_GE(r.order, 1.6) << s.name << ": whole substeps";
+    EXPECT_LE(r.w60, c.gain * c.w60_before) << s.name << ": whole substeps at 60 Hz";
+    EXPECT_GE(r.order, 1.8) << s.name << ": whole substeps";
     EXPECT_LE(r.d60, r.w60) << s.name << ": the fine steps moved 60 Hz away from the fine run";
+    // And still second order above 120 Hz (a first-order error took over there before).
+    pdl::g_fine_steps = false;
+    const Result whole = run(s, PDL_COUPLING_TREE, kFine, true);
+    const double w120 = checked_distance(run(s, PDL_COUPLING_TREE, 120, true), whole);
+    const double w240 = checked_distance(run(s, PDL_COUPLING_TREE, 240, true), whole);
+    pdl::g_fine_steps = true;
+    std::printf("[ spread   ] %s: whole substeps at 120 Hz %.4f mm, 240 Hz %.4f mm (order %.2f)\n", s.name.c_str(), w120 * 1e3,
+                w240 * 1e3, std::log2(w120 / w240));
+    EXPECT_GE(std::log2(w120 / w240), 1.8) << s.name << ": whole substeps, 120/240 Hz";
+  }
+}
+
+// 10c. A lone pendulum pushed across its bar over time follows the motion's own equation: its error
+// e (from the bar's rest toward the push) drifts at u cos(e) / L while its spring pulls it back (de/dt
+// = v + u cos(e) / L, dv/dt = -w0^2 e - 2 zeta w0 v), solved here by RK4 in 10^6 steps. At the
+// push's end the frames are that close to it: the share's turn read at the middle of each step is
+// second order (read as a chord from the step's start it was 8.4e-3 rad off at 30 Hz and 4.3e-3 at
+// 60 Hz, first order).
+TEST(Composition, SpreadPushFollowsThePendulumsEquation) {
+  pdl_WorldDef wd;
+  pdl_DefaultWorldDef(&wd);
+  const double ts = 0.5, zeta = 0.3, L = 0.1, dx = 0.05, duration = 0.1;
+  const double w0 = pdl::natural_frequency(ts, zeta, false, wd.tolerance), u = dx / duration;
+  auto f = [&](double e, double v, double* de, double* dv) {
+    *de = v + u * std::cos(e) / L;
+    *dv = -w0 * w0 * e - 2 * zeta * w0 * v;
+  };
+  double e = 0, v = 0;
+  const int steps = 1000000;
+  const double k = duration / steps;
+  for (int i = 0; i < steps; ++i) {
+    double e1, v1, e2, v2, e3, v3, e4, v4;
+    f(e, v, &e1, &v1);
+    f(e + k / 2 * e1, v + k / 2 * v1, &e2, &v2);
+    f(e + k / 2 * e2, v + k / 2 * v2, &e3, &v3);
+    f(e + k * e3, v + k * v3, &e4, &v4);
+    e += k / 6 * (e1 + 2 * e2 + 2 * e3 + e4);
+    v += k / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
+  }
+  for (int hz : {30, 60, 120}) {
+    wd.sleep = 0;
+    const pdl_WorldId w = pdl_World_Create(&wd);
+    const auto r = pdltest::rope(1, L, zeta, ts);
+    const pdl_TreeId id = pdl_World_AddTree(w, r.data(), 1, nullptr, nullptr);
+    ASSERT_NE(id, 0u);
+    pdl_World_Step(w, 1e-6);
+    const double d[3] = {dx, 0, 0};
+    ASSERT_EQ(pdl_Tree_Perturb(id, 0, d, duration), PDL_OK);
+    for (int frame = 0; frame < int(std::lround(duration * hz)); ++frame) pdl_World_Step(w, 1.0 / hz);
+    const float* err = pdl_Tree_GetView(id, PDL_VIEW_ERRORS);
+    const double off = std::hypot(double(err[0]) - e, double(err[1]));
+    std::printf("[ spread   ] lone pendulum pushed 5 cm over 0.1 s, at %d Hz: error %.6f rad at the push's end, the equation's "
+                "%.6f (%.2e off)\n", hz, double(err[0]), e, off);
+    EXPECT_LE(off, hz == 30 ? 4e-4 : hz == 60 ? 1e-4 : 2e-5) << hz << " Hz";
+    pdl_World_Destroy(w);
   }
 }
 

@@ -246,12 +246,12 @@ TEST(Snapshot, SizesAndHeader) {
   const std::vector<pdl_JointDef> s = skeleton();
   ASSERT_EQ(s.size(), 54u);
   pendula::Tree t = w.add_tree(s.data(), 54);
-  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 192 + 54 * 416);
+  EXPECT_EQ(pdl_World_SnapshotSize(w.id()), kHeader + 16 + 192 + 54 * 428);
   pendula::World wc;
   pdl_ClothDef d;
   pdl_DefaultClothDef(&d);
   ASSERT_NE(pdl_World_AddCloth(wc.id(), &d, nullptr), 0u);
-  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 192) + 1520 * 416);  // the default cloth
+  EXPECT_EQ(pdl_World_SnapshotSize(wc.id()), kHeader + 16 * (16 + 192) + 1520 * 428);  // the default cloth
   std::vector<unsigned char> b(size_t(pdl_World_SnapshotSize(w.id())));
   ASSERT_EQ(pdl_World_Snapshot(w.id(), b.data(), int32_t(b.size())), PDL_OK);
   EXPECT_EQ(std::memcmp(b.data(), "PDLS", 4), 0);
@@ -395,7 +395,10 @@ TEST(Snapshot, BadBuffersFailAndChangeNothing) {
     EXPECT_EQ(saved().min, 0);
   }
   const size_t tree0 = kHeader + 16 * 7;  // the first tree's scalars
-  forged(tree0 + 108, &one, 4, "the first tree's reserved word");
+  const float minus_share = -1.f, long_share = 2.f, nan_share = std::nanf("");
+  forged(tree0 + 108, &minus_share, 4, "the first tree's last spread-push substep, -1 s");
+  forged(tree0 + 108, &long_share, 4, "the first tree's last spread-push substep, 2 s (over any maxStep)");
+  forged(tree0 + 108, &nan_share, 4, "the first tree's last spread-push substep, NaN");
   const double far = 2e6;
   forged(tree0, &far, 8, "a root 2e6 m away");
   forged(tree0 + 24, &far, 8, "a previous root 2e6 m away");

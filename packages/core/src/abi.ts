@@ -5,7 +5,7 @@
  */
 
 /** Must equal `PDL_ABI_VERSION` of the module. */
-export const ABI_VERSION = 15;
+export const ABI_VERSION = 16;
 
 /** Status codes (`pdl_Status`). */
 export enum Status {

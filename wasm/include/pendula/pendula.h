@@ -20,9 +20,10 @@
 extern "C" {
 #endif
 
-/* Bumped whenever a struct layout, an enum value or a signature below changes. The TypeScript
- * loader refuses a module whose version it does not know. */
-#define PDL_ABI_VERSION 15
+/* Bumped whenever a struct layout, an enum value or a signature below changes, or the snapshot's
+ * layout (16: a tree's spread-push moves). The TypeScript loader refuses a module whose version it
+ * does not know. */
+#define PDL_ABI_VERSION 16
 
 typedef uint32_t pdl_WorldId;
 typedef uint32_t pdl_TreeId;
