@@ -134,19 +134,27 @@ if (SCALING.length) {
   for (const name of SCALING) if (!only || only.includes(name)) await bench(name);
 }
 
-// 4. VRM: Godette, Pendula's PendulaVRM against three-vrm's spring bones (tests/bench/vrm.mjs).
-let vrm = null;
-if (!only || only.includes('vrm')) {
-  console.log('\nVRM (tests/bench/vrm.mjs):');
-  const r = spawnSync(process.execPath, [`${here}vrm.mjs`, '--seconds', String(2 * SECONDS)], { cwd: root, encoding: 'utf8', maxBuffer: 1 << 26 });
+/** A section that is a script of its own printing lines, then its JSON result (null if it failed). */
+function section(title, script) {
+  console.log(`\n${title} (tests/bench/${script}):`);
+  const r = spawnSync(process.execPath, [`${here}${script}`, '--seconds', String(2 * SECONDS)], { cwd: root, encoding: 'utf8', maxBuffer: 1 << 26 });
   const lines = (r.stdout ?? '').trim().split('\n');
-  if (r.status === 0) {
-    vrm = JSON.parse(lines.pop());
-    for (const l of lines) console.log(l);
-  } else console.error(`  vrm: failed (exit ${r.status})\n${(r.stderr ?? '').trim().split('\n').slice(-5).join('\n')}`);
+  if (r.status !== 0) {
+    console.error(`  ${script}: failed (exit ${r.status})\n${(r.stderr ?? '').trim().split('\n').slice(-5).join('\n')}`);
+    return null;
+  }
+  const result = JSON.parse(lines.pop());
+  for (const l of lines) console.log(l);
+  return result;
 }
 
-// 5. results.json, the chart.
+// 4. VRM: Godette, Pendula's PendulaVRM against three-vrm's spring bones.
+const vrm = !only || only.includes('vrm') ? section('VRM', 'vrm.mjs') : null;
+
+// 5. The pool: a reacting crowd on this thread against worker_threads.
+const pool = !only || only.includes('pool') ? section('WorldPool', 'pool.mjs') : null;
+
+// 6. results.json, the chart.
 const cpu = os.cpus();
 const machine = `${cpu[0]?.model?.trim() ?? 'unknown CPU'}, ${cpu.length} cores, ${Math.round(os.totalmem() / 2 ** 30)} GiB, ${os.platform()} ${os.arch()}, Node ${process.version}`;
 const scenes = {};
@@ -174,6 +182,7 @@ if (adapter) {
   };
 }
 if (vrm) scenes['vrm-godette'] = { single: vrm.single, crowd: vrm.crowd, rates: vrm.rates };
+if (pool) scenes[`pool-${pool.trees}x${pool.joints}`] = { joints: pool.trees * pool.joints, frame_ms: pool.ms };
 const results = { machine, date: new Date().toISOString(), command: `node tests/bench/run.mjs ${argv.join(' ')}`.trim(), seconds_per_cell: SECONDS, repeat: REPEAT, scenes };
 writeFileSync(`${here}results.json`, `${JSON.stringify(results, null, 2)}\n`);
 console.log(`\nwrote tests/bench/results.json (${machine})`);

@@ -3,41 +3,16 @@
 // into a temp dir; the page starts the worker, which loads @pendula/core, steps a rope and posts
 // back its pose every frame. The pose the page received must be bit for bit what the same frames
 // give in Node. Needs the packages built (`npm run build`; `npm test` builds first).
-import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync } from 'node:fs';
-import { createServer, type Server } from 'node:http';
-import { tmpdir } from 'node:os';
-import { extname, join, normalize } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { readdirSync, readFileSync, rmSync } from 'node:fs';
+import type { Server } from 'node:http';
+import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { chromium, type Browser } from 'playwright-core';
+import type { Browser } from 'playwright-core';
 import { loadPendula } from '@pendula/core';
 import { addRope, FIRST_HIT } from '../../examples/worker/rope.js';
+import { buildExample, haveChromium, launchChromium, serve } from './example.js';
 
-const CHROMIUM = '/usr/bin/chromium';
-const root = fileURLToPath(new URL('../../', import.meta.url));
-const example = join(root, 'examples/worker');
-const haveChromium = existsSync(CHROMIUM);
-if (!haveChromium && process.env.CI === 'true') throw new Error(`e2e: ${CHROMIUM} is missing; .ci/run installs Debian's chromium`);
-if (!haveChromium) console.warn(`e2e: skipped, no Chromium at ${CHROMIUM} (apt-get install chromium)`);
-
-const TYPES: Record<string, string> = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
-
-/** Serves dir (the built example) on a free port; every request is counted by path. */
-function serve(dir: string, requests: string[]): Promise<{ server: Server; url: string }> {
-  const server = createServer((req, res) => {
-    const path = normalize(decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
-    requests.push(path);
-    const file = join(dir, path === '/' ? 'index.html' : path);
-    if (!file.startsWith(dir) || !existsSync(file) || statSync(file).isDirectory()) { res.writeHead(404); res.end(); return; }
-    res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
-    res.end(readFileSync(file));
-  });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => {
-    const a = server.address();
-    resolve({ server, url: `http://127.0.0.1:${typeof a === 'object' && a ? a.port : 0}/` });
-  }));
-}
+if (!haveChromium) console.warn('e2e: skipped, no Chromium at /usr/bin/chromium (apt-get install chromium)');
 
 interface WorkerState { ready: boolean; frame: number; tails: Float32Array | null; errors: Float32Array | null; sleeping: boolean; error: string | null }
 
@@ -49,17 +24,9 @@ describe.skipIf(!haveChromium)('examples/worker in Chromium', () => {
   const requests: string[] = [];
 
   beforeAll(async () => {
-    if (!existsSync(join(root, 'packages/core/dist/index.js'))) throw new Error('e2e worker: packages/core/dist is missing: run `npm run build`');
-    out = mkdtempSync(join(tmpdir(), 'pendula-worker-'));
-    const vite = spawnSync(process.execPath, [join(root, 'node_modules/vite/bin/vite.js'), 'build', example, '--outDir', out, '--emptyOutDir', '--logLevel', 'warn'], {
-      cwd: root, encoding: 'utf8', timeout: 120_000,
-    });
-    if (vite.status !== 0) throw new Error(`vite build examples/worker failed (exit ${vite.status}):\n${vite.stdout}\n${vite.stderr}`);
+    out = buildExample('worker');
     ({ server, url: base } = await serve(out, requests));
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking'],
-    });
+    browser = await launchChromium();
   }, 180_000);
 
   afterAll(async () => {

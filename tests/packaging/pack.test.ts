@@ -329,7 +329,7 @@ describe('packaging (npm pack, install in an empty project, run in Node)', { tim
       for (const t of targets) expect(files, `${name}: package.json target ${t}`).toContain(t.replace(/^\.\//, ''));
     }
     const core = dryRun.core.files.map((f) => f.path);
-    for (const f of ['wasm/pendula.wasm', 'dist/index.js', 'dist/inline.js', 'dist/inline.d.ts', 'dist/generated/wasm-inline.js']) expect(core).toContain(f);
+    for (const f of ['wasm/pendula.wasm', 'dist/index.js', 'dist/inline.js', 'dist/inline.d.ts', 'dist/generated/wasm-inline.js', 'dist/pool.js', 'dist/pool.d.ts', 'dist/pool-worker.js']) expect(core).toContain(f);
     expect(dryRun.three.files.map((f) => f.path).filter((f) => f.endsWith('.wasm'))).toEqual([]);
   });
 
@@ -364,6 +364,27 @@ describe('packaging (npm pack, install in an empty project, run in Node)', { tim
     expect(Math.hypot(a!, b!)).toBeGreaterThan(0); // not asleep yet: the numbers compared below are live
     expect(Math.hypot(a!, b!)).toBeLessThan(0.1 * (main.peak as number));
     expect((main.trace as string[]).length).toBe(30);
+  });
+
+  it("runs a WorldPool through '@pendula/core/pool' (its worker file next to it), bit for bit as a World", (ctx) => {
+    needInstall(ctx);
+    const r = node('pool.mjs', `
+import { loadPendula } from '@pendula/core';
+import { createWorldPool } from '@pendula/core/pool';
+const pendula = await loadPendula();
+const pool = await createWorldPool(pendula, { workers: 2 });
+const world = pendula.createWorld();
+const def = { joints: [{ parent: -1, tail: [0, -0.5, 0], settlingTime: 0.5, dampingRatio: 0.3 }, { parent: 0, offset: [0, -0.5, 0], tail: [0, -0.5, 0] }] };
+const a = [pool.addTree(def), pool.addTree(def)], b = [world.addTree(def), world.addTree(def)];
+a[1].perturb(1, [0.1, 0, 0]); b[1].perturb(1, [0.1, 0, 0]);
+for (let f = 0; f < 30; f++) { await pool.step(1 / 60); world.step(1 / 60); }
+const same = a.every((t, k) => t.tailPositions.every((v, i) => Object.is(v, b[k].tailPositions[i])));
+console.log(JSON.stringify({ same, workers: a.map((t) => t.worker), moved: Math.abs(a[1].tailPositions[3]) }));
+pool.dispose();
+`);
+    expect(r.same).toBe(true);
+    expect(r.workers).toEqual([0, 1]);
+    expect(r.moved as number).toBeGreaterThan(0.001);
   });
 
   it("runs through '@pendula/core/inline' with no .wasm file, bit for bit the same", (ctx) => {
@@ -444,7 +465,7 @@ console.log(JSON.stringify({
       }
     }
     const core = JSON.parse(readFileSync(join(packages.core, 'package.json'), 'utf8')) as { typesVersions: unknown; version: string };
-    expect(core.typesVersions).toEqual({ '*': { inline: ['./dist/inline.d.ts'] } });
+    expect(core.typesVersions).toEqual({ '*': { inline: ['./dist/inline.d.ts'], pool: ['./dist/pool.d.ts'] } });
     // The packages are versioned together, and the changelog has an entry for the version.
     const three = JSON.parse(readFileSync(join(packages.three, 'package.json'), 'utf8')) as { version: string; dependencies: Record<string, string> };
     expect(three.version).toBe(core.version);
@@ -600,7 +621,7 @@ export {};
 
   it('the shipped declarations: no @internal member or link out of the package, the doc comments the issue found missing, one set of names for both core entries', () => {
     const files: string[] = [];
-    for (const [name, entries] of [['core', ['index.d.ts', 'inline.d.ts']], ['three', ['index.d.ts']]] as const) {
+    for (const [name, entries] of [['core', ['index.d.ts', 'inline.d.ts', 'pool.d.ts']], ['three', ['index.d.ts']]] as const) {
       const dist = join(packages[name], 'dist');
       for (const entry of entries) {
         for (const [file, text] of reachedDeclarations(dist, entry)) {

@@ -125,7 +125,7 @@ export async function instantiate(options: LoadOptions, fallback: () => WasmSour
         `but this @pendula/core expects version ${ABI_VERSION} (sizes ${sizes.join(', ')}): rebuild it with wasm/build-wasm.sh`,
     );
   }
-  pendula = new Pendula(exports);
+  pendula = new Pendula(exports, module);
   if (options.debug) {
     exports.pdl_SetDebug(1);
     pendula.heap.debug = true;

@@ -15,9 +15,13 @@ export class Pendula {
   /** @internal */
   readonly heap: Heap;
 
+  /** @internal The compiled module this instance runs (a pool's workers instantiate it too). */
+  readonly module: WebAssembly.Module | null;
+
   /** @internal Use `loadPendula()`. */
-  constructor(exports: Exports) {
+  constructor(exports: Exports, module: WebAssembly.Module | null = null) {
     this.heap = new Heap(exports);
+    this.module = module;
   }
 
   /** @internal */
