@@ -506,6 +506,7 @@ export class PooledTree {
 /**
  * Starts a pool of `workers` workers, each with a world of `options.world` in its own instance of
  * `pendula`'s module (its memory is the worker's; `pendula` itself checks the pool's calls).
+ * Dispose it when done: in Node its workers keep the process from exiting until then.
  * @throws PendulaError for bad options (as `createWorld` names them), `LOAD_FAILED` when a worker
  *   cannot start (a bundler that left `pool-worker.js` behind, a page whose policy forbids workers).
  */
