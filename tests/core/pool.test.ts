@@ -52,6 +52,7 @@ describe.each([true, false])('WorldPool, shared %s', (shared) => {
     // Before any step: the rest pose, as a new Tree has it.
     for (let k = 0; k < sizes.length; k++) expect(differs(pooled[k]!, trees[k]!)).toBe(0);
     const rest = pooled[1]!.tailPositions[12]!;
+    let removed: PooledTree | undefined;
     let moved = 0;
     for (let f = 0; f < 150; f++) {
       const transforms = new Float64Array(7 * pooled.length);
@@ -79,8 +80,14 @@ describe.each([true, false])('WorldPool, shared %s', (shared) => {
       if (f === 50) { pooled[0]!.setJointParams(2, { dampingRatio: 0.05 }); trees[0]!.setJointParams(2, { dampingRatio: 0.05 }); }
       if (f === 60) { pooled[0]!.perturb(2, [0.2, 0, 0]); trees[0]!.perturb(2, [0.2, 0, 0]); }
       if (f === 100) {
-        pooled.pop()!.dispose();
+        removed = pooled.pop()!;
+        removed.dispose();
         trees.pop()!.dispose();
+      }
+      if (f === 110) {  // a tree of the removed one's size takes its place in the worker's buffers
+        pooled.push(pool.addTree(rope(4)));
+        trees.push(world.addTree(rope(4)));
+        if (removed!.worker === pooled[4]!.worker) expect(pooled[4]!.tailPositions.byteOffset).toBe(removed!.tailPositions.byteOffset);
       }
       await pool.step(1 / 60);
       world.step(1 / 60);
@@ -88,7 +95,7 @@ describe.each([true, false])('WorldPool, shared %s', (shared) => {
       moved = Math.max(moved, Math.abs(pooled[1]!.tailPositions[12]! - rest));
     }
     expect(moved).toBeGreaterThan(0.1);  // the trees moved: the comparison is not vacuous
-    expect(pool.treeCount).toBe(4);
+    expect(pool.treeCount).toBe(5);
     expect(pooled[1]!.jointCount).toBe(5);
     // dt 0: nothing changes (as world.step(0)).
     const before = Float32Array.from(pooled[1]!.tailPositions);

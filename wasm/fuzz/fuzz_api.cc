@@ -10,6 +10,8 @@
 #include <stdint.h>
 #include <string.h>
 
+#include <vector>
+
 #include "core.h"  // (pdl::snapshot_checksum)
 #include "pendula/pendula.h"
 
@@ -184,6 +186,36 @@ void run(Input& in) {
         // and, on odd bytes, animated offsets: anything too
         float* o = pdl_Tree_GetView(t, PDL_VIEW_LOCAL_OFFSETS);
         if (o && n > 0 && (in.byte() & 1)) for (int k = 0; k < 3; ++k) o[3 * in.small(n) + k] = float(in.number());
+        // and, on some bytes, the inputs (and roots) of several trees (of any world) from one block,
+        // or their outputs into one: anything in the block, the offsets in bounds (the caller's part)
+        if ((in.byte() & 3) == 0) {
+          const int32_t count = int32_t(in.small(kTrees + 1));
+          pdl_TreeId ids[kTrees];
+          int32_t at[2 * kTrees], out_at[kTrees];
+          size_t floats = 0, outs = 0;
+          for (int32_t k = 0; k < count; ++k) {
+            ids[k] = trees[in.small(kTrees)];
+            const int32_t jn = pdl_Tree_JointCount(ids[k]);
+            at[2 * k] = int32_t(floats);
+            at[2 * k + 1] = 7 * k;
+            out_at[k] = int32_t(outs);
+            floats += 7 * size_t(jn > 0 ? jn : 0) + in.small(3);
+            outs += 10 * size_t(jn > 0 ? jn : 0);
+          }
+          std::vector<float> block(floats + 1, 0.f);  // zero (a zero rotation is the identity), and a few entries anything
+          for (int e = in.small(8); e > 0; --e) block[in.small(int(block.size()))] = float(in.number());
+          std::vector<double> roots(7 * size_t(count) + 1);
+          for (int32_t k = 0; k < count; ++k)
+            for (int c = 0; c < 7; ++c) roots[7 * size_t(k) + c] = (in.byte() & 3) ? (c == 6 ? 1.0 : 0.0) : in.number();
+          const pdl_WorldId w = worlds[in.small(kWorlds)];
+          const uint8_t what = in.byte() % 4;
+          if (what == 3) {
+            std::vector<float> out(outs + 1);
+            pdl_World_GetOutputs(w, ids, count, out_at, out.data());
+          } else {
+            pdl_World_SetInputs(w, ids, count, at, what == 1 ? nullptr : block.data(), what == 2 ? nullptr : roots.data());
+          }
+        }
         break;
       }
       case 9:

@@ -382,6 +382,60 @@ pdl_Status pdl_World_SetRootTransforms(pdl_WorldId world, const pdl_TreeId* tree
   return ok();
 }
 
+PDL_EXPORT(pdl_World_SetInputs)
+pdl_Status pdl_World_SetInputs(pdl_WorldId world, const pdl_TreeId* trees, int32_t count, const int32_t* at,
+                               const float* inputs, const double* roots) {
+  World* w = get_world(world);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (count < 0 || count > 1000000) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TREES, -1, -1, count, 0, 1000000);
+  if (count > 0 && (!trees || !at || (!inputs && !roots))) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_TREES, -1, -1, count);
+  // Every entry checked before any is set: all or nothing.
+  for (int32_t k = 0; k < count; ++k) {
+    const Tree* t = static_cast<const Tree*>(g_trees.find(trees[k]));
+    if (!t || t->world != world) return fail(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, k, -1, double(trees[k]));
+    if (at[2 * k] < 0 || at[2 * k + 1] < 0) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TREES, k, -1, double(at[2 * k] < 0 ? at[2 * k] : at[2 * k + 1]), 0, 2147483647.0);
+    const double* x = roots ? roots + at[2 * k + 1] : nullptr;
+    if (x) if (pdl_Status s = check_root_transform(x, x + 3, k)) return s;
+  }
+  for (int32_t k = 0; k < count; ++k) {
+    Tree* t = static_cast<Tree*>(g_trees.find(trees[k]));
+    const size_t n = size_t(t->count);
+    if (inputs) {
+      const float* in = inputs + at[2 * k];
+      memcpy(t->local_in, in, sizeof(float) * 4 * n);
+      memcpy(t->offset_in, in + 4 * n, sizeof(float) * 3 * n);
+    }
+    if (roots) {
+      const double* x = roots + at[2 * k + 1];
+      for (int c = 0; c < 3; ++c) t->root_position[c] = x[c];
+      t->root_rotation = to_rotation(x + 3);
+    }
+  }
+  return ok();
+}
+
+PDL_EXPORT(pdl_World_GetOutputs)
+pdl_Status pdl_World_GetOutputs(pdl_WorldId world, const pdl_TreeId* trees, int32_t count, const int32_t* at, float* outputs) {
+  World* w = get_world(world);
+  if (!w) return PDL_ERR_INVALID_HANDLE;
+  if (count < 0 || count > 1000000) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TREES, -1, -1, count, 0, 1000000);
+  if (count > 0 && (!trees || !at || !outputs)) return fail(PDL_ERR_INVALID_ARGUMENT, PDL_FIELD_TREES, -1, -1, count);
+  for (int32_t k = 0; k < count; ++k) {
+    const Tree* t = static_cast<const Tree*>(g_trees.find(trees[k]));
+    if (!t || t->world != world) return fail(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, k, -1, double(trees[k]));
+    if (at[k] < 0) return fail(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TREES, k, -1, double(at[k]), 0, 2147483647.0);
+  }
+  for (int32_t k = 0; k < count; ++k) {
+    const Tree* t = static_cast<const Tree*>(g_trees.find(trees[k]));
+    const size_t n = size_t(t->count);
+    float* out = outputs + at[k];
+    memcpy(out, t->local_out, sizeof(float) * 4 * n);
+    memcpy(out + 4 * n, t->tail_pos, sizeof(float) * 3 * n);
+    memcpy(out + 7 * n, t->joint_pos, sizeof(float) * 3 * n);
+  }
+  return ok();
+}
+
 PDL_EXPORT(pdl_Tree_SetInertialFrame)
 pdl_Status pdl_Tree_SetInertialFrame(pdl_TreeId id, const double* position, const double* rotation, int32_t teleport) {
   Tree* t = get_tree(id);

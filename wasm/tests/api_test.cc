@@ -264,6 +264,83 @@ TEST(Api, RootTransformsInOneCall) {
   for (int t = 0; t < 4; ++t) EXPECT_EQ(snapshot(a[t]), snapshot(b[t])) << "after the refused calls, tree " << t;
 }
 
+// pdl_World_SetInputs / GetOutputs (a pool worker's copies): a frame's animation, offsets and root
+// transforms of many trees from one block, at offsets that may leave gaps, and their outputs into
+// one block; the same steps as the views and setRootTransforms give, bit for bit; all or nothing.
+TEST(Api, InputsAndOutputsInOneCall) {
+  pendula::World each, batch, other;
+  const std::vector<pdl_JointDef> joints = dragged_rope(3, 0.7);
+  std::vector<pendula::Tree> a, b;
+  for (int t = 0; t < 3; ++t) { a.push_back(each.add_tree(joints.data(), 3)); b.push_back(batch.add_tree(joints.data(), 3)); }
+  pendula::Tree stranger = other.add_tree(joints.data(), 3);
+  std::vector<pdl_TreeId> ids;
+  for (const pendula::Tree& t : b) ids.push_back(t.id());
+  // Tree k's inputs at 30 k + 5 floats (gaps between), its root at 9 k + 2 doubles.
+  std::vector<int32_t> at = {5, 2, 35, 11, 65, 20}, out_at = {3, 40, 80};
+  std::vector<float> in(100, -7.f), outs(120, -7.f);
+  std::vector<double> roots(30, -7.0);
+  for (int f = 0; f < 60; ++f) {
+    for (int t = 0; t < 3; ++t) {
+      const double ang = 0.4 * std::sin(0.2 * f + t), pos[3] = {0.3 * std::sin(0.3 * f + t), 0.1 * t, 0}, rot[4] = {0, std::sin(ang / 2), 0, std::cos(ang / 2)};
+      ASSERT_EQ(a[t].set_root_transform(pos, rot), PDL_OK);
+      std::memcpy(&roots[size_t(at[2 * t + 1])], pos, sizeof pos);
+      std::memcpy(&roots[size_t(at[2 * t + 1]) + 3], rot, sizeof rot);
+      const float q[4] = {0.f, 0.f, float(std::sin(0.1 * std::sin(0.25 * f))), float(std::cos(0.1 * std::sin(0.25 * f)))};
+      float* local = pdl_Tree_GetView(a[t].id(), PDL_VIEW_LOCAL_ROTATIONS);
+      float* offsets = pdl_Tree_GetView(a[t].id(), PDL_VIEW_LOCAL_OFFSETS);
+      std::memcpy(local + 4, q, sizeof q);
+      offsets[4] = joints[1].offset[1] + 0.01f * float(std::sin(0.5 * f));  // joint 1's anchor bobbing
+      std::memcpy(&in[size_t(at[2 * t])], local, sizeof(float) * 12);
+      std::memcpy(&in[size_t(at[2 * t]) + 12], offsets, sizeof(float) * 9);
+    }
+    if (f % 2) {
+      ASSERT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 3, at.data(), in.data(), roots.data()), PDL_OK);
+    } else {  // (in two calls: the animation, then the roots)
+      ASSERT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 3, at.data(), in.data(), nullptr), PDL_OK);
+      ASSERT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 3, at.data(), nullptr, roots.data()), PDL_OK);
+    }
+    each.step(1.0 / 60);
+    batch.step(1.0 / 60);
+    ASSERT_EQ(pdl_World_GetOutputs(batch.id(), ids.data(), 3, out_at.data(), outs.data()), PDL_OK);
+    for (int t = 0; t < 3; ++t) {
+      ASSERT_EQ(snapshot(a[t]), snapshot(b[t])) << "frame " << f << ", tree " << t;
+      const float* o = &outs[size_t(out_at[t])];
+      EXPECT_EQ(std::vector<float>(o, o + 12), std::vector<float>(b[t].output_rotations().data, b[t].output_rotations().data + 12));
+      EXPECT_EQ(std::vector<float>(o + 12, o + 21), std::vector<float>(b[t].tail_positions().data, b[t].tail_positions().data + 9));
+      EXPECT_EQ(std::vector<float>(o + 21, o + 30), std::vector<float>(b[t].joint_positions().data, b[t].joint_positions().data + 9));
+    }
+  }
+  EXPECT_EQ(outs[0], -7.f);  // the gaps are left as they were
+  EXPECT_EQ(outs[39], -7.f);
+  EXPECT_GT(std::fabs(b[2].errors().data[2]), 1e-3f);  // the roots' motion made the ropes swing
+
+  // All or nothing: entry 1's root rotation is not a unit quaternion: no tree's inputs are set.
+  std::vector<float> other_in = in;
+  for (float& v : other_in) v += 0.5f;
+  std::vector<double> bad = roots;
+  bad[size_t(at[3]) + 3] = bad[size_t(at[3]) + 4] = bad[size_t(at[3]) + 5] = 0.0;
+  bad[size_t(at[3]) + 6] = 2.0;
+  EXPECT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 3, at.data(), other_in.data(), bad.data()), PDL_ERR_OUT_OF_RANGE);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_ROOT_ROTATION, 1, 2.0);
+  std::vector<pdl_TreeId> mixed = ids;
+  mixed[2] = stranger.id();
+  EXPECT_EQ(pdl_World_SetInputs(batch.id(), mixed.data(), 3, at.data(), other_in.data(), roots.data()), PDL_ERR_INVALID_HANDLE);
+  expect_error(PDL_ERR_INVALID_HANDLE, PDL_FIELD_TREE, 2, double(stranger.id()));
+  std::vector<int32_t> negative = at;
+  negative[2] = -1;
+  EXPECT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 3, negative.data(), other_in.data(), roots.data()), PDL_ERR_OUT_OF_RANGE);
+  expect_error(PDL_ERR_OUT_OF_RANGE, PDL_FIELD_TREES, 1, -1.0);
+  EXPECT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), -1, at.data(), in.data(), roots.data()), PDL_ERR_OUT_OF_RANGE);
+  EXPECT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 3, nullptr, in.data(), roots.data()), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(pdl_World_GetOutputs(batch.id(), mixed.data(), 3, out_at.data(), outs.data()), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_World_GetOutputs(0, ids.data(), 3, out_at.data(), outs.data()), PDL_ERR_INVALID_HANDLE);
+  EXPECT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 3, at.data(), nullptr, nullptr), PDL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(pdl_World_SetInputs(batch.id(), ids.data(), 0, nullptr, nullptr, nullptr), PDL_OK);
+  each.step(1.0 / 60);
+  batch.step(1.0 / 60);
+  for (int t = 0; t < 3; ++t) EXPECT_EQ(snapshot(a[t]), snapshot(b[t])) << "after the refused calls, tree " << t;
+}
+
 TEST(Api, StaleHandles) {
   pendula::World world;
   const pdl_JointDef j = pdltest::pendulum(0.5, 0.3);

@@ -110,6 +110,8 @@ export interface Exports {
   pdl_Tree_JointCount(tree: number): number;
   pdl_Tree_SetRootTransform(tree: number, position: Ptr, rotation: Ptr): Status;
   pdl_World_SetRootTransforms(world: number, trees: Ptr, count: number, transforms: Ptr): Status;
+  pdl_World_SetInputs(world: number, trees: Ptr, count: number, at: Ptr, inputs: Ptr, roots: Ptr): Status;
+  pdl_World_GetOutputs(world: number, trees: Ptr, count: number, at: Ptr, outputs: Ptr): Status;
   pdl_Tree_SetInertialFrame(tree: number, position: Ptr, rotation: Ptr, teleport: number): Status;
   pdl_Tree_Perturb(tree: number, joint: number, displacement: Ptr, duration: number): Status;
   pdl_Tree_PerturbTwist(tree: number, joint: number, angle: number, duration: number): Status;

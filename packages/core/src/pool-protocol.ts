@@ -1,36 +1,31 @@
 // What the pool (pool.ts, the page's or the main thread's side) and its workers (pool-worker.ts)
-// say to each other, and where a tree's inputs and outputs sit in its buffer.
+// say to each other, and where the trees' inputs and outputs sit.
 import type { JointParams, PerturbOptions, TreeDef, Vec3, Quat, WorldOptions } from './types.js';
 
 /**
- * A tree's buffer, bytes: its root transform (7 doubles: position, rotation; 64 bytes with
- * padding), then its inputs as floats, which the page writes: animated local rotations (4 per
- * joint) and offsets (3); then its outputs, which the worker writes after each step: output
- * rotations (4), tail positions (3) and joint positions (3). Each array starts 16-byte aligned,
- * as the core lays out the same arrays in a tree's block (tree.cc's carve: local_in, offset_in,
- * local_out, tail_pos, joint_pos, one after the other), so that a worker copies a tree's inputs in
- * and its outputs out in one block each.
+ * A worker's trees live in chunks: three buffers each, for the root transforms (7 doubles per
+ * tree slot), the inputs (7 floats per joint: a tree's animated local rotations, 4 per joint, then
+ * its offsets, 3) and the outputs (10 floats per joint: output rotations 4, tail positions 3,
+ * joint positions 3), trees one after the other. A worker copies a chunk's inputs into its core in
+ * one block and its outputs out in one (pdl_World_SetInputs, pdl_World_GetOutputs), not tree by
+ * tree. A tree keeps its place in its chunk (its views stay valid); a removed tree's place goes to
+ * the next tree of the same size.
  */
-const pad = (bytes: number): number => (bytes + 15) & ~15;
-export interface TreeLayout {
-  joints: number;
-  inputs: number;       // byte offset of the inputs (local rotations, then offsets)
-  inputBytes: number;   // their length, padding between them included
-  outputs: number;      // byte offset of the outputs (rotations, tail positions, joint positions)
-  outputBytes: number;
-  bytes: number;        // the whole buffer
-}
-export function treeLayout(joints: number): TreeLayout {
-  const n = joints;
-  const inputs = 64, inputBytes = 16 * n + 12 * n;
-  const outputs = pad(inputs + inputBytes), outputBytes = 16 * n + pad(12 * n) + 12 * n;
-  return { joints: n, inputs, inputBytes, outputs, outputBytes, bytes: pad(outputs + outputBytes) };
-}
-export function treeBytes(joints: number): number {
-  return treeLayout(joints).bytes;
+export const CHUNK_JOINTS = 4096;  // joints a chunk holds (a larger tree gets a chunk of its own size)
+export const CHUNK_TREES = 512;    // trees a chunk holds
+
+export interface ChunkShape { joints: number; trees: number }
+export interface ChunkBuffers { roots: ArrayBufferLike; inputs: ArrayBufferLike; outputs: ArrayBufferLike }
+
+export function chunkBuffers(shape: ChunkShape, shared: boolean): ChunkBuffers {
+  const make = (bytes: number) => (shared ? new SharedArrayBuffer(bytes) : new ArrayBuffer(bytes));
+  return { roots: make(56 * shape.trees), inputs: make(28 * shape.joints), outputs: make(40 * shape.joints) };
 }
 
-/** The views of a tree's buffer (the same on both sides). */
+/** Where a tree sits in its chunk: its root slot and its first joint. */
+export interface Place { chunk: number; root: number; joint: number }
+
+/** A tree's views of its chunk's buffers (the same on both sides). */
 export interface TreeViews {
   root: Float64Array;
   localRotations: Float32Array;
@@ -39,21 +34,45 @@ export interface TreeViews {
   tailPositions: Float32Array;
   jointPositions: Float32Array;
 }
-export function treeViews(buffer: ArrayBufferLike, joints: number, byteOffset = 0): TreeViews {
-  const n = joints, l = treeLayout(n), at = byteOffset;
+export function treeViews(b: ChunkBuffers, place: Place, joints: number): TreeViews {
+  const n = joints, i = 7 * place.joint, o = 10 * place.joint;
   return {
-    root: new Float64Array(buffer, at, 7),
-    localRotations: new Float32Array(buffer, at + l.inputs, 4 * n),
-    localOffsets: new Float32Array(buffer, at + l.inputs + 16 * n, 3 * n),
-    outputRotations: new Float32Array(buffer, at + l.outputs, 4 * n),
-    tailPositions: new Float32Array(buffer, at + l.outputs + 16 * n, 3 * n),
-    jointPositions: new Float32Array(buffer, at + l.outputs + 16 * n + pad(12 * n), 3 * n),
+    root: new Float64Array(b.roots, 56 * place.root, 7),
+    localRotations: new Float32Array(b.inputs, 4 * i, 4 * n),
+    localOffsets: new Float32Array(b.inputs, 4 * (i + 4 * n), 3 * n),
+    outputRotations: new Float32Array(b.outputs, 4 * o, 4 * n),
+    tailPositions: new Float32Array(b.outputs, 4 * (o + 4 * n), 3 * n),
+    jointPositions: new Float32Array(b.outputs, 4 * (o + 7 * n), 3 * n),
   };
 }
 
-/** What the page asks a worker to do to a tree before its next step. */
+/**
+ * Copy mode: a worker's chunks travel in one buffer, chunk after chunk: its used inputs (28 bytes
+ * per joint up to the last tree's end) and roots (56 per tree slot up to the last), then, after
+ * every chunk's, their outputs (40 bytes per joint).
+ */
+export interface Used { joints: number; trees: number }
+const pad8 = (bytes: number): number => (bytes + 7) & ~7;
+export function ioLayout(used: readonly Used[]): { inputs: number[]; roots: number[]; outputs: number[]; bytes: number } {
+  const inputs: number[] = [], roots: number[] = [], outputs: number[] = [];
+  let at = 0;
+  for (const u of used) {
+    inputs.push(at);
+    at = pad8(at + 28 * u.joints);
+    roots.push(at);
+    at += 56 * u.trees;
+  }
+  for (const u of used) {
+    outputs.push(at);
+    at += 40 * u.joints;
+  }
+  return { inputs, roots, outputs, bytes: at };
+}
+
+/** What the page asks a worker to do before its next step. */
 export type Command =
-  | { op: 'add'; id: number; def: TreeDef; buffer: SharedArrayBuffer | null }
+  | { op: 'chunk'; index: number; shape: ChunkShape; buffers: ChunkBuffers | null }
+  | { op: 'add'; id: number; def: TreeDef; place: Place }
   | { op: 'remove'; id: number }
   | { op: 'perturb'; id: number; joint: number; displacement: Vec3; options: PerturbOptions | undefined }
   | { op: 'teleport'; id: number; position: Vec3; rotation: Quat }
@@ -63,11 +82,7 @@ export type Command =
 /** Page to worker. */
 export type Request =
   | { type: 'init'; module: WebAssembly.Module; world: WorldOptions; debug: boolean }
-  /**
-   * The commands, then a step of dt (none when dt is 0). `io` (copy mode only): every tree's
-   * buffer, one after the other in the worker's order, inputs filled; it comes back with the
-   * outputs.
-   */
+  /** The commands, then a step of dt (none when dt is 0). `io`: copy mode only (ioLayout). */
   | { type: 'step'; dt: number; commands: Command[]; io: ArrayBuffer | null };
 
 /** A PendulaError as it crosses to the page. */

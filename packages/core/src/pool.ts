@@ -19,7 +19,7 @@
  */
 import { invalidArgument, PendulaError, type PendulaErrorCode } from './errors.js';
 import type { Pendula } from './pendula.js';
-import { treeBytes, treeLayout, treeViews, type Command, type Reply, type Request, type TreeViews } from './pool-protocol.js';
+import { CHUNK_JOINTS, CHUNK_TREES, chunkBuffers, ioLayout, treeViews, type ChunkBuffers, type ChunkShape, type Command, type Place, type Reply, type Request, type TreeViews, type Used } from './pool-protocol.js';
 import type { JointParams, PerturbOptions, Quat, TreeDef, Vec3, WorldOptions } from './types.js';
 import { checkJointIndex, checkOptions, checkVector } from './validate.js';
 import type { Tree, World } from './world.js';
@@ -90,14 +90,44 @@ function list(v: Vec3 | Quat, n: number): number[] {
   return out;
 }
 
-/** One worker: its world's trees (in its order), its queue of commands, its step under way. */
+/** A chunk of a worker's trees (pool-protocol.ts): its buffers, how far they are used, its holes. */
+class Chunk {
+  readonly used: Used = { joints: 0, trees: 0 };
+  readonly free = new Map<number, Place[]>();  // the places of removed trees, by joint count
+  constructor(readonly shape: ChunkShape, readonly buffers: ChunkBuffers) {}
+}
+
+/** One worker: its trees, their chunks, its queue of commands, its step under way. */
 class Lane {
   worker: WorkerLike | null = null;
   trees: PooledTree[] = [];
   joints = 0;
+  chunks: Chunk[] = [];
   commands: Command[] = [];
-  io: ArrayBuffer | null = null;  // copy mode: every tree's buffer, one after the other
+  io: ArrayBuffer | null = null;  // copy mode: every chunk's used part (ioLayout)
   resolve: ((reply: Reply) => void) | null = null;
+
+  /** A place for a tree of n joints: a removed tree's of the same size, else the end of the last chunk, else a new chunk. */
+  place(n: number, shared: boolean): Place {
+    for (let c = 0; c < this.chunks.length; c++) {
+      const reuse = this.chunks[c]!.free.get(n);
+      if (reuse?.length) return reuse.pop()!;
+    }
+    let c = this.chunks.length - 1;
+    const last = this.chunks[c];
+    if (!last || last.used.joints + n > last.shape.joints || last.used.trees >= last.shape.trees) {
+      const shape = { joints: Math.max(CHUNK_JOINTS, n), trees: CHUNK_TREES };
+      const chunk = new Chunk(shape, chunkBuffers(shape, shared));
+      this.chunks.push(chunk);
+      c = this.chunks.length - 1;
+      this.commands.push({ op: 'chunk', index: c, shape, buffers: shared ? chunk.buffers : null });
+    }
+    const chunk = this.chunks[c]!;
+    const place = { chunk: c, root: chunk.used.trees, joint: chunk.used.joints };
+    chunk.used.trees += 1;
+    chunk.used.joints += n;
+    return place;
+  }
 }
 
 /**
@@ -229,8 +259,8 @@ export class WorldPool {
     let lane = this.lanes[0]!;
     for (const l of this.lanes) if (l.joints < lane.joints) lane = l;
     const joints = made.jointCount;
-    const buffer = this.shared ? new SharedArrayBuffer(treeBytes(joints)) : new ArrayBuffer(treeBytes(joints));
-    const views = treeViews(buffer, joints);
+    const place = lane.place(joints, this.shared);
+    const views = treeViews(lane.chunks[place.chunk]!.buffers, place, joints);
     put(views.root, 0, def.rootPosition ?? [0, 0, 0], 3);
     put(views.root, 3, def.rootRotation ?? [0, 0, 0, 1], 4);
     views.localRotations.set(made.localRotations);
@@ -240,17 +270,17 @@ export class WorldPool {
     views.jointPositions.set(made.jointPositions);
     made.dispose();
     const id = this.nextId++;
-    const tree = new PooledTree(this, lane, this.lanes.indexOf(lane), id, joints, views);
-    lane.trees.push(tree);
-    lane.joints += joints;
-    lane.io = null;  // (copy mode: sized again at the next step)
     let copy: TreeDef;
     try {
       copy = structuredClone(def);
-    } catch (e) {
+    } catch {
+      lane.chunks[place.chunk]!.free.set(joints, [...(lane.chunks[place.chunk]!.free.get(joints) ?? []), place]);
       throw invalidArgument('tree', 'plain data (numbers, arrays and objects of them)', def);
     }
-    lane.commands.push({ op: 'add', id, def: copy, buffer: this.shared ? buffer as SharedArrayBuffer : null });
+    const tree = new PooledTree(this, lane, this.lanes.indexOf(lane), id, joints, views, place);
+    lane.trees.push(tree);
+    lane.joints += joints;
+    lane.commands.push({ op: 'add', id, def: copy, place });
     return tree;
   }
 
@@ -281,10 +311,13 @@ export class WorldPool {
   }
 
   /** @internal */
-  removed(tree: PooledTree, lane: Lane, id: number): void {
+  removed(tree: PooledTree, lane: Lane, id: number, place: Place): void {
     lane.trees.splice(lane.trees.indexOf(tree), 1);
     lane.joints -= tree.jointCount;
-    lane.io = null;
+    const free = lane.chunks[place.chunk]!.free;
+    const same = free.get(tree.jointCount);
+    if (same) same.push(place);
+    else free.set(tree.jointCount, [place]);
     lane.commands.push({ op: 'remove', id });
   }
 
@@ -313,20 +346,19 @@ export class WorldPool {
     const commands = lane.commands;
     lane.commands = [];
     if (commands.length === 0 && lane.trees.length === 0) return Promise.resolve();
+    // (A removed tree's place in its chunk is still copied, unread: holes cost their bytes only.)
     let io: ArrayBuffer | null = null;
-    if (!this.shared) {
-      // Copy mode: the inputs of every tree into the lane's buffer, which goes and comes back.
-      let bytes = 0;
-      for (const t of lane.trees) bytes += treeBytes(t.jointCount);
-      io = lane.io && lane.io.byteLength === bytes ? lane.io : new ArrayBuffer(bytes);
+    const layout = this.shared ? null : ioLayout(lane.chunks.map((c) => c.used));
+    if (layout) {
+      // Copy mode: the used part of every chunk's inputs and roots into the lane's buffer, which
+      // goes and comes back with the outputs.
+      io = lane.io && lane.io.byteLength === layout.bytes ? lane.io : new ArrayBuffer(layout.bytes);
       lane.io = null;  // (transferred: detached here until it comes back)
-      const bytesView = new Uint8Array(io);
-      let at = 0;
-      for (const t of lane.trees) {
-        const size = treeBytes(t.jointCount);
-        bytesView.set(t.bytes, at);
-        at += size;
-      }
+      const bytes = new Uint8Array(io);
+      lane.chunks.forEach((c, k) => {
+        bytes.set(new Uint8Array(c.buffers.inputs, 0, 28 * c.used.joints), layout.inputs[k]);
+        bytes.set(new Uint8Array(c.buffers.roots, 0, 56 * c.used.trees), layout.roots[k]);
+      });
     }
     const done = new Promise<Reply>((resolve) => { lane.resolve = resolve; });
     lane.worker!.post({ type: 'step', dt, commands, io }, io ? [io] : []);
@@ -335,15 +367,11 @@ export class WorldPool {
         const e = reply.error;
         throw poolError(e.code as PendulaErrorCode, e.message, e.field, e.value);
       }
-      if (reply.type === 'stepped' && reply.io) {
+      if (reply.type === 'stepped' && reply.io && layout) {
         lane.io = reply.io;
-        const bytesView = new Uint8Array(reply.io);
-        let at = 0;
-        for (const t of lane.trees) {
-          const size = treeBytes(t.jointCount);
-          t.receive(bytesView, at);
-          at += size;
-        }
+        lane.chunks.forEach((c, k) => {
+          new Uint8Array(c.buffers.outputs, 0, 40 * c.used.joints).set(new Uint8Array(reply.io!, layout.outputs[k], 40 * c.used.joints));
+        });
       }
     });
   }
@@ -396,15 +424,14 @@ export class PooledTree {
   readonly tailPositions: Float32Array;
   /** Out: world positions of the anchors, 3 per joint (as `tree.jointPositions`). */
   readonly jointPositions: Float32Array;
-  /** @internal This tree's buffer as bytes (copy mode). */
-  readonly bytes: Uint8Array;
   private readonly root: Float64Array;
   private readonly lane: Lane;
   private readonly id: number;
+  private readonly place: Place;
   private dead = false;
 
   /** @internal Use `pool.addTree()`. */
-  constructor(pool: WorldPool, lane: Lane, worker: number, id: number, jointCount: number, views: TreeViews) {
+  constructor(pool: WorldPool, lane: Lane, worker: number, id: number, jointCount: number, views: TreeViews, place: Place) {
     this.pool = pool;
     this.lane = lane;
     this.worker = worker;
@@ -416,7 +443,7 @@ export class PooledTree {
     this.outputRotations = views.outputRotations;
     this.tailPositions = views.tailPositions;
     this.jointPositions = views.jointPositions;
-    this.bytes = new Uint8Array(views.root.buffer, 0, views.root.buffer.byteLength);
+    this.place = place;
   }
 
   /** True after `dispose()` (of the tree or of its pool). */
@@ -425,13 +452,6 @@ export class PooledTree {
   private alive(): void {
     if (this.dead) throw poolError('DISPOSED', 'this tree was disposed');
     this.pool.alive();
-  }
-
-  /** @internal Copy mode: this tree's outputs from the buffer that came back. */
-  receive(from: Uint8Array, at: number): void {
-    if (this.dead) return;
-    const l = treeLayout(this.jointCount);  // (the root and the inputs are the page's own)
-    this.bytes.set(from.subarray(at + l.outputs, at + l.outputs + l.outputBytes), l.outputs);
   }
 
   /** @internal The pool was disposed. */
@@ -494,12 +514,16 @@ export class PooledTree {
     this.lane.commands.push({ op: 'params', id: this.id, joint, params: structuredClone(params) });
   }
 
-  /** Removes the tree from its worker's world at the next step; its views keep their last values. */
+  /**
+   * Removes the tree from its worker's world at the next step. As a `Tree`'s, its views are then
+   * another's to be: the next tree of the same size added to that worker takes its place in the
+   * buffers. Drop them with the tree.
+   */
   dispose(): void {
     if (this.dead) return;
     this.pool.idle('dispose a tree');
     this.dead = true;
-    this.pool.removed(this, this.lane, this.id);
+    this.pool.removed(this, this.lane, this.id, this.place);
   }
 }
 

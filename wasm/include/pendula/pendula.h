@@ -21,8 +21,8 @@ extern "C" {
 #endif
 
 /* Bumped whenever a struct layout, an enum value or a signature below changes, or the snapshot's
- * layout (16: a tree's spread-push moves). The TypeScript loader refuses a module whose version it
- * does not know. */
+ * layout (16: a tree's spread-push moves, and pdl_World_SetInputs / GetOutputs). The TypeScript
+ * loader refuses a module whose version it does not know. */
 #define PDL_ABI_VERSION 16
 
 typedef uint32_t pdl_WorldId;
@@ -407,6 +407,17 @@ pdl_Status pdl_Tree_SetRootTransform(pdl_TreeId tree, const double* position, co
  * would refuse, sets none; the error's joint is the entry's index. count 0 sets nothing; count
  * must be in [0, 1e6] (field trees). */
 pdl_Status pdl_World_SetRootTransforms(pdl_WorldId world, const pdl_TreeId* trees, int32_t count, const double* transforms);
+/* A frame's inputs of count trees of world from one block (a worker of a pool copies its trees'
+ * buffers in at once): tree k's animated local rotations (4n floats) then offsets (3n) at
+ * inputs + at[2k], its root transform (7 doubles, as pdl_World_SetRootTransforms takes them) at
+ * roots + at[2k + 1]; either array may be null (that part is not set, not both). The same checks as
+ * pdl_World_SetRootTransforms (all or nothing; a negative offset: field trees); the rotations and
+ * offsets are taken as their views' are. */
+pdl_Status pdl_World_SetInputs(pdl_WorldId world, const pdl_TreeId* trees, int32_t count, const int32_t* at,
+                               const float* inputs, const double* roots);
+/* The outputs of count trees of world into one block: tree k's output rotations (4n floats), tail
+ * positions (3n) and joint positions (3n) at outputs + at[k]. All or nothing, as above. */
+pdl_Status pdl_World_GetOutputs(pdl_WorldId world, const pdl_TreeId* trees, int32_t count, const int32_t* at, float* outputs);
 /* The inertial frame of this frame (world; default: the world itself, the origin and identity):
  * inertia holds each mass point still in this frame instead of in the world, so its motion drags
  * nothing (a VRM spring's `center`). Its motion is spread over the step's substeps as the root's
