@@ -148,7 +148,11 @@ describe.each([true, false])('WorldPool, shared %s', (shared) => {
     await expect(createWorldPool(pendula, { world: { maxStep: -1 } })).rejects.toMatchObject({ field: 'maxStep' });
     await expect(createWorldPool(pendula, { threads: 2 } as never)).rejects.toMatchObject({ field: 'options.threads' });
     const tree = pool.addTree(rope(2));
+    // Disposed during a step: the step's promise rejects, naming it; the pool is dead after.
+    const stepping = pool.step(1 / 60);
     pool.dispose();
+    await expect(stepping).rejects.toMatchObject({ code: 'DISPOSED' });
+    expect(pool.stepping).toBe(false);
     expect(pool.disposed).toBe(true);
     expect(tree.disposed).toBe(true);
     expect(thrown(() => pool.step(1 / 60)).code).toBe('DISPOSED');
