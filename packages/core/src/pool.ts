@@ -21,7 +21,7 @@ import { invalidArgument, PendulaError, type PendulaErrorCode } from './errors.j
 import type { Pendula } from './pendula.js';
 import { CHUNK_JOINTS, CHUNK_TREES, chunkBuffers, ioLayout, treeViews, type ChunkBuffers, type ChunkShape, type Command, type Place, type Reply, type Request, type TreeViews, type Used } from './pool-protocol.js';
 import type { JointParams, PerturbOptions, Quat, TreeDef, Vec3, WorldOptions } from './types.js';
-import { checkJointIndex, checkOptions, checkVector } from './validate.js';
+import { checkJointIndex, checkOptions } from './validate.js';
 import type { Tree, World } from './world.js';
 
 /** Options of {@link createWorldPool}. */
