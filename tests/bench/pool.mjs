@@ -5,10 +5,13 @@
 // its workers. A benchmark, not a test: nothing here asserts a time.
 //
 //   npm run build && node tests/bench/pool.mjs [--trees N] [--joints J] [--seconds S] [--quick]
+//   npm run build && node tests/bench/pool.mjs --scene crowd-1000x100 [--seconds S]
 //
 // The crowd: N ropes of J joints (default 1,000 x 20: 20,000 joints, about 18 ms a frame on one core of this machine), inertia 1 and zeta 0.3,
 // each root bobbing at its own phase, so every joint reacts every frame (the pool's worst case:
-// no tree sleeps). The last stdout line is the JSON result.
+// no tree sleeps). --scene NAME replays a benchmark scene of trees instead (tests/bench/scenes.mjs,
+// tests/bench/wasm.mjs's replay: its clips, roots and hits), on one World and on the pools, and
+// checks that they end with the same outputs (hash). The last stdout line is the JSON result.
 import { performance } from 'node:perf_hooks';
 import { availableParallelism } from 'node:os';
 import { loadPendula } from '../../packages/core/dist/index.js';
@@ -65,7 +68,42 @@ async function poolEngine(workers, shared) {
   };
 }
 
-const engines = [worldEngine(), await poolEngine(1, true), await poolEngine(2, true), await poolEngine(4, true), await poolEngine(2, false)];
+const SCENE = (() => { const i = argv.indexOf('--scene'); return i >= 0 ? argv[i + 1] : null; })();
+
+/** A scene's replay (wasm.mjs) on a pool: its `pendula.createWorld()` is the pool. */
+async function sceneEngine(workers, shared) {
+  const { buildScene } = await import('./scenes.mjs');
+  const { createReplay } = await import('./wasm.mjs');
+  const scene = buildScene(SCENE);
+  if (scene.cloths.length || scene.colliders?.length) throw new Error(`--scene ${SCENE}: a pool has no cloths or colliders`);
+  if (workers === 0) {
+    const replay = createReplay(pendula, scene, { batchRoots: true });
+    let f = 0;
+    return { name: 'World, this thread', async frame() { replay.frame(f++); }, dispose() { replay.dispose(); }, check: () => replay.hash() };
+  }
+  const pool = await createWorldPool(pendula, { workers, shared, world: scene.world ?? {} });
+  let pending = null;
+  const facade = {
+    createWorld: () => ({
+      addTree: (def) => pool.addTree(def),
+      setRootTransforms: (trees, t) => pool.setRootTransforms(trees, t),
+      step: (dt) => { pending = pool.step(dt); },
+      dispose: () => pool.dispose(),
+    }),
+  };
+  const replay = createReplay(facade, scene, { batchRoots: true });
+  let f = 0;
+  return {
+    name: `pool, ${workers} worker${workers > 1 ? 's' : ''}${shared ? '' : ', copying'}`,
+    async frame() { replay.frame(f++); await pending; },
+    dispose() { replay.dispose(); },
+    check: () => replay.hash(),
+  };
+}
+
+const engines = SCENE
+  ? [await sceneEngine(0, true), await sceneEngine(1, true), await sceneEngine(2, true), await sceneEngine(4, true), await sceneEngine(2, false)]
+  : [worldEngine(), await poolEngine(1, true), await poolEngine(2, true), await poolEngine(4, true), await poolEngine(2, false)];
 const times = engines.map(() => []);
 for (const e of engines) for (let i = 0; i < 30; i++) await e.frame();  // warm-up
 const until = performance.now() + 1000 * SECONDS * engines.length;
@@ -78,7 +116,7 @@ while (performance.now() < until) {
 }
 // Every engine stepped the same frames: the last tree's tip is the same (the workers run the same core).
 const tips = engines.map((e) => e.check());
-console.log(`${TREES} ropes of ${JOINTS} joints (${TREES * JOINTS} joints, inertia 1, roots bobbing: every joint reacts), ` +
+console.log(`${SCENE ? `scene ${SCENE}` : `${TREES} ropes of ${JOINTS} joints (${TREES * JOINTS} joints, inertia 1, roots bobbing: every joint reacts)`}, ` +
   `${availableParallelism()} cores; per frame, median (p95) of ${times[0].length} batches of ${BATCH}:`);
 const result = {};
 const base = medianP95(times[0]).median;
@@ -87,6 +125,6 @@ for (let k = 0; k < engines.length; k++) {
   result[engines[k].name] = median;
   console.log(`  ${engines[k].name.padEnd(26)} ${median.toFixed(2)} ms (p95 ${p95.toFixed(2)})  speed-up ${(base / median).toFixed(2)}x`);
 }
-console.log(`  tips the same in every engine: ${tips.every((t) => t === tips[0])}`);
+console.log(`  ${SCENE ? 'outputs (hash)' : 'tips'} the same in every engine: ${tips.every((t) => t === tips[0])}`);
 for (const e of engines) e.dispose();
-console.log(JSON.stringify({ trees: TREES, joints: JOINTS, ms: result }));
+console.log(JSON.stringify(SCENE ? { scene: SCENE, ms: result } : { trees: TREES, joints: JOINTS, ms: result }));
