@@ -135,9 +135,9 @@ if (SCALING.length) {
 }
 
 /** A section that is a script of its own printing lines, then its JSON result (null if it failed). */
-function section(title, script) {
-  console.log(`\n${title} (tests/bench/${script}):`);
-  const r = spawnSync(process.execPath, [`${here}${script}`, '--seconds', String(2 * SECONDS)], { cwd: root, encoding: 'utf8', maxBuffer: 1 << 26 });
+function section(title, script, args = []) {
+  console.log(`\n${title} (tests/bench/${[script, ...args].join(' ')}):`);
+  const r = spawnSync(process.execPath, [`${here}${script}`, ...args, '--seconds', String(2 * SECONDS)], { cwd: root, encoding: 'utf8', maxBuffer: 1 << 26 });
   const lines = (r.stdout ?? '').trim().split('\n');
   if (r.status !== 0) {
     console.error(`  ${script}: failed (exit ${r.status})\n${(r.stderr ?? '').trim().split('\n').slice(-5).join('\n')}`);
@@ -153,6 +153,7 @@ const vrm = !only || only.includes('vrm') ? section('VRM', 'vrm.mjs') : null;
 
 // 5. The pool: a reacting crowd on this thread against worker_threads.
 const pool = !only || only.includes('pool') ? section('WorldPool', 'pool.mjs') : null;
+const poolCrowd = !only || only.includes('pool') ? section('WorldPool, the crowd', 'pool.mjs', ['--scene', 'crowd-1000x100']) : null;
 
 // 6. results.json, the chart.
 const cpu = os.cpus();
@@ -183,6 +184,7 @@ if (adapter) {
 }
 if (vrm) scenes['vrm-godette'] = { single: vrm.single, crowd: vrm.crowd, rates: vrm.rates };
 if (pool) scenes[`pool-${pool.trees}x${pool.joints}`] = { joints: pool.trees * pool.joints, frame_ms: pool.ms };
+if (poolCrowd) scenes['pool-crowd-1000x100'] = { frame_ms: poolCrowd.ms };
 const results = { machine, date: new Date().toISOString(), command: `node tests/bench/run.mjs ${argv.join(' ')}`.trim(), seconds_per_cell: SECONDS, repeat: REPEAT, scenes };
 writeFileSync(`${here}results.json`, `${JSON.stringify(results, null, 2)}\n`);
 console.log(`\nwrote tests/bench/results.json (${machine})`);
