@@ -608,15 +608,15 @@ __attribute__((noinline)) float step_twist(Tree* t, int32_t i, float h, bool adv
   return tw;
 }
 
+// swing_error out of line, for share_turn (swing_error is always inlined: five copies cost the
+// module 4 KB).
+__attribute__((noinline)) void swing_error_of(V3 d, float* a, float* b) { swing_error(d, a, b); }
+
 // A share of a spread push, as a drift: its turn of a bar over the step (*ca, *cb), read at the
 // middle of the step (forward_pass). start: the mass's offset from its anchor at the step's start,
 // dg: after the share (both in G); (a, b): the error at the start, (ma, mb): where the bar's own
 // swing puts it halfway; f0: the pre-pose's target frame (F, in 'parent' space). (Out of line:
 // rare.)
-// swing_error out of line, for share_turn (swing_error is always inlined: five copies cost the
-// module 4 KB).
-__attribute__((noinline)) void swing_error_of(V3 d, float* a, float* b) { swing_error(d, a, b); }
-
 __attribute__((noinline)) void share_turn(Q4 f, Q4 f0, bool parent_space, const float* axes, float len, V3 start, V3 dg,
                                           float a, float b, float ma, float mb, float* ca, float* cb) {
   auto from_g0 = [&](V3 v) { return parent_space ? to_g(f, axes, qrot(f0, from_g(axes, v))) : v; };
@@ -723,6 +723,8 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
           float dva = 0.f, dvb = 0.f;
           clamp_swing(prm.max_angle, ea, eb, &dva, &dvb);
         };
+        // The pre-pose's target frame (F turns with the parent's deviation in 'parent' space).
+        auto pre_frame = [&]() { return parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, q) : f; };
         const bool dragged = spread && coupled && !pull_drift && (prm.holds || dot(move_w, move_w) > 1e-6f * len * len);
         if (dragged || (pull_drift && coupled)) mid_swing(&ma, &mb);
         if (dragged) {
@@ -733,9 +735,8 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
           // the anchor's move, half swing). Second order in h. Inertia's lag is kept. All in G.
           // (An anchor that moved under a thousandth of the bar is held as below: the two differ
           // by under a thousandth of the swing over the step.)
-          // The held bar from the pre-pose's anchor, len long, from the pre-pose's G to this one's
-          // (F turns with the parent's deviation in 'parent' space).
-          const Q4 f0 = parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, q) : f;
+          // The held bar from the pre-pose's anchor, len long, from the pre-pose's G to this one's.
+          const Q4 f0 = pre_frame();
           auto from_g0 = [&](V3 v) { return parent_space ? to_g(f, axes, qrot(f0, from_g(axes, v))) : v; };
           const V3 bar = from_g0(mul(swing_bar_f(ma, mb), len));
           // In 'parent' space the target turns with the parent, and the mass is held against the
@@ -764,10 +765,13 @@ void forward_pass_impl(Tree* t, const pdl_WorldDef& wd, float h, bool advance, b
         // 5 cm over 0.1 s was 2.3e-3 rad off at 60 Hz, halving with the step). In 'parent' space
         // the turn of the target frame with the parent's deviation is added as it is.
         float ca = 0.f, cb = 0.f;  // that drift's angles over the step
-        const bool central = pull_drift && coupled && dot(dg, dg) > 1e-12f * len * len;
-        if (central)
-          share_turn(f, parent_space ? qmul(p >= 0 ? qload(t->pre_rot + 4 * p) : t->root_rotation, q) : f, parent_space, axes, len, to_g(f, axes, sub(vload(t->goal + 3 * i), a1)), dg, a, b, ma, mb, &ca, &cb);
-        if (dot(dg, dg) > 1e-12f * len * len) {
+        const bool off_anchor = dot(dg, dg) > 1e-12f * len * len;
+        const bool central = pull_drift && coupled && off_anchor;
+        if (central) {
+          const V3 start = to_g(f, axes, sub(vload(t->goal + 3 * i), a1));  // the mass's offset at the step's start
+          share_turn(f, pre_frame(), parent_space, axes, len, start, dg, a, b, ma, mb, &ca, &cb);
+        }
+        if (off_anchor) {
           float na, nb;
           swing_error(dg, &na, &nb);
           if (coupled) keep_side(spread ? ma : a, spread ? mb : b, &na, &nb);
@@ -897,6 +901,13 @@ void forward_pass(Tree* t, const pdl_WorldDef& wd, float h, bool advance, bool o
   else forward_pass_impl<false>(t, wd, h, advance, outputs, wind, input, fade, only, first, end, push_drift);
 }
 
+// Whether this substep's shares extrapolate the last substep's moves: all are whole substeps'
+// shares, and so were the last substep's, of about this one's length (within 2x: farther, the
+// extrapolation would reach past what the last substep tells).
+bool extrapolates(const Tree* t, float h, bool full) {
+  return full && t->share_h > 0.f && h <= 2.f * t->share_h && t->share_h <= 2.f * h;
+}
+
 // Son pursuit for shares of pushes spread over time (push_drift; t->goal holds the mass points
 // before it), in the substeps that extrapolate the last one's moves (extrapolate_shares). The pull
 // of a share on the joints it reaches is not linear in the share: a finite share turns and drags
@@ -934,14 +945,8 @@ void central_pull(Tree* t, const pdl_WorldDef& wd) {
 // through the substep, extrapolated from the last substep's (Adams-Bashforth: the move changes with
 // the pose, smoothly, over a push). The first substep of a push, one that takes what is left of a
 // push and one over twice or under half the last keep the start's move (once per push, or where
-// the frame time jumps: second order still). t->goal holds where the
-// substep found the mass points; full: every share is a whole substep's.
-// Whether this substep's shares extrapolate the last substep's moves: all are whole substeps'
-// shares, and so were the last substep's, of about this one's length (within 2x: farther, the
-// extrapolation would reach past what the last substep tells).
-bool extrapolates(const Tree* t, float h, bool full) {
-  return full && t->share_h > 0.f && h <= 2.f * t->share_h && t->share_h <= 2.f * h;
-}
+// the frame time jumps: second order still). t->goal holds where the substep found the mass
+// points; full: every share is a whole substep's.
 void extrapolate_shares(Tree* t, float h, bool full) {
   const bool have = extrapolates(t, h, full);
   const float k = have ? 0.5f * h / t->share_h : 0.f, scale = have ? h / t->share_h : 0.f;

@@ -21,7 +21,7 @@ import { invalidArgument, PendulaError, type PendulaErrorCode } from './errors.j
 import type { Pendula } from './pendula.js';
 import { CHUNK_JOINTS, CHUNK_TREES, chunkBuffers, ioLayout, treeViews, type ChunkBuffers, type ChunkShape, type Command, type Place, type Reply, type Request, type TreeViews, type Used } from './pool-protocol.js';
 import type { JointParams, PerturbOptions, Quat, TreeDef, Vec3, WorldOptions } from './types.js';
-import { checkJointIndex, checkOptions } from './validate.js';
+import { checkJointIndex, checkOptions, checkTimeStep } from './validate.js';
 import type { Tree, World } from './world.js';
 
 /** Options of {@link createWorldPool}. */
@@ -159,8 +159,7 @@ export class WorldPool {
   private readonly probeWorld: World;
   private readonly probe: Tree;
   private chainProbe: Tree | null = null;
-  private probes: Tree[] = [];      // the probe, repeated: setRootTransforms' check
-  private probeBatch: Tree[] = [];
+  private probes: Tree[] = [];      // the probe, once per tree: setRootTransforms' check
   private pending: Promise<void> | null = null;
   private failure: PendulaError | null = null;
   private nextId = 1;
@@ -256,6 +255,13 @@ export class WorldPool {
     this.idle('addTree');
     // Made (and so checked) here once: its first outputs and inputs are the pooled tree's.
     const made = this.probeWorld.addTree(def);
+    let copy: TreeDef;  // (what goes to the worker)
+    try {
+      copy = structuredClone(def);
+    } catch {
+      made.dispose();
+      throw invalidArgument('tree', 'plain data (numbers, arrays and objects of them)', def);
+    }
     let lane = this.lanes[0]!;
     for (const l of this.lanes) if (l.joints < lane.joints) lane = l;
     const joints = made.jointCount;
@@ -270,13 +276,6 @@ export class WorldPool {
     views.jointPositions.set(made.jointPositions);
     made.dispose();
     const id = this.nextId++;
-    let copy: TreeDef;
-    try {
-      copy = structuredClone(def);
-    } catch {
-      lane.chunks[place.chunk]!.free.set(joints, [...(lane.chunks[place.chunk]!.free.get(joints) ?? []), place]);
-      throw invalidArgument('tree', 'plain data (numbers, arrays and objects of them)', def);
-    }
     const tree = new PooledTree(this, lane, this.lanes.indexOf(lane), id, joints, views, place);
     lane.trees.push(tree);
     lane.joints += joints;
@@ -300,13 +299,8 @@ export class WorldPool {
       if (t.disposed) throw poolError('DISPOSED', `trees[${k}] was disposed`, `trees[${k}]`, t);
     }
     // Checked as one batch of the probe tree, n times over: the core's checks and messages.
-    while (this.probes.length < n) this.probes.push(this.probe);
-    if (this.probes.length > n) {
-      if (this.probeBatch.length !== n) this.probeBatch = this.probes.slice(0, n);
-      this.probeWorld.setRootTransforms(this.probeBatch, transforms);
-    } else {
-      this.probeWorld.setRootTransforms(this.probes, transforms);
-    }
+    if (this.probes.length !== n) this.probes = new Array<Tree>(n).fill(this.probe);
+    this.probeWorld.setRootTransforms(this.probes, transforms);
     for (let k = 0; k < n; k++) trees[k]!.setRoot(transforms, 7 * k);
   }
 
@@ -331,10 +325,7 @@ export class WorldPool {
    */
   step(dt: number): Promise<void> {
     this.idle('step');
-    if (typeof dt !== 'number') throw invalidArgument('dt', 'a number of seconds >= 0', dt);
-    if (!(dt >= 0 && dt < Infinity)) {
-      throw poolError(dt < 0 ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT', `dt must be a finite number of seconds >= 0, got ${dt}`, 'dt', dt);
-    }
+    checkTimeStep(dt);
     if (dt === 0) return Promise.resolve();
     const steps = this.lanes.map((lane) => this.stepLane(lane, dt));
     const pending = Promise.all(steps).then(() => { this.pending = null; }, (e: unknown) => { this.pending = null; throw e; });

@@ -20,6 +20,14 @@ export function checkOptions(obj: unknown, keys: readonly string[], path: string
   }
 }
 
+/** A step's dt: a number of seconds >= 0 and finite (World.step, WorldPool.step). */
+export function checkTimeStep(dt: unknown): asserts dt is number {
+  if (typeof dt !== 'number') throw invalidArgument('dt', 'a number of seconds >= 0', dt);
+  if (!(dt >= 0 && dt < Infinity)) {
+    throw new PendulaError(dt < 0 ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT', `dt must be a finite number of seconds >= 0, got ${dt}`, 'dt', dt);
+  }
+}
+
 export function settlingCode(value: unknown, path: string): number {
   const code = ['exact', 'paper'].indexOf(value as string);
   if (code < 0) throw invalidArgument(path, "'exact' or 'paper'", value);

@@ -8,7 +8,7 @@ import type {
   WindOptions, WorldOptions,
 } from './types.js';
 import {
-  AGGREGATES, aggregateCode, checkJointIndex, checkOptions, checkVector, iterationsValue, PARAM_KEYS, readJointParams,
+  AGGREGATES, aggregateCode, checkJointIndex, checkOptions, checkTimeStep, checkVector, iterationsValue, PARAM_KEYS, readJointParams,
   writeJointParams,
 } from './validate.js';
 
@@ -155,10 +155,7 @@ export class World {
    */
   step(dt: number): void {
     const id = this.alive();
-    if (typeof dt !== 'number') throw invalidArgument('dt', 'a number of seconds >= 0', dt);
-    if (!(dt >= 0 && dt < Infinity)) {
-      throw new PendulaError(dt < 0 ? 'OUT_OF_RANGE' : 'INVALID_ARGUMENT', `dt must be a finite number of seconds >= 0, got ${dt}`, 'dt', dt);
-    }
+    checkTimeStep(dt);
     if (dt === 0) return;
     if (dt > this.options.maxDelta) dt = this.options.maxDelta;
     this.heap.checkStaleViews();
